@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.22)
+project(cgdem VERSION 0.1.0 LANGUAGES CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(CGDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CGDEM_NATIVE "Optimise for the build machine (-march=native)" OFF)
+option(CGDEM_BUILD_TESTS "Build the tests" ON)
+option(CGDEM_BUILD_BENCH "Build the benchmarks" ON)
+
+find_package(OpenMP REQUIRED)
+find_package(fmt REQUIRED)
+find_package(tomlplusplus REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_library(VORO_LIB voro++ REQUIRED)
+find_path(VORO_INCLUDE voro++/voro++.hh REQUIRED)
+
+set(CGDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
+set(CGDEM_FLAGS "")
+if(CGDEM_SANITIZE)
+  list(APPEND CGDEM_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(CGDEM_NATIVE)
+  list(APPEND CGDEM_FLAGS -march=native)
+endif()
+
+# The library: physics, state, preparation, analysis, I/O. No CLI inside.
+file(GLOB_RECURSE CGDEM_CORE_SOURCES CONFIGURE_DEPENDS src/cgdem/*.cpp)
+add_library(cgdem_core STATIC ${CGDEM_CORE_SOURCES})
+target_include_directories(cgdem_core PUBLIC src)
+target_include_directories(cgdem_core SYSTEM PRIVATE ${VORO_INCLUDE})
+target_compile_options(cgdem_core PRIVATE ${CGDEM_WARNINGS} ${CGDEM_FLAGS})
+target_compile_options(cgdem_core PUBLIC ${CGDEM_FLAGS})
+target_compile_definitions(cgdem_core PUBLIC CGDEM_VERSION="${PROJECT_VERSION}")
+target_link_libraries(cgdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus
+                                        nlohmann_json::nlohmann_json PRIVATE ${VORO_LIB})
+
+# The command-line front end.
+file(GLOB CGDEM_APP_SOURCES CONFIGURE_DEPENDS apps/cgdem/*.cpp)
+add_executable(cgdem ${CGDEM_APP_SOURCES})
+target_compile_options(cgdem PRIVATE ${CGDEM_WARNINGS})
+target_link_libraries(cgdem PRIVATE cgdem_core CLI11::CLI11)
+
+if(CGDEM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+if(CGDEM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

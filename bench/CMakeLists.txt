@@ -1,0 +1,6 @@
+find_package(benchmark QUIET)
+file(GLOB BENCH_SOURCES CONFIGURE_DEPENDS *.cpp)
+if(benchmark_FOUND AND BENCH_SOURCES)
+  add_executable(cgdem_benchmarks ${BENCH_SOURCES})
+  target_link_libraries(cgdem_benchmarks PRIVATE cgdem_core benchmark::benchmark_main)
+endif()

@@ -1,0 +1,572 @@
+#include "cgdem/io/config.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <fstream>
+#include <functional>
+#include <limits>
+#include <numbers>
+#include <optional>
+#include <sstream>
+#include <stdexcept>
+#include <toml++/toml.h>
+
+#include "cgdem/core/error.hpp"
+
+namespace cgdem {
+
+std::string_view option_name(BondModulusRule r) {
+  return r == BondModulusRule::material ? "material" : "from-stiffness";
+}
+std::string_view option_name(CapHeightRule r) {
+  return r == CapHeightRule::mean_diameter ? "mean-diameter" : "pair-mean";
+}
+std::string_view option_name(SelectRule r) { return r == SelectRule::centre ? "centre" : "entire"; }
+std::string_view option_name(EndRule r) { return r == EndRule::clamped ? "clamped" : "platens"; }
+
+namespace {
+
+/// What a key holds.
+enum class Kind {
+  number,        ///< bare number (scaled) or "<number> <unit>" (SI) of dimension `dim`
+  si_only,       ///< "<number> <unit>" only (the unit system itself)
+  integer,
+  boolean,
+  choice,        ///< one of `choices`
+  text,
+  number_list,   ///< array of bare numbers
+  modulus,       ///< a stress, or the word "from-stiffness"
+};
+
+/// A parsed value, before it is applied.
+struct Value {
+  double number = 0.0;
+  std::int64_t integer = 0;
+  bool boolean = false;
+  std::string text;
+  std::vector<double> list;
+};
+
+struct Range {
+  double lo = -std::numeric_limits<double>::infinity();
+  double hi = std::numeric_limits<double>::infinity();
+  bool lo_open = false;
+  std::string_view why;
+};
+
+/// One configuration key: its name, type, default, documentation, range and
+/// where it lands in Config. This table is the single source of the names.
+struct KeySpec {
+  std::string_view key;
+  Kind kind;
+  Dimension dim;
+  std::string_view default_toml;
+  std::string_view doc;
+  Range range;
+  std::vector<std::string_view> choices;
+  std::function<void(Config&, const Value&)> apply;
+  std::function<std::string(const Config&)> show;  // resolved value as a TOML literal
+};
+
+std::string num(double v) { return fmt::format("{:.17g}", v); }
+std::string quoted(std::string_view s) {
+  std::string out = "\"";
+  for (char c : s) {
+    if (c == '"' || c == '\\') out += '\\';
+    out += c;
+  }
+  return out + "\"";
+}
+
+template <class T>
+std::string list_text(const std::vector<T>& v) {
+  std::string out = "[";
+  for (std::size_t i = 0; i < v.size(); ++i) out += (i ? ", " : "") + num(v[i]);
+  return out + "]";
+}
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
+
+#define CGDEM_NUMBER(field) \
+  [](Config& c, const Value& v) { c.field = v.number; }, [](const Config& c) { return num(c.field); }
+
+const std::vector<KeySpec>& schema() {
+  static const std::vector<KeySpec> table = {
+      // [units] -------------------------------------------------------------
+      {"units.length", Kind::si_only, Dimension::length, "\"200.9 um\"",
+       "Scaled unit of length: the mean bead diameter D.", {0, kInf, true, "must be positive"}, {},
+       [](Config& c, const Value& v) { c.units.length_m = v.number; },
+       [](const Config& c) { return quoted(num(c.units.length_m) + " m"); }},
+      {"units.mass", Kind::si_only, Dimension::mass, "\"10.8 ug\"",
+       "Scaled unit of mass: the mean bead mass m.", {0, kInf, true, "must be positive"}, {},
+       [](Config& c, const Value& v) { c.units.mass_kg = v.number; },
+       [](const Config& c) { return quoted(num(c.units.mass_kg) + " kg"); }},
+      {"units.stiffness", Kind::si_only, Dimension::stiffness, "\"57.6 kN/m\"",
+       "Scaled unit of stiffness: the default glass normal stiffness k_n^glass.",
+       {0, kInf, true, "must be positive"}, {},
+       [](Config& c, const Value& v) { c.units.stiffness_n_per_m = v.number; },
+       [](const Config& c) { return quoted(num(c.units.stiffness_n_per_m) + " N/m"); }},
+      // [material] ------------------------------------------------------------
+      {"material.bond_diameter", Kind::number, Dimension::length, "\"75.4 um\"",
+       "Diameter d of a polymer bridge.", {0, 1, true, "must lie in (0, 1) bead diameters"}, {},
+       CGDEM_NUMBER(material.bond_diameter)},
+      {"material.bond_normal_stiffness", Kind::number, Dimension::stiffness, "\"5.76 kN/m\"",
+       "Bond normal stiffness k_n^bond.", {0, kInf, true, "must be positive"}, {},
+       CGDEM_NUMBER(material.bond_normal_stiffness)},
+      {"material.bond_tangential_stiffness", Kind::number, Dimension::stiffness, "\"0.32 kN/m\"",
+       "Bond tangential stiffness k_t^bond.", {0, kInf, false, "must be non-negative"}, {},
+       CGDEM_NUMBER(material.bond_tangential_stiffness)},
+      {"material.stiffness_ratio", Kind::number, Dimension::dimensionless, "10.0",
+       "k_n^glass / k_n^bond. The model uses 10 (not the real ratio) to keep the time step "
+       "affordable; 20, 50, 100 are studied too.",
+       {1, kInf, false, "must be at least 1"}, {},
+       CGDEM_NUMBER(material.stiffness_ratio)},
+      {"material.glass_tangential_ratio", Kind::number, Dimension::dimensionless, "0.056423611111111112",
+       "k_t^glass / k_n^glass (3.25 kN/m / 57.6 kN/m).", {0, 1, false, "must lie in [0, 1]"}, {},
+       CGDEM_NUMBER(material.glass_tangential_ratio)},
+      {"material.friction", Kind::number, Dimension::dimensionless, "0.5",
+       "Coulomb friction coefficient mu of glass-glass contacts.",
+       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(material.friction)},
+      {"material.surface_energy", Kind::number, Dimension::stiffness, "\"7 J/m^2\"",
+       "Interfacial (peeling) energy G of a bond.", {0, kInf, true, "must be positive"}, {},
+       CGDEM_NUMBER(material.surface_energy)},
+      {"material.damping", Kind::number, Dimension::damping, "0.5",
+       "Dissipation rate zeta (force per relative velocity). Decision of MODEL.md section 6: "
+       "0.5 gives a restitution coefficient of about 0.30.",
+       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(material.damping)},
+      {"material.polydispersity", Kind::number, Dimension::dimensionless, "0.01",
+       "Standard deviation of the bead diameters relative to their mean (Gaussian).",
+       {0, 0.2, false, "must lie in [0, 0.2]"}, {}, CGDEM_NUMBER(material.polydispersity)},
+      // [bond] ----------------------------------------------------------------
+      {"bond.modulus", Kind::modulus, Dimension::stress, "\"1.8 MPa\"",
+       "Young's modulus E_p of the bond material in the Griffith criterion: a stress (one value "
+       "for all bonds, default bulk cured PDMS) or \"from-stiffness\" (E_p = k_n^bond l / (pi "
+       "d^2/4) per bond).",
+       {0, kInf, true, "must be positive"}, {},
+       [](Config& c, const Value& v) {
+         if (v.text == "from-stiffness") {
+           c.bond.modulus_rule = BondModulusRule::from_stiffness;
+         } else {
+           c.bond.modulus_rule = BondModulusRule::material;
+           c.bond.modulus = v.number;
+         }
+       },
+       [](const Config& c) {
+         return c.bond.modulus_rule == BondModulusRule::from_stiffness ? quoted("from-stiffness")
+                                                                       : num(c.bond.modulus);
+       }},
+      {"bond.cap_height", Kind::choice, Dimension::dimensionless, "\"mean-diameter\"",
+       "Diameter that sets w, the cap height under a bond: \"mean-diameter\" (D = 1, MODEL.md "
+       "Decision) or \"pair-mean\" ((D_i + D_j)/2).",
+       {}, {"mean-diameter", "pair-mean"},
+       [](Config& c, const Value& v) {
+         c.bond.cap_height = v.text == "pair-mean" ? CapHeightRule::pair_mean
+                                                   : CapHeightRule::mean_diameter;
+       },
+       [](const Config& c) { return quoted(option_name(c.bond.cap_height)); }},
+      // [sample] --------------------------------------------------------------
+      {"sample.phi", Kind::number, Dimension::dimensionless, "0.58",
+       "Target packing fraction of the cylinder.",
+       {0.01, 0.62, false, "must lie in [0.01, 0.62]: denser random packings are not reachable"},
+       {}, CGDEM_NUMBER(sample.phi)},
+      {"sample.seed", Kind::integer, Dimension::dimensionless, "1",
+       "Seed of the portable random generator (positions and diameters).",
+       {0, 9.2e18, false, "must be a non-negative integer"}, {},
+       [](Config& c, const Value& v) { c.sample.seed = static_cast<std::uint64_t>(v.integer); },
+       [](const Config& c) { return std::to_string(c.sample.seed); }},
+      {"sample.radius", Kind::number, Dimension::length, "\"2.11 mm\"",
+       "Radius R of the cylinder.", {0, kInf, true, "must be positive"}, {},
+       CGDEM_NUMBER(sample.radius)},
+      {"sample.height", Kind::number, Dimension::length, "\"5.91 mm\"",
+       "Height H of the cylinder.", {0, kInf, true, "must be positive"}, {},
+       CGDEM_NUMBER(sample.height)},
+      {"sample.bond_cutoff", Kind::number, Dimension::length, "0.1",
+       "Every pair with an initial surface gap below this gets a bond.",
+       {0, 1, false, "must lie in [0, 1] bead diameters"}, {}, CGDEM_NUMBER(sample.bond_cutoff)},
+      {"sample.select", Kind::choice, Dimension::dimensionless, "\"centre\"",
+       "Which particles the cylinder keeps: \"centre\" (centre inside, MODEL.md Decision) or "
+       "\"entire\" (sphere entirely inside).",
+       {}, {"centre", "entire"},
+       [](Config& c, const Value& v) {
+         c.sample.select = v.text == "entire" ? SelectRule::entire : SelectRule::centre;
+       },
+       [](const Config& c) { return quoted(option_name(c.sample.select)); }},
+      {"sample.box_margin", Kind::number, Dimension::length, "1.0",
+       "Margin between the cylinder and the side of the periodic packing box.",
+       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(sample.box_margin)},
+      {"sample.overlap_tolerance", Kind::number, Dimension::length, "1e-4",
+       "Largest overlap the packing may leave between two beads.",
+       {0, 0.01, true, "must lie in (0, 0.01]"}, {}, CGDEM_NUMBER(sample.overlap_tolerance)},
+      {"sample.from", Kind::text, Dimension::dimensionless, "\"\"",
+       "A user's packing (CSV of x, y, z, diameter with a unit header) instead of a generated "
+       "one; empty: generate.",
+       {}, {}, [](Config& c, const Value& v) { c.sample.from = v.text; },
+       [](const Config& c) { return quoted(c.sample.from); }},
+      {"sample.target_z", Kind::number, Dimension::dimensionless, "0.0",
+       "If positive, choose the bond cutoff that yields this mean number of bonds per particle.",
+       {0, 30, false, "must lie in [0, 30]"}, {}, CGDEM_NUMBER(sample.target_z)},
+      // [loading] -------------------------------------------------------------
+      {"loading.velocity", Kind::number, Dimension::velocity, "\"46.4 mm/s\"",
+       "Velocity v of the bottom layer (the top layer is fixed).",
+       {0, 0.1, true, "must lie in (0, 0.1] (scaled; faster is not a quasi-static test)"}, {},
+       CGDEM_NUMBER(loading.velocity)},
+      {"loading.final_strain", Kind::number, Dimension::dimensionless, "0.30",
+       "Stop at this strain.", {0, 0.9, true, "must lie in (0, 0.9]"}, {},
+       CGDEM_NUMBER(loading.final_strain)},
+      {"loading.stop_fraction", Kind::number, Dimension::dimensionless, "0.0",
+       "If positive, stop once the stress has fallen below this fraction of its peak.",
+       {0, 1, false, "must lie in [0, 1)"}, {}, CGDEM_NUMBER(loading.stop_fraction)},
+      {"loading.ends", Kind::choice, Dimension::dimensionless, "\"clamped\"",
+       "\"clamped\": rigid clamped layers (MODEL.md Decision); \"platens\": flat frictionless "
+       "platens, no clamping.",
+       {}, {"clamped", "platens"},
+       [](Config& c, const Value& v) {
+         c.loading.ends = v.text == "platens" ? EndRule::platens : EndRule::clamped;
+       },
+       [](const Config& c) { return quoted(option_name(c.loading.ends)); }},
+      {"loading.clamp_depth", Kind::number, Dimension::length, "2.5",
+       "Particles with centres within this distance of a face are clamped to it.",
+       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(loading.clamp_depth)},
+      // [run] -----------------------------------------------------------------
+      {"run.threads", Kind::integer, Dimension::dimensionless, "0",
+       "OpenMP threads; 0 = all cores. Results do not depend on it.",
+       {0, 4096, false, "must lie in [0, 4096]"}, {},
+       [](Config& c, const Value& v) { c.run.threads = static_cast<int>(v.integer); },
+       [](const Config& c) { return std::to_string(c.run.threads); }},
+      {"run.timestep", Kind::number, Dimension::time, "0.0",
+       "Time step dt; 0 = t_c / dt_fraction with t_c = pi sqrt(m_eff / k_n^glass), m_eff = 1/2.",
+       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(run.timestep)},
+      {"run.dt_fraction", Kind::number, Dimension::dimensionless, "50.0",
+       "dt = t_c / dt_fraction when run.timestep = 0.",
+       {5, kInf, false, "must be at least 5 (dt <= t_c/5; stability needs dt < t_c/pi)"}, {},
+       CGDEM_NUMBER(run.dt_fraction)},
+      {"run.skin", Kind::number, Dimension::length, "0.1",
+       "Pair-list skin: the list is rebuilt when a particle has moved more than skin/2.",
+       {0, 2, true, "must lie in (0, 2]"}, {}, CGDEM_NUMBER(run.skin)},
+      // [output] --------------------------------------------------------------
+      {"output.series_interval", Kind::number, Dimension::dimensionless, "1e-4",
+       "Strain between rows of series.csv.", {0, 1, true, "must lie in (0, 1]"}, {},
+       CGDEM_NUMBER(output.series_interval)},
+      {"output.snapshots", Kind::number_list, Dimension::dimensionless,
+       "[0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3]", "Strains at which to write snapshots.",
+       {0, 1, false, "each must lie in [0, 1]"}, {},
+       [](Config& c, const Value& v) { c.output.snapshots = v.list; },
+       [](const Config& c) { return list_text(c.output.snapshots); }},
+      {"output.checkpoint_interval", Kind::number, Dimension::dimensionless, "0.01",
+       "Strain between checkpoints (also written on SIGINT/SIGTERM); 0 = only on signals.",
+       {0, 1, false, "must lie in [0, 1]"}, {}, CGDEM_NUMBER(output.checkpoint_interval)},
+      {"output.vtk", Kind::boolean, Dimension::dimensionless, "true",
+       "Also write each snapshot as a .vtu file for ParaView.", {}, {},
+       [](Config& c, const Value& v) { c.output.vtk = v.boolean; },
+       [](const Config& c) { return std::string(c.output.vtk ? "true" : "false"); }},
+  };
+  return table;
+}
+
+#undef CGDEM_NUMBER
+
+std::string_view section_of(std::string_view key) { return key.substr(0, key.find('.')); }
+std::string_view name_of(std::string_view key) { return key.substr(key.find('.') + 1); }
+
+const KeySpec* find_spec(std::string_view key) {
+  for (const auto& s : schema()) {
+    if (s.key == key) return &s;
+  }
+  return nullptr;
+}
+
+/// Where a value came from, for messages: "study.toml:12" or "--set sample.phi=0.9".
+struct Origin {
+  std::string where;
+  [[nodiscard]] std::string prefix() const { return where.empty() ? "" : where + ": "; }
+};
+
+[[noreturn]] void fail(const Origin& o, std::string_view key, std::string_view what) {
+  throw ConfigError(fmt::format("{}{}: {}", o.prefix(), key, what));
+}
+
+std::string type_name(const toml::node& n) {
+  switch (n.type()) {
+    case toml::node_type::string: return "a string";
+    case toml::node_type::integer: return "an integer";
+    case toml::node_type::floating_point: return "a number";
+    case toml::node_type::boolean: return "a boolean";
+    case toml::node_type::array: return "an array";
+    case toml::node_type::table: return "a table";
+    default: return "a date/time";
+  }
+}
+
+double number_of(const KeySpec& s, const toml::node& n, const UnitSystem& units,
+                 const Origin& o) {
+  if (n.is_integer() || n.is_floating_point()) {
+    if (s.kind == Kind::si_only) {
+      fail(o, s.key, "defines the unit system and needs an SI value with a unit, e.g. " +
+                         std::string(s.default_toml));
+    }
+    return *n.value<double>();
+  }
+  if (n.is_string()) {
+    const std::string text = n.as_string()->get();
+    Quantity q;
+    try {
+      q = parse_quantity(text);
+    } catch (const std::invalid_argument& e) {
+      fail(o, s.key, fmt::format("bad unit: {}", e.what()));
+    }
+    if (q.dimension != s.dim) {
+      fail(o, s.key,
+           fmt::format("bad unit: '{}' is a {}, but this key is a {}", text,
+                       dimension_name(q.dimension), dimension_name(s.dim)));
+    }
+    return s.kind == Kind::si_only ? q.si_value : units.to_scaled(q.si_value, s.dim);
+  }
+  fail(o, s.key, "must be a number (scaled units) or a string with a unit, got " + type_name(n));
+}
+
+void check_range(const KeySpec& s, double v, const Origin& o) {
+  const Range& r = s.range;
+  const bool ok = std::isfinite(v) && (r.lo_open ? v > r.lo : v >= r.lo) && v <= r.hi;
+  if (!ok) fail(o, s.key, fmt::format("value {} is out of range: {}", v, r.why));
+}
+
+Value parse_value(const KeySpec& s, const toml::node& n, const UnitSystem& units,
+                  const Origin& o) {
+  Value v;
+  switch (s.kind) {
+    case Kind::number:
+    case Kind::si_only:
+      v.number = number_of(s, n, units, o);
+      check_range(s, v.number, o);
+      break;
+    case Kind::integer:
+      if (!n.is_integer()) fail(o, s.key, "must be an integer, got " + type_name(n));
+      v.integer = n.as_integer()->get();
+      check_range(s, static_cast<double>(v.integer), o);
+      break;
+    case Kind::boolean:
+      if (!n.is_boolean()) fail(o, s.key, "must be true or false, got " + type_name(n));
+      v.boolean = n.as_boolean()->get();
+      break;
+    case Kind::choice: {
+      if (!n.is_string()) fail(o, s.key, "must be a string, got " + type_name(n));
+      v.text = n.as_string()->get();
+      bool found = false;
+      std::string allowed;
+      for (auto c : s.choices) {
+        found = found || c == v.text;
+        allowed += (allowed.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+      }
+      if (!found) fail(o, s.key, fmt::format("unknown option \"{}\" (one of {})", v.text, allowed));
+      break;
+    }
+    case Kind::text:
+      if (!n.is_string()) fail(o, s.key, "must be a string, got " + type_name(n));
+      v.text = n.as_string()->get();
+      break;
+    case Kind::number_list: {
+      if (!n.is_array()) fail(o, s.key, "must be an array of numbers, got " + type_name(n));
+      for (const auto& e : *n.as_array()) {
+        if (!e.is_integer() && !e.is_floating_point()) {
+          fail(o, s.key, "must be an array of numbers, found " + type_name(e));
+        }
+        v.list.push_back(*e.value<double>());
+        check_range(s, v.list.back(), o);
+      }
+      break;
+    }
+    case Kind::modulus:
+      if (n.is_string() && n.as_string()->get() == "from-stiffness") {
+        v.text = "from-stiffness";
+      } else {
+        v.number = number_of(s, n, units, o);
+        check_range(s, v.number, o);
+      }
+      break;
+  }
+  return v;
+}
+
+/// Assignments collected from a file or --set, applied in a fixed order:
+/// the unit system first, since SI values of the other keys need it.
+struct Assignment {
+  const KeySpec* spec;
+  toml::node_view<const toml::node> node;
+  Origin origin;
+};
+
+void apply_all(Config& c, const std::vector<Assignment>& items) {
+  for (int pass = 0; pass < 2; ++pass) {
+    for (const auto& a : items) {
+      const bool is_unit = a.spec->kind == Kind::si_only;
+      if (is_unit != (pass == 0)) continue;
+      a.spec->apply(c, parse_value(*a.spec, *a.node.node(), c.units, a.origin));
+    }
+  }
+}
+
+void collect_table(const toml::table& root, std::string_view origin_name,
+                   std::vector<Assignment>& out) {
+  for (auto&& [sec, node] : root) {
+    const std::string section(sec.str());
+    const auto line = node.source().begin.line;
+    const Origin o{fmt::format("{}:{}", origin_name, line)};
+    if (!node.is_table()) {
+      fail(o, section, "is not a known section (expected [units], [material], [bond], "
+                       "[sample], [loading], [run] or [output])");
+    }
+    for (auto&& [k, v] : *node.as_table()) {
+      const std::string key = section + "." + std::string(k.str());
+      const Origin ok{fmt::format("{}:{}", origin_name, v.source().begin.line)};
+      const KeySpec* spec = find_spec(key);
+      if (!spec) fail(ok, key, "unknown key");
+      out.push_back({spec, toml::node_view<const toml::node>(v), ok});
+    }
+  }
+}
+
+}  // namespace
+
+std::vector<std::string> config_keys() {
+  std::vector<std::string> keys;
+  for (const auto& s : schema()) keys.emplace_back(s.key);
+  return keys;
+}
+
+Config parse_config(std::string_view text, std::string_view origin,
+                    const std::vector<std::string>& overrides) {
+  toml::table root;
+  try {
+    root = toml::parse(text, origin);
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("{}:{}: {}", origin, e.source().begin.line, e.description()));
+  }
+  std::vector<toml::table> set_tables;
+  set_tables.reserve(overrides.size());
+  std::vector<Assignment> items;
+  // Defaults first, then the file, then each --set in order.
+  static const toml::table defaults = [] {
+    std::string d;
+    std::string current;
+    for (const auto& s : schema()) {
+      if (section_of(s.key) != current) {
+        current = std::string(section_of(s.key));
+        d += "[" + current + "]\n";
+      }
+      d += fmt::format("{} = {}\n", name_of(s.key), s.default_toml);
+    }
+    return toml::parse(d, "defaults");
+  }();
+  collect_table(defaults, "defaults", items);
+  collect_table(root, origin, items);
+  for (const auto& ov : overrides) {
+    const auto eq = ov.find('=');
+    const Origin o{"--set " + ov};
+    if (eq == std::string::npos) fail(o, ov, "expected section.key=value");
+    const std::string key = ov.substr(0, eq);
+    std::string value = ov.substr(eq + 1);
+    const KeySpec* spec = find_spec(key);
+    if (!spec) fail(o, key, "unknown key");
+    toml::table t;
+    try {
+      t = toml::parse("v = " + value);
+    } catch (const toml::parse_error&) {
+      t = toml::parse("v = " + quoted(value));  // a bare word: take it as a string
+    }
+    set_tables.push_back(std::move(t));
+    items.push_back({spec, set_tables.back()["v"], o});
+  }
+  Config c{};
+  apply_all(c, items);
+  // The glass stiffnesses are derived from the two ratio keys.
+  auto& m = c.material;
+  m.glass_normal_stiffness = m.stiffness_ratio * m.bond_normal_stiffness;
+  m.glass_tangential_stiffness = m.glass_tangential_ratio * m.glass_normal_stiffness;
+  validate(c);
+  return c;
+}
+
+Config default_config() {
+  static const Config c = parse_config("", "defaults");
+  return c;
+}
+
+Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
+  if (path.empty()) return parse_config("", "defaults", overrides);
+  std::ifstream in(path);
+  if (!in) throw ConfigError(fmt::format("{}: cannot open the configuration file", path.string()));
+  std::stringstream ss;
+  ss << in.rdbuf();
+  return parse_config(ss.str(), path.string(), overrides);
+}
+
+void validate(const Config& c) {
+  const Origin o{};
+  if (c.loading.ends == EndRule::clamped && 2.0 * c.loading.clamp_depth >= c.sample.height) {
+    fail(o, "loading.clamp_depth",
+         fmt::format("the two clamped layers ({} each) must leave free particles in a sample of "
+                     "height {}",
+                     c.loading.clamp_depth, c.sample.height));
+  }
+  if (c.sample.radius < 1.0) fail(o, "sample.radius", "must be at least one bead diameter");
+  if (c.sample.height < 2.0) fail(o, "sample.height", "must be at least two bead diameters");
+  if (!c.output.snapshots.empty()) {
+    for (std::size_t i = 1; i < c.output.snapshots.size(); ++i) {
+      if (c.output.snapshots[i] <= c.output.snapshots[i - 1]) {
+        fail(o, "output.snapshots", "strains must increase");
+      }
+    }
+  }
+}
+
+std::string defaults_toml() {
+  std::string out =
+      "# cgdem configuration: every key with its default (MODEL.md).\n"
+      "# A bare number is in scaled units (D = bead diameter, m = bead mass,\n"
+      "# k = glass normal stiffness); a string with a unit is SI (\"4.22 mm\").\n";
+  std::string current;
+  for (const auto& s : schema()) {
+    if (section_of(s.key) != current) {
+      current = std::string(section_of(s.key));
+      out += "\n[" + current + "]\n";
+    }
+    out += "# " + std::string(s.doc) + "\n";
+    out += fmt::format("{} = {}\n", name_of(s.key), s.default_toml);
+  }
+  return out;
+}
+
+std::string resolved_toml(const Config& c) {
+  std::string out = "# resolved configuration, scaled units (bare numbers)\n";
+  std::string current;
+  for (const auto& s : schema()) {
+    if (section_of(s.key) != current) {
+      current = std::string(section_of(s.key));
+      out += "[" + current + "]\n";
+    }
+    out += fmt::format("{} = {}\n", name_of(s.key), s.show(c));
+  }
+  return out;
+}
+
+std::string resolved_json(const Config& c) {
+  // TOML literals of the values we print are valid JSON literals.
+  std::string out = "{";
+  std::string current;
+  bool first_section = true;
+  for (const auto& s : schema()) {
+    if (section_of(s.key) != current) {
+      if (!first_section) out += "}";
+      out += fmt::format("{}\"{}\": {{", first_section ? "" : ", ", section_of(s.key));
+      current = std::string(section_of(s.key));
+      first_section = false;
+    } else {
+      out += ", ";
+    }
+    out += fmt::format("\"{}\": {}", name_of(s.key), s.show(c));
+  }
+  return out + "}}";
+}
+
+}  // namespace cgdem

@@ -1,0 +1,106 @@
+#pragma once
+/// \file params.hpp
+/// Plain parameter structs, in scaled units, as the physics sees them. They
+/// are filled once, at the edge, by io/config (from TOML and --set), and hold
+/// no strings the physics must interpret.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "cgdem/core/units.hpp"
+
+namespace cgdem {
+
+/// MODEL.md section 1 (scaled: D = 1, m = 1, k_n^glass(default) = 1).
+struct MaterialParams {
+  double stiffness_ratio = 10.0;                  ///< k_n^glass / k_n^bond (config key)
+  double glass_tangential_ratio = 0.0564236;     ///< k_t^glass / k_n^glass (config key)
+  double glass_normal_stiffness = 1.0;           ///< k_n^glass = stiffness_ratio k_n^bond (derived)
+  double glass_tangential_stiffness = 0.0564236;  ///< k_t^glass (derived)
+  double bond_normal_stiffness = 0.1;            ///< k_n^bond
+  double bond_tangential_stiffness = 0.00555556;  ///< k_t^bond
+  double bond_diameter = 0.375311;               ///< d
+  double friction = 0.5;                          ///< mu
+  double surface_energy = 1.21528e-4;            ///< G (interfacial peeling energy)
+  double damping = 0.5;                           ///< zeta (MODEL.md section 6, Decision)
+  double polydispersity = 0.01;                   ///< std of D_i / mean
+};
+
+/// How E_p, the bond material's Young's modulus, is chosen (MODEL.md section 4).
+enum class BondModulusRule {
+  material,        ///< one value for all bonds (`bond.modulus = "1.8 MPa"`)
+  from_stiffness,  ///< E_p = k_n^bond l_ij / (pi d^2 / 4) per bond
+};
+
+/// Which diameter sets w, the spherical cap height under a bond's footprint.
+enum class CapHeightRule {
+  mean_diameter,  ///< w from D = 1 (MODEL.md Decision)
+  pair_mean,      ///< w from (D_i + D_j) / 2
+};
+
+struct BondParams {
+  BondModulusRule modulus_rule = BondModulusRule::material;
+  double modulus = 6.27812e-3;  ///< E_p (scaled stress) when modulus_rule == material
+  CapHeightRule cap_height = CapHeightRule::mean_diameter;
+};
+
+/// Which particles the cylinder cut keeps (MODEL.md section 5, Decision).
+enum class SelectRule {
+  centre,  ///< centre inside the cylinder
+  entire,  ///< sphere entirely inside
+};
+
+struct SampleParams {
+  double phi = 0.58;            ///< target packing fraction
+  std::uint64_t seed = 1;
+  double radius = 10.5027;      ///< R
+  double height = 29.4177;      ///< H
+  double bond_cutoff = 0.1;     ///< bond every pair with initial gap below this
+  SelectRule select = SelectRule::centre;
+  double box_margin = 1.0;      ///< packing box side = 2 R + 2 margin
+  double overlap_tolerance = 1e-4;  ///< largest overlap left by the packing (in D)
+  std::string from;             ///< a user's packing file instead of a generated one
+  double target_z = 0.0;        ///< >0: choose the cutoff that yields this mean Z
+};
+
+/// End layers (MODEL.md section 6).
+enum class EndRule {
+  clamped,  ///< layers within clamp_depth of each face move rigidly
+  platens,  ///< flat frictionless platens, no clamping
+};
+
+struct LoadingParams {
+  double velocity = 1e-4;        ///< v of the bottom layer
+  double final_strain = 0.30;
+  double stop_fraction = 0.0;    ///< >0: stop when the stress falls below this fraction of its peak
+  EndRule ends = EndRule::clamped;
+  double clamp_depth = 2.5;      ///< clamped layer thickness (from each face)
+};
+
+struct RunParams {
+  int threads = 0;               ///< 0: all cores
+  double timestep = 0.0;         ///< dt; 0: t_c / dt_fraction
+  double dt_fraction = 50.0;
+  double skin = 0.1;             ///< pair-list skin
+};
+
+struct OutputParams {
+  double series_interval = 1e-4;          ///< strain between rows of series.csv
+  std::vector<double> snapshots{0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3};
+  double checkpoint_interval = 0.01;      ///< strain between checkpoints (0: none)
+  bool vtk = true;                        ///< also write .vtu snapshots for ParaView
+};
+
+/// The whole study configuration, resolved.
+struct Config {
+  UnitSystem units;
+  MaterialParams material;
+  BondParams bond;
+  SampleParams sample;
+  LoadingParams loading;
+  RunParams run;
+  OutputParams output;
+};
+
+}  // namespace cgdem

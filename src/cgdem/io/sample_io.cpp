@@ -1,0 +1,202 @@
+#include "cgdem/io/sample_io.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+#include <unordered_map>
+
+#include "cgdem/core/error.hpp"
+#include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/config.hpp"
+#include "cgdem/law/griffith.hpp"
+#include "cgdem/version.hpp"
+
+namespace cgdem {
+
+SampleStats sample_stats(const Sample& s) {
+  SampleStats st;
+  const auto& p = s.particles;
+  st.n_particles = p.size();
+  st.n_bonds = s.bonds.size();
+  double vol = 0.0;
+  double sum_d = 0.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    vol += std::numbers::pi / 6.0 * p.diameter[i] * p.diameter[i] * p.diameter[i];
+    sum_d += p.diameter[i];
+  }
+  st.packing_fraction = vol / s.cylinder.volume();
+  if (p.size() == 0) return st;
+  st.mean_diameter = sum_d / static_cast<double>(p.size());
+  double var_d = 0.0;
+  for (double d : p.diameter) var_d += (d - st.mean_diameter) * (d - st.mean_diameter);
+  st.std_diameter = std::sqrt(var_d / static_cast<double>(p.size()));
+  std::vector<int> z(p.size(), 0);
+  for (const auto& b : s.bonds) {
+    ++z[b.i];
+    ++z[b.j];
+    st.max_overlap = std::max(st.max_overlap, -b.rest_gap);
+  }
+  double mean = 0.0;
+  for (int v : z) mean += v;
+  mean /= static_cast<double>(p.size());
+  double var = 0.0;
+  for (int v : z) var += (v - mean) * (v - mean);
+  st.mean_bonds_per_particle = mean;
+  st.std_bonds_per_particle = std::sqrt(var / static_cast<double>(p.size()));
+  return st;
+}
+
+void write_sample(const std::filesystem::path& dir, const Sample& s, const Config& config,
+                  const std::string& extra_json) {
+  std::filesystem::create_directories(dir);
+  const auto& p = s.particles;
+  std::string csv;
+  csv.reserve(p.size() * 96);
+  csv += fmt::format("# cgdem {} sample; scaled units (D = {} m); cylinder axis z, bottom z = 0\n",
+                     kVersion, config.units.length_m);
+  csv += "id,x,y,z,diameter\n";
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec3& r = p.position[i];
+    csv += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i], r.x, r.y, r.z,
+                       p.diameter[i]);
+  }
+  write_file_atomic(dir / "particles.csv", csv);
+
+  std::string bcsv;
+  bcsv.reserve(s.bonds.size() * 40);
+  bcsv += "# cgdem bonds: particle ids (of particles.csv) and rest gap delta_0 in D\n";
+  bcsv += "i,j,rest_gap\n";
+  for (const auto& b : s.bonds) {
+    bcsv += fmt::format("{},{},{:.17g}\n", p.id[b.i], p.id[b.j], b.rest_gap);
+  }
+  write_file_atomic(dir / "bonds.csv", bcsv);
+
+  const SampleStats st = sample_stats(s);
+  nlohmann::ordered_json j;
+  j["program"] = "cgdem";
+  j["version"] = kVersion;
+  j["units"] = "scaled (D = 1, m = 1, k_n^glass = 1)";
+  j["n_particles"] = st.n_particles;
+  j["packing_fraction"] = st.packing_fraction;
+  j["target_packing_fraction"] = s.target_packing_fraction;
+  j["seed"] = s.seed;
+  j["n_bonds"] = st.n_bonds;
+  j["mean_bonds_per_particle"] = st.mean_bonds_per_particle;
+  j["std_bonds_per_particle"] = st.std_bonds_per_particle;
+  j["bond_cutoff"] = s.bond_cutoff;
+  j["radius"] = s.cylinder.radius;
+  j["height"] = s.cylinder.height;
+  j["mean_diameter"] = st.mean_diameter;
+  j["std_diameter"] = st.std_diameter;
+  j["max_overlap"] = st.max_overlap;
+  const auto extra = nlohmann::ordered_json::parse(extra_json);
+  for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
+  j["config"] = nlohmann::ordered_json::parse(resolved_json(config));
+  write_file_atomic(dir / "sample.json", j.dump(2) + "\n");
+}
+
+namespace {
+
+/// Splits a CSV data line into numbers; throws InputError naming file:line.
+std::vector<double> parse_numbers(std::string_view line, std::size_t expected,
+                                  const std::string& where) {
+  std::vector<double> out;
+  std::size_t pos = 0;
+  while (pos <= line.size()) {
+    std::size_t comma = line.find(',', pos);
+    if (comma == std::string_view::npos) comma = line.size();
+    std::string_view field = line.substr(pos, comma - pos);
+    while (!field.empty() && field.front() == ' ') field.remove_prefix(1);
+    while (!field.empty() && (field.back() == ' ' || field.back() == '\r')) field.remove_suffix(1);
+    double v = 0.0;
+    const auto [end, ec] = std::from_chars(field.data(), field.data() + field.size(), v);
+    if (ec != std::errc{} || end != field.data() + field.size() || !std::isfinite(v)) {
+      throw InputError(fmt::format("{}: '{}' is not a number", where, field));
+    }
+    out.push_back(v);
+    pos = comma + 1;
+  }
+  if (out.size() != expected) {
+    throw InputError(fmt::format("{}: expected {} columns, found {}", where, expected, out.size()));
+  }
+  return out;
+}
+
+template <class F>
+void for_data_lines(const std::filesystem::path& path, std::string_view header, F&& f) {
+  const std::string text = read_file(path);
+  std::istringstream in(text);
+  std::string line;
+  std::size_t n = 0;
+  bool seen_header = false;
+  while (std::getline(in, line)) {
+    ++n;
+    if (line.empty() || line[0] == '#') continue;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (!seen_header) {
+      if (line != header) {
+        throw InputError(fmt::format("{}:{}: expected the header '{}'", path.string(), n, header));
+      }
+      seen_header = true;
+      continue;
+    }
+    f(line, fmt::format("{}:{}", path.string(), n));
+  }
+  if (!seen_header) throw InputError(fmt::format("{}: no header '{}'", path.string(), header));
+}
+
+}  // namespace
+
+Sample read_sample(const std::filesystem::path& dir, const MaterialParams& material,
+                   const BondParams& bond) {
+  Sample s;
+  const auto meta = nlohmann::json::parse(read_file(dir / "sample.json"), nullptr, false);
+  if (meta.is_discarded()) throw InputError((dir / "sample.json").string() + ": not valid JSON");
+  try {
+    s.cylinder.radius = meta.at("radius").get<double>();
+    s.cylinder.height = meta.at("height").get<double>();
+    s.bond_cutoff = meta.at("bond_cutoff").get<double>();
+    s.target_packing_fraction = meta.at("target_packing_fraction").get<double>();
+    s.seed = meta.at("seed").get<std::uint64_t>();
+  } catch (const nlohmann::json::exception& e) {
+    throw InputError((dir / "sample.json").string() + ": " + e.what());
+  }
+  std::unordered_map<std::uint32_t, std::uint32_t> index;
+  for_data_lines(dir / "particles.csv", "id,x,y,z,diameter",
+                 [&](std::string_view line, const std::string& where) {
+                   const auto v = parse_numbers(line, 5, where);
+                   if (v[4] <= 0.0) throw InputError(where + ": diameter must be positive");
+                   const auto pid = static_cast<std::uint32_t>(v[0]);
+                   if (!index.emplace(pid, static_cast<std::uint32_t>(s.particles.size())).second) {
+                     throw InputError(fmt::format("{}: duplicate id {}", where, pid));
+                   }
+                   s.particles.add(pid, {v[1], v[2], v[3]}, v[4]);
+                 });
+  for_data_lines(dir / "bonds.csv", "i,j,rest_gap",
+                 [&](std::string_view line, const std::string& where) {
+                   const auto v = parse_numbers(line, 3, where);
+                   const auto a = index.find(static_cast<std::uint32_t>(v[0]));
+                   const auto b = index.find(static_cast<std::uint32_t>(v[1]));
+                   if (a == index.end() || b == index.end() || a->second == b->second) {
+                     throw InputError(where + ": bond between unknown or identical particles");
+                   }
+                   Bond bd;
+                   bd.i = std::min(a->second, b->second);
+                   bd.j = std::max(a->second, b->second);
+                   bd.rest_gap = v[2];
+                   bd.length = bond_length(bd.rest_gap, s.particles.diameter[bd.i],
+                                           s.particles.diameter[bd.j], material.bond_diameter,
+                                           bond.cap_height);
+                   s.bonds.push_back(bd);
+                 });
+  std::sort(s.bonds.begin(), s.bonds.end(),
+            [](const Bond& x, const Bond& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+  return s;
+}
+
+}  // namespace cgdem

@@ -1,0 +1,21 @@
+#pragma once
+/// \file prepare_sample.hpp
+/// The whole of MODEL.md section 5: generate (or import), cut, bond.
+
+#include <functional>
+
+#include "cgdem/io/params.hpp"
+#include "cgdem/prepare/packing.hpp"
+#include "cgdem/state/sample.hpp"
+
+namespace cgdem {
+
+/// Prepares the sample of `config.sample`: a grown packing in a box of side
+/// 2 R + 2 margin and height H cut to the cylinder, or the packing of
+/// `config.sample.from` (its own cylinder); bonded within
+/// `config.sample.bond_cutoff`, or the cutoff that yields `target_z`.
+/// The chosen cutoff is in Sample::bond_cutoff.
+[[nodiscard]] Sample prepare_sample(const Config& config,
+                                    const std::function<void(const PackingProgress&)>& progress = {});
+
+}  // namespace cgdem
