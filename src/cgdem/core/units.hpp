@@ -41,7 +41,7 @@ struct UnitSystem {
 
 /// An SI quantity parsed from text such as "4.22 mm".
 struct Quantity {
-  double si_value = 0.0;
+  double value_si = 0.0;
   Dimension dimension = Dimension::dimensionless;
 };
 

@@ -10,6 +10,7 @@
 #include <optional>
 #include <sstream>
 #include <stdexcept>
+#include <utility>
 #include <toml++/toml.h>
 
 #include "cgdem/core/error.hpp"
@@ -70,7 +71,7 @@ struct KeySpec {
 };
 
 std::string num(double v) { return fmt::format("{:.17g}", v); }
-std::string quoted(std::string_view s) {
+std::string toml_string(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
@@ -97,16 +98,16 @@ const std::vector<KeySpec>& schema() {
       {"units.length", Kind::si_only, Dimension::length, "\"200.9 um\"",
        "Scaled unit of length: the mean bead diameter D.", {0, kInf, true, "must be positive"}, {},
        [](Config& c, const Value& v) { c.units.length_m = v.number; },
-       [](const Config& c) { return quoted(num(c.units.length_m) + " m"); }},
+       [](const Config& c) { return toml_string(num(c.units.length_m) + " m"); }},
       {"units.mass", Kind::si_only, Dimension::mass, "\"10.8 ug\"",
        "Scaled unit of mass: the mean bead mass m.", {0, kInf, true, "must be positive"}, {},
        [](Config& c, const Value& v) { c.units.mass_kg = v.number; },
-       [](const Config& c) { return quoted(num(c.units.mass_kg) + " kg"); }},
+       [](const Config& c) { return toml_string(num(c.units.mass_kg) + " kg"); }},
       {"units.stiffness", Kind::si_only, Dimension::stiffness, "\"57.6 kN/m\"",
        "Scaled unit of stiffness: the default glass normal stiffness k_n^glass.",
        {0, kInf, true, "must be positive"}, {},
        [](Config& c, const Value& v) { c.units.stiffness_n_per_m = v.number; },
-       [](const Config& c) { return quoted(num(c.units.stiffness_n_per_m) + " N/m"); }},
+       [](const Config& c) { return toml_string(num(c.units.stiffness_n_per_m) + " N/m"); }},
       // [material] ------------------------------------------------------------
       {"material.bond_diameter", Kind::number, Dimension::length, "\"75.4 um\"",
        "Diameter d of a polymer bridge.", {0, 1, true, "must lie in (0, 1) bead diameters"}, {},
@@ -153,7 +154,7 @@ const std::vector<KeySpec>& schema() {
          }
        },
        [](const Config& c) {
-         return c.bond.modulus_rule == BondModulusRule::from_stiffness ? quoted("from-stiffness")
+         return c.bond.modulus_rule == BondModulusRule::from_stiffness ? toml_string("from-stiffness")
                                                                        : num(c.bond.modulus);
        }},
       {"bond.cap_height", Kind::choice, Dimension::dimensionless, "\"mean-diameter\"",
@@ -164,7 +165,7 @@ const std::vector<KeySpec>& schema() {
          c.bond.cap_height = v.text == "pair-mean" ? CapHeightRule::pair_mean
                                                    : CapHeightRule::mean_diameter;
        },
-       [](const Config& c) { return quoted(option_name(c.bond.cap_height)); }},
+       [](const Config& c) { return toml_string(option_name(c.bond.cap_height)); }},
       // [sample] --------------------------------------------------------------
       {"sample.phi", Kind::number, Dimension::dimensionless, "0.58",
        "Target packing fraction of the cylinder.",
@@ -191,7 +192,7 @@ const std::vector<KeySpec>& schema() {
        [](Config& c, const Value& v) {
          c.sample.select = v.text == "entire" ? SelectRule::entire : SelectRule::centre;
        },
-       [](const Config& c) { return quoted(option_name(c.sample.select)); }},
+       [](const Config& c) { return toml_string(option_name(c.sample.select)); }},
       {"sample.box_margin", Kind::number, Dimension::length, "1.0",
        "Margin between the cylinder and the side of the periodic packing box.",
        {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(sample.box_margin)},
@@ -202,7 +203,7 @@ const std::vector<KeySpec>& schema() {
        "A user's packing (CSV of x, y, z, diameter with a unit header) instead of a generated "
        "one; empty: generate.",
        {}, {}, [](Config& c, const Value& v) { c.sample.from = v.text; },
-       [](const Config& c) { return quoted(c.sample.from); }},
+       [](const Config& c) { return toml_string(c.sample.from); }},
       {"sample.target_z", Kind::number, Dimension::dimensionless, "0.0",
        "If positive, choose the bond cutoff that yields this mean number of bonds per particle.",
        {0, 30, false, "must lie in [0, 30]"}, {}, CGDEM_NUMBER(sample.target_z)},
@@ -224,7 +225,7 @@ const std::vector<KeySpec>& schema() {
        [](Config& c, const Value& v) {
          c.loading.ends = v.text == "platens" ? EndRule::platens : EndRule::clamped;
        },
-       [](const Config& c) { return quoted(option_name(c.loading.ends)); }},
+       [](const Config& c) { return toml_string(option_name(c.loading.ends)); }},
       {"loading.clamp_depth", Kind::number, Dimension::length, "2.5",
        "Particles with centres within this distance of a face are clamped to it.",
        {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(loading.clamp_depth)},
@@ -320,7 +321,7 @@ double number_of(const KeySpec& s, const toml::node& n, const UnitSystem& units,
            fmt::format("bad unit: '{}' is a {}, but this key is a {}", text,
                        dimension_name(q.dimension), dimension_name(s.dim)));
     }
-    return s.kind == Kind::si_only ? q.si_value : units.to_scaled(q.si_value, s.dim);
+    return s.kind == Kind::si_only ? q.value_si : units.to_scaled(q.value_si, s.dim);
   }
   fail(o, s.key, "must be a number (scaled units) or a string with a unit, got " + type_name(n));
 }
@@ -456,7 +457,7 @@ Config parse_config(std::string_view text, std::string_view origin,
       }
       d += fmt::format("{} = {}\n", name_of(s.key), s.default_toml);
     }
-    return toml::parse(d, "defaults");
+    return toml::parse(std::string_view(d), std::string_view("defaults"));
   }();
   collect_table(defaults, "defaults", items);
   collect_table(root, origin, items);
@@ -470,12 +471,12 @@ Config parse_config(std::string_view text, std::string_view origin,
     if (!spec) fail(o, key, "unknown key");
     toml::table t;
     try {
-      t = toml::parse("v = " + value);
+      t = toml::parse(std::string_view("v = " + value));
     } catch (const toml::parse_error&) {
-      t = toml::parse("v = " + quoted(value));  // a bare word: take it as a string
+      t = toml::parse(std::string_view("v = " + toml_string(value)));  // a bare word: take it as a string
     }
     set_tables.push_back(std::move(t));
-    items.push_back({spec, set_tables.back()["v"], o});
+    items.push_back({spec, std::as_const(set_tables.back())["v"], o});
   }
   Config c{};
   apply_all(c, items);

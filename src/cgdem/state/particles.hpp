@@ -23,6 +23,7 @@ enum class Family : std::uint8_t {
 struct Particles {
   std::vector<std::uint32_t> id;   ///< stable identity (index in the prepared sample)
   std::vector<Vec3> position;      ///< r_i
+  std::vector<Vec3> position0;     ///< r_i at the start of the test (Lagrangian frame)
   std::vector<Vec3> velocity;      ///< v_i
   std::vector<Vec3> omega;         ///< angular velocity w_i
   std::vector<Vec3> force;         ///< F_i of the current step
@@ -38,6 +39,7 @@ struct Particles {
   void add(std::uint32_t pid, const Vec3& r, double d) {
     id.push_back(pid);
     position.push_back(r);
+    position0.push_back(r);
     velocity.push_back({});
     omega.push_back({});
     force.push_back({});
@@ -61,14 +63,14 @@ struct Particles {
   }
 
   void resize(std::size_t n) {
-    id.resize(n); position.resize(n); velocity.resize(n); omega.resize(n);
+    id.resize(n); position.resize(n); position0.resize(n); velocity.resize(n); omega.resize(n);
     force.resize(n); torque.resize(n); diameter.resize(n); mass.resize(n);
     inertia.resize(n); family.resize(n);
   }
 
  private:
   void move_entry(std::size_t from, std::size_t to) {
-    id[to] = id[from]; position[to] = position[from]; velocity[to] = velocity[from];
+    id[to] = id[from]; position[to] = position[from]; position0[to] = position0[from]; velocity[to] = velocity[from];
     omega[to] = omega[from]; force[to] = force[from]; torque[to] = torque[from];
     diameter[to] = diameter[from]; mass[to] = mass[from]; inertia[to] = inertia[from];
     family[to] = family[from];

@@ -1,0 +1,64 @@
+/// `cgdem bench`: throughput of the compression test on the default sample.
+
+#include <fmt/core.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <chrono>
+#include <vector>
+
+#include "cgdem/io/config.hpp"
+#include "cgdem/io/sample_io.hpp"
+#include "cgdem/prepare/prepare_sample.hpp"
+#include "cgdem/sim/simulation.hpp"
+#include "commands.hpp"
+
+namespace cgdem::cli {
+
+void add_bench_command(CLI::App& app, int& status) {
+  struct Options {
+    ConfigOptions config;
+    int threads = 0;
+    int steps = 2000;
+    int warmup = 200;
+    int repeat = 3;
+    std::string sample;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "bench", "Particle-steps per second of the compression test (default sample, phi = 0.58)");
+  add_config_options(cmd, opts->config);
+  cmd->add_option("--threads", opts->threads, "Threads (0: all cores)");
+  cmd->add_option("--steps", opts->steps, "Timed steps per repeat");
+  cmd->add_option("--warmup", opts->warmup, "Untimed steps first");
+  cmd->add_option("--repeat", opts->repeat, "Timed repeats (the median is reported)");
+  cmd->add_option("--sample", opts->sample, "Use this sample directory instead of packing one");
+  cmd->callback([opts, &status] {
+    const Config config = load_config(opts->config.file, opts->config.sets);
+    if (opts->threads > 0) omp_set_num_threads(opts->threads);
+    const Sample sample = opts->sample.empty()
+                              ? prepare_sample(config)
+                              : read_sample(opts->sample, config.material, config.bond);
+    Simulation sim(sample, config);
+    for (int k = 0; k < opts->warmup; ++k) sim.step();
+    std::vector<double> rates;
+    for (int r = 0; r < std::max(1, opts->repeat); ++r) {
+      const auto t0 = std::chrono::steady_clock::now();
+      for (int k = 0; k < opts->steps; ++k) sim.step();
+      const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      rates.push_back(static_cast<double>(sim.particles().size()) * opts->steps / s);
+      fmt::print("repeat {}: {:.3f} s, {:.4g} particle-steps/s\n", r + 1, s, rates.back());
+    }
+    std::sort(rates.begin(), rates.end());
+    const double median = rates[rates.size() / 2];
+    const auto o = sim.observe();
+    fmt::print("particles: {}\nthreads: {}\npairs_in_list: {}\nintact_bonds: {}\ncontacts: {}\n"
+               "list_builds: {}\nstrain: {:.5f}\nns_per_particle_step: {:.2f}\n",
+               sim.particles().size(), omp_get_max_threads(), sim.pairs().size(), o.intact_bonds,
+               o.contacts, sim.pairs().builds, o.strain, 1e9 / median);
+    fmt::print("particle_steps_per_second: {:.6g}\n", median);
+    status = kOk;
+  });
+}
+
+}  // namespace cgdem::cli

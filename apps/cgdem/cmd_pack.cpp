@@ -1,0 +1,53 @@
+/// `cgdem pack`: prepare a sample (MODEL.md section 5) into a directory.
+
+#include <fmt/core.h>
+
+#include <chrono>
+#include <filesystem>
+
+#include "cgdem/io/config.hpp"
+#include "cgdem/io/sample_io.hpp"
+#include "cgdem/prepare/prepare_sample.hpp"
+#include "commands.hpp"
+
+namespace cgdem::cli {
+
+void add_pack_command(CLI::App& app, int& status) {
+  struct Options {
+    ConfigOptions config;
+    std::string out;
+    std::string from;
+    double target_z = 0.0;
+  };
+  auto opts = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand("pack", "Prepare a bonded cylindrical sample (MODEL.md section 5)");
+  add_config_options(cmd, opts->config);
+  cmd->add_option("--out", opts->out, "Output directory")->required();
+  cmd->add_option("--from", opts->from,
+                  "Read a user's packing (CSV x,y,z,diameter with a unit header) instead");
+  cmd->add_option("--target-z", opts->target_z,
+                  "Choose the bond cutoff that yields this mean number of bonds per particle");
+  cmd->callback([opts, &status] {
+    auto sets = opts->config.sets;
+    if (!opts->from.empty()) sets.push_back("sample.from=" + opts->from);
+    if (opts->target_z > 0.0) sets.push_back(fmt::format("sample.target_z={}", opts->target_z));
+    const Config config = load_config(opts->config.file, sets);
+    const auto t0 = std::chrono::steady_clock::now();
+    const Sample sample = prepare_sample(config, [](const PackingProgress& p) {
+      fmt::print(stderr, "\rpacking: phi {:.4f}  max overlap {:.2e}  {:.1f} s   ", p.phi,
+                 p.max_overlap, p.elapsed_s);
+    });
+    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    fmt::print(stderr, "\n");
+    write_sample(opts->out, sample, config, fmt::format(R"({{"prepare_seconds": {}}})", seconds));
+    const SampleStats st = sample_stats(sample);
+    fmt::print("sample: {} particles, packing fraction {:.4f} (target {:.4f}), {} bonds, "
+               "Z = {:.3f} +- {:.3f}, bond cutoff {:.6g}, {:.1f} s -> {}\n",
+               st.n_particles, st.packing_fraction, sample.target_packing_fraction, st.n_bonds,
+               st.mean_bonds_per_particle, st.std_bonds_per_particle, sample.bond_cutoff, seconds,
+               opts->out);
+    status = kOk;
+  });
+}
+
+}  // namespace cgdem::cli

@@ -1,0 +1,35 @@
+#pragma once
+/// \file commands.hpp
+/// The subcommands of the cgdem front end. Each registers itself on the app
+/// and returns the exit status through `status`.
+
+#include <CLI/CLI.hpp>
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace cgdem::cli {
+
+/// Exit statuses of the front end.
+inline constexpr int kOk = 0;
+inline constexpr int kFailure = 1;     ///< the simulation or analysis failed
+inline constexpr int kBadInput = 2;    ///< bad configuration or input files
+
+/// The options every study command takes: a config file and --set overrides.
+struct ConfigOptions {
+  std::string file;
+  std::vector<std::string> sets;
+};
+
+/// Registers CONFIG and --set on `cmd`, bound to `opts`.
+inline void add_config_options(CLI::App* cmd, ConfigOptions& opts) {
+  cmd->add_option("config", opts.file, "Configuration file (TOML); defaults when omitted");
+  cmd->add_option("--set", opts.sets, "Override a key: --set section.key=value (repeatable)");
+}
+
+void add_config_command(CLI::App& app, int& status);
+void add_pack_command(CLI::App& app, int& status);
+void add_run_command(CLI::App& app, int& status);
+void add_bench_command(CLI::App& app, int& status);
+
+}  // namespace cgdem::cli

@@ -1,0 +1,40 @@
+#pragma once
+/// \file loading.hpp
+/// The uniaxial compression test's boundary (MODEL.md section 6): clamped
+/// layers moving rigidly (top fixed, bottom up at v), or flat frictionless
+/// platens. Prescribed motion is a function of time.
+
+#include "cgdem/io/params.hpp"
+#include "cgdem/state/particles.hpp"
+#include "cgdem/state/sample.hpp"
+
+namespace cgdem {
+
+/// The loading of a test: which particles are clamped and how the bottom moves.
+struct Loading {
+  EndRule ends = EndRule::clamped;
+  double velocity = 1e-4;   ///< v of the bottom layer or platen (+z)
+  double height = 29.4;     ///< H, for the strain
+  double clamp_depth = 2.5;
+
+  /// Displacement of the bottom layer at time t: v t.
+  [[nodiscard]] double displacement(double t) const noexcept { return velocity * t; }
+  /// Strain epsilon = displacement of the bottom layer / H.
+  [[nodiscard]] double strain(double t) const noexcept { return displacement(t) / height; }
+  /// Time at which the strain reaches `eps`.
+  [[nodiscard]] double time_at_strain(double eps) const noexcept { return eps * height / velocity; }
+
+  /// Marks every particle whose centre lies within clamp_depth of the bottom
+  /// (z = 0) or top (z = H) face as clamped to that layer (clamped ends only).
+  void assign_families(Particles& p) const {
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const double z = p.position0[i].z;
+      p.family[i] = Family::free;
+      if (ends != EndRule::clamped) continue;
+      if (z < clamp_depth) p.family[i] = Family::bottom;
+      else if (z > height - clamp_depth) p.family[i] = Family::top;
+    }
+  }
+};
+
+}  // namespace cgdem

@@ -1,0 +1,35 @@
+#pragma once
+/// \file checkpoint.hpp
+/// Checkpoints: the full dynamic state of a run (particles, bonds, contact
+/// histories, clock) and the state of its writers, in one binary file written
+/// atomically, so that a resumed run continues exactly.
+
+#include <cstdint>
+#include <filesystem>
+
+#include "cgdem/sim/simulation.hpp"
+
+namespace cgdem {
+
+/// Where the writers of a run stand.
+struct DriverState {
+  std::uint64_t next_row = 0;         ///< index of the next series row
+  std::uint64_t next_snapshot = 0;    ///< index into output.snapshots
+  std::uint64_t next_checkpoint = 1;  ///< index of the next periodic checkpoint
+  double peak_stress = 0.0;
+  double peak_strain = 0.0;
+  std::uint64_t series_bytes = 0;
+  std::uint64_t breaks_bytes = 0;
+  std::uint64_t n_breaks = 0;
+  double wall_seconds = 0.0;          ///< time spent in earlier sessions of the run
+};
+
+/// Writes `path` atomically.
+void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
+                      const DriverState& driver);
+
+/// Restores `sim` (built from the same sample and configuration) and returns
+/// the writers' state. Throws InputError if the file does not match.
+[[nodiscard]] DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim);
+
+}  // namespace cgdem

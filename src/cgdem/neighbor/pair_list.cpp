@@ -1,0 +1,217 @@
+#include "cgdem/neighbor/pair_list.hpp"
+
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace cgdem {
+
+std::vector<std::uint32_t> bond_offsets(const Bonds& bonds, std::size_t n) {
+  std::vector<std::uint32_t> off(n + 1, 0);
+  for (const auto& b : bonds) ++off[b.i + 1];
+  for (std::size_t i = 0; i < n; ++i) off[i + 1] += off[i];
+  return off;
+}
+
+double max_displacement2(const PairList& list, const Particles& p) {
+  double m = 0.0;
+  const std::size_t n = p.size();
+  const Vec3* x = p.position.data();
+  const Vec3* x0 = list.reference.data();
+#pragma omp parallel for schedule(static) reduction(max : m)
+  for (std::size_t i = 0; i < n; ++i) m = std::max(m, norm2(x[i] - x0[i]));
+  return m;
+}
+
+namespace {
+
+/// Particles binned into cubic cells of side >= the interaction range.
+struct CellGrid {
+  Vec3 lo;
+  double inv_size = 1.0;
+  int nx = 1, ny = 1, nz = 1;
+  std::vector<std::uint32_t> start;    // cell c holds ids[start[c] .. start[c+1])
+  std::vector<std::uint32_t> ids;
+  std::vector<std::int32_t> cell_of;   // per particle
+
+  [[nodiscard]] int index(int cx, int cy, int cz) const { return (cz * ny + cy) * nx + cx; }
+
+  void build(const Particles& p, double range) {
+    const std::size_t n = p.size();
+    Vec3 hi{-1e300, -1e300, -1e300};
+    lo = {1e300, 1e300, 1e300};
+    for (const auto& r : p.position) {
+      lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
+      hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
+    }
+    inv_size = 1.0 / range;
+    auto cells = [&](double a, double b) {
+      return std::max(1, static_cast<int>(std::floor((b - a) * inv_size)) + 1);
+    };
+    nx = cells(lo.x, hi.x);
+    ny = cells(lo.y, hi.y);
+    nz = cells(lo.z, hi.z);
+    const std::size_t nc = static_cast<std::size_t>(nx) * ny * nz;
+    start.assign(nc + 1, 0);
+    cell_of.resize(n);
+    for (std::size_t i = 0; i < n; ++i) {
+      const Vec3& r = p.position[i];
+      const int cx = std::min(nx - 1, static_cast<int>((r.x - lo.x) * inv_size));
+      const int cy = std::min(ny - 1, static_cast<int>((r.y - lo.y) * inv_size));
+      const int cz = std::min(nz - 1, static_cast<int>((r.z - lo.z) * inv_size));
+      cell_of[i] = index(cx, cy, cz);
+      ++start[cell_of[i] + 1];
+    }
+    for (std::size_t c = 0; c < nc; ++c) start[c + 1] += start[c];
+    ids.resize(n);
+    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t i = 0; i < n; ++i) ids[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+  }
+};
+
+bool both_clamped(const Particles& p, std::uint32_t i, std::uint32_t j) {
+  return p.family[i] != Family::free && p.family[j] != Family::free;
+}
+
+}  // namespace
+
+void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
+                     std::span<const std::uint32_t> bond_offset, const PairListOptions& opt) {
+  const std::size_t n = p.size();
+  double dmax = 0.0;
+  for (double d : p.diameter) dmax = std::max(dmax, d);
+  CellGrid grid;
+  grid.build(p, dmax + opt.skin);
+
+  const int nthreads = omp_get_max_threads();
+  struct Chunk {
+    std::vector<std::uint32_t> second;
+    std::vector<std::int32_t> bond;
+    std::vector<Vec3> s_c;
+    std::vector<std::uint32_t> count;  // per i of the chunk
+  };
+  std::vector<Chunk> chunks(static_cast<std::size_t>(nthreads));
+  const PairList& old = list;
+  const bool has_old = old.offset.size() == n + 1;
+
+#pragma omp parallel num_threads(nthreads)
+  {
+    const int t = omp_get_thread_num();
+    const int nt = omp_get_num_threads();
+    const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
+    const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
+    Chunk& ch = chunks[static_cast<std::size_t>(t)];
+    ch.count.assign(end - begin, 0);
+    std::vector<std::uint32_t> cand;
+    for (std::size_t ii = begin; ii < end; ++ii) {
+      const auto i = static_cast<std::uint32_t>(ii);
+      cand.clear();
+      const Vec3& ri = p.position[i];
+      const int c = grid.cell_of[i];
+      const int cx = c % grid.nx;
+      const int cy = (c / grid.nx) % grid.ny;
+      const int cz = c / (grid.nx * grid.ny);
+      for (int z = std::max(0, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z) {
+        for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y) {
+          for (int x = std::max(0, cx - 1); x <= std::min(grid.nx - 1, cx + 1); ++x) {
+            const int cc = grid.index(x, y, z);
+            for (std::uint32_t k = grid.start[cc]; k < grid.start[cc + 1]; ++k) {
+              const std::uint32_t j = grid.ids[k];
+              if (j <= i) continue;
+              if (opt.skip_clamped_pairs && both_clamped(p, i, j)) continue;
+              const double reach = 0.5 * (p.diameter[i] + p.diameter[j]) + opt.skin;
+              if (norm2(ri - p.position[j]) < reach * reach) cand.push_back(j);
+            }
+          }
+        }
+      }
+      std::sort(cand.begin(), cand.end());
+      // Merge the neighbours with the intact bonds of i (sorted by j), and
+      // carry the contact history over from the old list (sorted by j).
+      std::uint32_t kb = bond_offset[i];
+      const std::uint32_t kb_end = bond_offset[i + 1];
+      std::uint32_t ko = has_old ? old.offset[i] : 0;
+      const std::uint32_t ko_end = has_old ? old.offset[i + 1] : 0;
+      std::size_t kc = 0;
+      auto skip_bond = [&](std::uint32_t k) {
+        return !bonds[k].intact || (opt.skip_clamped_pairs && both_clamped(p, i, bonds[k].j));
+      };
+      while (kb < kb_end && skip_bond(kb)) ++kb;
+      while (kc < cand.size() || kb < kb_end) {
+        const std::uint32_t jc = kc < cand.size() ? cand[kc] : std::numeric_limits<std::uint32_t>::max();
+        const std::uint32_t jb = kb < kb_end ? bonds[kb].j : std::numeric_limits<std::uint32_t>::max();
+        const std::uint32_t j = std::min(jc, jb);
+        std::int32_t bond_index = -1;
+        if (jb == j) {
+          bond_index = static_cast<std::int32_t>(kb);
+          ++kb;
+          while (kb < kb_end && skip_bond(kb)) ++kb;
+        }
+        if (jc == j) ++kc;
+        while (ko < ko_end && old.second[ko] < j) ++ko;
+        const Vec3 s = (ko < ko_end && old.second[ko] == j) ? old.s_c[ko] : Vec3{};
+        ch.second.push_back(j);
+        ch.bond.push_back(bond_index);
+        ch.s_c.push_back(s);
+        ++ch.count[ii - begin];
+      }
+    }
+  }
+
+  // Concatenate the chunks in thread order: the list is the same for any
+  // number of threads.
+  PairList next;
+  next.skin = opt.skin;
+  next.builds = list.builds + 1;
+  next.offset.assign(n + 1, 0);
+  std::size_t total = 0;
+  for (const auto& ch : chunks) total += ch.second.size();
+  next.first.reserve(total);
+  next.second.reserve(total);
+  next.bond.reserve(total);
+  next.s_c.reserve(total);
+  std::size_t i = 0;
+  for (const auto& ch : chunks) {
+    for (std::uint32_t c : ch.count) {
+      next.offset[i + 1] = next.offset[i] + c;
+      for (std::uint32_t k = 0; k < c; ++k) next.first.push_back(static_cast<std::uint32_t>(i));
+      ++i;
+    }
+    next.second.insert(next.second.end(), ch.second.begin(), ch.second.end());
+    next.bond.insert(next.bond.end(), ch.bond.begin(), ch.bond.end());
+    next.s_c.insert(next.s_c.end(), ch.s_c.begin(), ch.s_c.end());
+  }
+  next.rev_offset.assign(n + 1, 0);
+  for (std::uint32_t j : next.second) ++next.rev_offset[j + 1];
+  for (std::size_t k = 0; k < n; ++k) next.rev_offset[k + 1] += next.rev_offset[k];
+  next.rev_pair.resize(total);
+  std::vector<std::uint32_t> fill(next.rev_offset.begin(), next.rev_offset.end() - 1);
+  for (std::size_t pidx = 0; pidx < total; ++pidx) {
+    next.rev_pair[fill[next.second[pidx]]++] = static_cast<std::uint32_t>(pidx);
+  }
+  next.reference = p.position;
+  list = std::move(next);
+}
+
+std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Particles& p,
+                                                                       const Bonds& bonds,
+                                                                       const PairListOptions& opt) {
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::uint32_t i = 0; i < p.size(); ++i) {
+    for (std::uint32_t j = i + 1; j < p.size(); ++j) {
+      if (opt.skip_clamped_pairs && both_clamped(p, i, j)) continue;
+      const double reach = 0.5 * (p.diameter[i] + p.diameter[j]) + opt.skin;
+      if (norm2(p.position[i] - p.position[j]) < reach * reach) out.emplace_back(i, j);
+    }
+  }
+  for (const auto& b : bonds) {
+    if (b.intact && !(opt.skip_clamped_pairs && both_clamped(p, b.i, b.j))) out.emplace_back(b.i, b.j);
+  }
+  std::sort(out.begin(), out.end());
+  out.erase(std::unique(out.begin(), out.end()), out.end());
+  return out;
+}
+
+}  // namespace cgdem

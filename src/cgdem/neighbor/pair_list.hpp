@@ -1,0 +1,59 @@
+#pragma once
+/// \file pair_list.hpp
+/// The pair list with a skin: every pair i < j whose surface gap is below the
+/// skin, plus every bonded pair whatever its gap, in canonical order (by i,
+/// then j). Contact history s_c lives here and survives rebuilds. The list is
+/// rebuilt only when some particle has moved more than half the skin.
+
+#include <cstdint>
+#include <span>
+#include <vector>
+
+#include "cgdem/core/vec3.hpp"
+#include "cgdem/state/bonds.hpp"
+#include "cgdem/state/particles.hpp"
+
+namespace cgdem {
+
+/// Half pair list in CSR form, with the reverse index needed to gather the
+/// forces of each particle in a fixed order (so that results do not depend on
+/// the number of threads).
+struct PairList {
+  std::vector<std::uint32_t> first;   ///< i of pair p
+  std::vector<std::uint32_t> second;  ///< j of pair p (j > i)
+  std::vector<std::int32_t> bond;     ///< index into Bonds, or -1
+  std::vector<Vec3> s_c;              ///< contact tangential history of pair p
+  std::vector<std::uint32_t> offset;      ///< pairs of i as first: [offset[i], offset[i+1])
+  std::vector<std::uint32_t> rev_offset;  ///< pairs of j as second: rev_pair[rev_offset[j] ...]
+  std::vector<std::uint32_t> rev_pair;
+  std::vector<Vec3> reference;        ///< positions at the last build
+  double skin = 0.1;
+  std::uint64_t builds = 0;
+
+  [[nodiscard]] std::size_t size() const noexcept { return first.size(); }
+};
+
+/// Options of the list: which pairs are left out (both particles in the same
+/// clamped layer never move relative to each other).
+struct PairListOptions {
+  double skin = 0.1;
+  bool skip_clamped_pairs = true;
+};
+
+/// Builds (or rebuilds) `list` from the particles with a cell list, keeping
+/// the contact history of pairs that stay. `bond_offset` indexes the bonds of
+/// each particle i as first partner (bonds sorted by (i, j)).
+void build_pair_list(PairList& list, const Particles& particles, const Bonds& bonds,
+                     std::span<const std::uint32_t> bond_offset, const PairListOptions& options);
+
+/// The same pairs by an O(N^2) search (for tests): (i, j) with i < j.
+[[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(
+    const Particles& particles, const Bonds& bonds, const PairListOptions& options);
+
+/// CSR index of bonds by first particle: bonds of i are [off[i], off[i+1]).
+[[nodiscard]] std::vector<std::uint32_t> bond_offsets(const Bonds& bonds, std::size_t n_particles);
+
+/// Largest squared displacement of any particle since the list was built.
+[[nodiscard]] double max_displacement2(const PairList& list, const Particles& particles);
+
+}  // namespace cgdem

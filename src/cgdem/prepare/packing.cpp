@@ -1,0 +1,415 @@
+#include "cgdem/prepare/packing.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <numbers>
+#include <vector>
+#include <cstdio>
+#include <cstdlib>
+
+#include "cgdem/core/error.hpp"
+#include "cgdem/core/rng.hpp"
+#include "cgdem/core/vec3.hpp"
+
+namespace cgdem {
+
+std::size_t particles_for(const PackingBox& box, double phi, double polydispersity) {
+  const double volume = box.lx * box.ly * box.lz;
+  const double bead = std::numbers::pi / 6.0 * (1.0 + 3.0 * polydispersity * polydispersity);
+  return static_cast<std::size_t>(std::llround(phi * volume / bead));
+}
+
+namespace {
+
+/// Diameters are redrawn beyond this many standard deviations from the mean
+/// (symmetric, so the mean stays 1), and never below kMinDiameter.
+constexpr double kTruncationSigmas = 5.0;
+constexpr double kMinDiameter = 0.1;
+
+/// The packing fraction at which growth starts from the random points. Low
+/// enough that the first relaxation is easy, high enough not to waste sweeps.
+constexpr double kStartPhi = 0.25;
+
+/// Target edge of the stratification cells (in D), see seed_positions().
+constexpr double kStrataEdge = 2.0;
+
+/// Verlet skin of the pair list (in D).
+constexpr double kSkin = 0.3;
+
+/// Growth stops being adaptive below this relative growth step: the target
+/// is considered unreachable (the packing has jammed).
+constexpr double kMinGrowth = 1e-7;
+
+/// Largest number of relaxation sweeps in all (a deterministic limit, so that
+/// an unreachable target fails the same way on every machine).
+constexpr long kMaxSweeps = 2'000'000;
+
+/// A candidate pair of the Verlet list: j's image is at r_j + (sx, sy, 0);
+/// h = (D_i + D_j)/2 is the contact distance at full size.
+struct Pair {
+  std::uint32_t i;
+  std::uint32_t j;
+  double sx;
+  double sy;
+  double h;
+};
+
+/// The growing packing: positions, full-size diameters, the scale s of all
+/// diameters, and a Verlet list with its validity bookkeeping.
+struct Growth {
+  PackingBox box;
+  std::vector<Vec3> r;
+  std::vector<double> d;  ///< full-size diameters D_i (the bead has s D_i now)
+  double d_max = 0.0;
+  double s = 0.0;
+
+  std::vector<Pair> pairs;
+  std::vector<Vec3> r_built;  ///< positions when the list was built
+  double s_built = 0.0;
+  long sweeps = 0;
+  long builds = 0;
+
+  void wrap(Vec3& p) const {
+    const double hx = 0.5 * box.lx;
+    const double hy = 0.5 * box.ly;
+    p.x -= box.lx * std::floor((p.x + hx) / box.lx);
+    p.y -= box.ly * std::floor((p.y + hy) / box.ly);
+    if (p.x >= hx) p.x -= box.lx;
+    if (p.y >= hy) p.y -= box.ly;
+  }
+
+  /// Builds the list of pairs closer than s h + skin, with a cell list
+  /// periodic in x and y (minimum image). Positions are wrapped first.
+  void build() {
+    ++builds;
+    for (auto& p : r) wrap(p);
+    const double cut_max = s * d_max + kSkin;
+    const auto cells_along = [&](double l) {
+      return std::max(1, static_cast<int>(std::floor(l / cut_max)));
+    };
+    const int nx = cells_along(box.lx);
+    const int ny = cells_along(box.ly);
+    const int nz = cells_along(box.lz);
+    const double cx = box.lx / nx;
+    const double cy = box.ly / ny;
+    const double cz = box.lz / nz;
+    const std::size_t n = r.size();
+    std::vector<int> cell_of(n);
+    std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny * nz) + 1, 0);
+    const auto clampi = [](int v, int hi) { return std::min(std::max(v, 0), hi - 1); };
+    for (std::size_t i = 0; i < n; ++i) {
+      const int ix = clampi(static_cast<int>(std::floor((r[i].x + 0.5 * box.lx) / cx)), nx);
+      const int iy = clampi(static_cast<int>(std::floor((r[i].y + 0.5 * box.ly) / cy)), ny);
+      const int iz = clampi(static_cast<int>(std::floor(r[i].z / cz)), nz);
+      cell_of[i] = (iz * ny + iy) * nx + ix;
+      ++start[static_cast<std::size_t>(cell_of[i]) + 1];
+    }
+    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
+    std::vector<std::uint32_t> members(n);
+    {
+      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
+      for (std::size_t i = 0; i < n; ++i) {
+        members[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::uint32_t>(i);
+      }
+    }
+    // The distinct neighbour cells of every cell (fewer than 27 when a
+    // periodic direction has fewer than 3 cells).
+    std::vector<int> neighbours;
+    pairs.clear();
+    const double hx = 0.5 * box.lx;
+    const double hy = 0.5 * box.ly;
+    for (std::size_t i = 0; i < n; ++i) {
+      const int c = cell_of[i];
+      const int ix = c % nx;
+      const int iy = (c / nx) % ny;
+      const int iz = c / (nx * ny);
+      neighbours.clear();
+      for (int dz = -1; dz <= 1; ++dz) {
+        const int jz = iz + dz;
+        if (jz < 0 || jz >= nz) continue;
+        for (int dy = -1; dy <= 1; ++dy) {
+          const int jy = (iy + dy + ny) % ny;
+          for (int dx = -1; dx <= 1; ++dx) {
+            const int jx = (ix + dx + nx) % nx;
+            neighbours.push_back((jz * ny + jy) * nx + jx);
+          }
+        }
+      }
+      std::sort(neighbours.begin(), neighbours.end());
+      neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
+      for (const int nc : neighbours) {
+        for (std::uint32_t m = start[static_cast<std::size_t>(nc)];
+             m < start[static_cast<std::size_t>(nc) + 1]; ++m) {
+          const std::uint32_t j = members[m];
+          if (j <= i) continue;
+          double ddx = r[i].x - r[j].x;
+          double ddy = r[i].y - r[j].y;
+          const double ddz = r[i].z - r[j].z;
+          double sx = 0.0;
+          double sy = 0.0;
+          if (ddx > hx) sx = box.lx;
+          else if (ddx < -hx) sx = -box.lx;
+          if (ddy > hy) sy = box.ly;
+          else if (ddy < -hy) sy = -box.ly;
+          ddx -= sx;
+          ddy -= sy;
+          const double h = 0.5 * (d[i] + d[j]);
+          const double cut = s * h + kSkin;
+          if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+            // (sx, sy) is subtracted from r_i - r_j: j's image sits at r_j + (sx, sy).
+            pairs.push_back({static_cast<std::uint32_t>(i), j, sx, sy, h});
+          }
+        }
+      }
+    }
+    r_built = r;
+    s_built = s;
+  }
+
+  /// Rebuilds the list when a pair missing from it could now overlap:
+  /// 2 max|dr| + (s - s_built) D_max must stay below the skin.
+  void ensure_list() {
+    double max_dr2 = 0.0;
+    for (std::size_t i = 0; i < r.size(); ++i) max_dr2 = std::max(max_dr2, norm2(r[i] - r_built[i]));
+    if (2.0 * std::sqrt(max_dr2) + (s - s_built) * d_max >= kSkin) build();
+  }
+
+  /// Keeps every centre at least its radius s D_i / 2 from the walls z = 0, lz.
+  void apply_walls() {
+    for (std::size_t i = 0; i < r.size(); ++i) {
+      const double a = 0.5 * s * d[i];
+      if (r[i].z < a) r[i].z = a;
+      if (r[i].z > box.lz - a) r[i].z = box.lz - a;
+    }
+  }
+
+  /// One Gauss-Seidel sweep of pairwise projections: each overlapping pair is
+  /// moved apart along its line of centres, each bead by omega/2 of the
+  /// overlap; then the wall constraint. The sweep runs forwards or backwards
+  /// through the list (alternate to avoid a preferred direction). Returns the
+  /// largest overlap met (before its correction).
+  double sweep(double omega, bool backwards) {
+    ensure_list();
+    ++sweeps;
+    double max_overlap = 0.0;
+    const std::size_t np = pairs.size();
+    for (std::size_t k = 0; k < np; ++k) {
+      const Pair& p = pairs[backwards ? np - 1 - k : k];
+      Vec3& ri = r[p.i];
+      Vec3& rj = r[p.j];
+      Vec3 dr{ri.x - rj.x - p.sx, ri.y - rj.y - p.sy, ri.z - rj.z};
+      const double sigma = s * p.h;
+      const double r2 = norm2(dr);
+      if (r2 >= sigma * sigma) continue;
+      double dist = std::sqrt(r2);
+      if (dist < 1e-12) {  // coincident centres: any direction will do, take z
+        dr = {0.0, 0.0, 1.0};
+        dist = 1.0;
+        const double overlap = sigma;
+        max_overlap = std::max(max_overlap, overlap);
+        const Vec3 move = dr * (0.5 * omega * overlap);
+        ri += move;
+        rj -= move;
+        continue;
+      }
+      const double overlap = sigma - dist;
+      max_overlap = std::max(max_overlap, overlap);
+      const Vec3 move = dr * (0.5 * omega * overlap / dist);
+      ri += move;
+      rj -= move;
+    }
+    apply_walls();
+    return max_overlap;
+  }
+
+  /// The largest overlap between two beads now (nothing moves).
+  double max_overlap() {
+    ensure_list();
+    double m = 0.0;
+    for (const Pair& p : pairs) {
+      const Vec3 dr{r[p.i].x - r[p.j].x - p.sx, r[p.i].y - r[p.j].y - p.sy, r[p.i].z - r[p.j].z};
+      const double sigma = s * p.h;
+      const double r2 = norm2(dr);
+      if (r2 < sigma * sigma) m = std::max(m, sigma - std::sqrt(r2));
+    }
+    return m;
+  }
+};
+
+/// Draws one diameter: Gaussian of mean 1 and std `sigma`, redrawn beyond
+/// kTruncationSigmas standard deviations or below kMinDiameter.
+double draw_diameter(Rng& rng, double sigma) {
+  for (;;) {
+    const double x = rng.normal();
+    if (std::abs(x) > kTruncationSigmas) continue;
+    const double dia = 1.0 + sigma * x;
+    if (dia >= kMinDiameter) return dia;
+  }
+}
+
+/// Random starting points, stratified: the box is divided into cells of edge
+/// about kStrataEdge; each gets floor(N/M) points and a random choice of
+/// N mod M cells one more, uniformly placed inside. Positions stay as random
+/// as uniform ones at the scale of a bead, but the number of beads in any
+/// large region fluctuates far less than for Poisson points, so the packing
+/// fraction of the cylinder cut from the box is the box's to within ~1e-3 at
+/// every phi (unstratified, it scatters by ~0.003 at phi = 0.35). The points
+/// are then shuffled so that the creation order (ids) carries no position.
+std::vector<Vec3> seed_positions(Rng& rng, const PackingBox& box, std::size_t n) {
+  const auto cells_along = [](double l) {
+    return std::max(1, static_cast<int>(std::lround(l / kStrataEdge)));
+  };
+  const int nx = cells_along(box.lx);
+  const int ny = cells_along(box.ly);
+  const int nz = cells_along(box.lz);
+  const std::size_t m = static_cast<std::size_t>(nx) * ny * nz;
+  std::vector<std::size_t> count(m, n / m);
+  // A random subset of n mod m cells by a partial Fisher-Yates shuffle.
+  std::vector<std::size_t> order(m);
+  for (std::size_t c = 0; c < m; ++c) order[c] = c;
+  const std::size_t extra = n % m;
+  for (std::size_t k = 0; k < extra; ++k) {
+    const auto pick = k + static_cast<std::size_t>(rng.uniform() * static_cast<double>(m - k));
+    std::swap(order[k], order[std::min(pick, m - 1)]);
+    ++count[order[k]];
+  }
+  const double cx = box.lx / nx;
+  const double cy = box.ly / ny;
+  const double cz = box.lz / nz;
+  std::vector<Vec3> pos;
+  pos.reserve(n);
+  for (int iz = 0; iz < nz; ++iz) {
+    for (int iy = 0; iy < ny; ++iy) {
+      for (int ix = 0; ix < nx; ++ix) {
+        const std::size_t c = (static_cast<std::size_t>(iz) * ny + iy) * nx + ix;
+        for (std::size_t k = 0; k < count[c]; ++k) {
+          pos.push_back({-0.5 * box.lx + cx * (ix + rng.uniform()),
+                         -0.5 * box.ly + cy * (iy + rng.uniform()), cz * (iz + rng.uniform())});
+        }
+      }
+    }
+  }
+  for (std::size_t k = n; k > 1; --k) {
+    const auto pick = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));
+    std::swap(pos[k - 1], pos[std::min(pick, k - 1)]);
+  }
+  return pos;
+}
+
+}  // namespace
+
+Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const auto elapsed = [&] {
+    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  };
+  if (!(box.lx > 0.0 && box.ly > 0.0 && box.lz > 0.0)) {
+    throw ConfigError("packing: the box sides must be positive");
+  }
+  if (!(options.phi > 0.0 && options.phi < 0.7)) {
+    throw ConfigError(fmt::format("packing: phi = {} must lie in (0, 0.7)", options.phi));
+  }
+  if (!(options.polydispersity >= 0.0 && options.polydispersity <= 0.3)) {
+    throw ConfigError("packing: the polydispersity must lie in [0, 0.3]");
+  }
+  if (!(options.overlap_tolerance > 0.0)) {
+    throw ConfigError("packing: the overlap tolerance must be positive");
+  }
+  const std::size_t n = particles_for(box, options.phi, options.polydispersity);
+  if (n == 0) throw ConfigError("packing: the box holds no bead at this phi");
+  if (n >= (std::size_t{1} << 31)) throw ConfigError("packing: too many beads");
+
+  Rng rng(options.seed);
+  Growth g;
+  g.box = box;
+  g.d.resize(n);
+  for (auto& dia : g.d) dia = draw_diameter(rng, options.polydispersity);
+  g.d_max = *std::max_element(g.d.begin(), g.d.end());
+  if (box.lz < 1.5 * g.d_max || box.lx < 3.0 * g.d_max || box.ly < 3.0 * g.d_max) {
+    throw ConfigError("packing: the box must be at least 3 D wide and 1.5 D high");
+  }
+  g.r = seed_positions(rng, box, n);
+
+  double volume = 0.0;
+  for (double dia : g.d) volume += std::numbers::pi / 6.0 * dia * dia * dia;
+  const double phi_full = volume / (box.lx * box.ly * box.lz);
+  const auto phi_at = [&](double s) { return phi_full * s * s * s; };
+
+  g.s = std::min(1.0, std::cbrt(kStartPhi / phi_full));
+  g.build();
+
+  double last_report = 0.0;
+  const auto report = [&](double max_overlap, bool force) {
+    if (!options.progress) return;
+    const double t = elapsed();
+    if (!force && t - last_report < 0.5) return;
+    last_report = t;
+    options.progress({phi_at(g.s), max_overlap, t});
+  };
+  const auto give_up = [&](double max_overlap) {
+    throw SimulationError(fmt::format(
+        "packing: cannot reach phi = {:.4f}: stuck at {:.4f} with overlaps of {:.2e} D after {} "
+        "sweeps (the packing has jammed; try a lower phi)",
+        phi_full, phi_at(g.s), max_overlap, g.sweeps));
+  };
+
+  // Growth: grow all diameters by the factor (1 + growth), then relax by
+  // sweeps until the overlaps are small. The step adapts: it grows while one
+  // sweep suffices and shrinks when relaxation takes many, which slows the
+  // growth down as the packing nears the target (or jamming).
+  double growth = 0.02;
+  constexpr double kMaxGrowth = 0.05;
+  auto envd=[](const char* k,double def){const char* v=std::getenv(k);return v?std::atof(v):def;};
+  const double kStepOverlap = envd("P_STEPOV",2e-3);
+  const int kStepSweeps = (int)envd("P_STEPSW",30);
+  const double omega = envd("P_OMEGA",1.0);
+  const double omega_final = envd("P_OMEGAF",1.0);
+  bool backwards = false;
+  double max_overlap = 0.0;
+  while (true) {
+    int k = 0;
+    do {
+      max_overlap = g.sweep(omega, backwards);
+      backwards = !backwards;
+      ++k;
+    } while (max_overlap > kStepOverlap && k < kStepSweeps);
+    report(max_overlap, false);
+    if (g.sweeps > kMaxSweeps) give_up(max_overlap);
+    if (g.s >= 1.0) break;
+    if (k <= 2) growth = std::min(growth * 1.5, kMaxGrowth);
+    else if (k >= kStepSweeps) growth *= 0.5;
+    else if (k > 8) growth *= 0.8;
+    if (growth < kMinGrowth) give_up(max_overlap);
+    g.s = std::min(1.0, g.s * (1.0 + growth));
+  }
+
+  if (std::getenv("PACKDBG")) std::fprintf(stderr, "growth done: %.3f s sweeps %ld builds %ld pairs %zu\n", elapsed(), g.sweeps, g.builds, g.pairs.size());
+  // Final relaxation at full size, until the largest overlap is within the
+  // tolerance (checked with all pairs, not only those met in a sweep).
+  const double tol = options.overlap_tolerance;
+  for (;;) {
+    max_overlap = g.sweep(omega_final, backwards);
+    backwards = !backwards;
+    if (max_overlap <= tol) {
+      max_overlap = g.max_overlap();
+      if (max_overlap <= tol) break;
+    }
+    report(max_overlap, false);
+    if (g.sweeps > kMaxSweeps) give_up(max_overlap);
+  }
+  report(max_overlap, true);
+  if (std::getenv("PACKDBG")) std::fprintf(stderr, "final done: %.3f s sweeps %ld builds %ld\n", elapsed(), g.sweeps, g.builds);
+
+  Particles out;
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec3 p = g.r[i];
+    g.wrap(p);
+    out.add(static_cast<std::uint32_t>(i), p, g.d[i]);
+  }
+  return out;
+}
+
+}  // namespace cgdem

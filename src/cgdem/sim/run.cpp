@@ -1,0 +1,279 @@
+#include "cgdem/sim/run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <cmath>
+#include <nlohmann/json.hpp>
+#include <numbers>
+#include <sstream>
+
+#include "cgdem/core/error.hpp"
+#include "cgdem/io/append_log.hpp"
+#include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/checkpoint.hpp"
+#include "cgdem/io/config.hpp"
+#include "cgdem/io/sample_io.hpp"
+#include "cgdem/io/snapshot_io.hpp"
+#include "cgdem/sim/simulation.hpp"
+#include "cgdem/version.hpp"
+
+namespace cgdem {
+
+const char* series_columns() {
+  return "step,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,contacts,"
+         "kinetic_energy,elastic_energy,time_s";
+}
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+/// The first step at which the strain reaches `eps` (t = n dt, strain = v t / H).
+std::uint64_t step_at_strain(const Simulation& sim, double eps) {
+  const double steps = sim.loading().time_at_strain(eps) / sim.dt();
+  return static_cast<std::uint64_t>(std::ceil(steps - 1e-9));
+}
+
+std::string commented(const std::string& text) {
+  std::string out;
+  std::istringstream in(text);
+  std::string line;
+  while (std::getline(in, line)) out += "# " + line + "\n";
+  return out;
+}
+
+std::string file_preamble(const Config& c, std::string_view what) {
+  const UnitSystem& u = c.units;
+  return fmt::format(
+      "# cgdem {} {}; seed {}\n"
+      "# units: scaled (D = {} m, m = {} kg, k = {} N/m): time in {:.6g} s, stress in {:.6g} MPa, "
+      "energy in {:.6g} J; columns ending in _mpa or _s are SI\n",
+      kVersion, what, c.sample.seed, u.length_m, u.mass_kg, u.stiffness_n_per_m,
+      u.unit(Dimension::time), u.unit(Dimension::stress) / 1e6, u.unit(Dimension::energy)) +
+         commented(resolved_toml(c));
+}
+
+std::string series_row(const Observables& o, const Config& c) {
+  return fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n",
+                     o.step, o.time, o.strain, o.stress,
+                     c.units.to_si(o.stress, Dimension::stress) / 1e6, o.intact_bonds,
+                     o.broken_bonds, o.mean_z, o.contacts, o.kinetic_energy, o.elastic_energy,
+                     c.units.to_si(o.time, Dimension::time));
+}
+
+std::string break_row(const BreakEvent& e) {
+  return fmt::format("{},{:.10g},{:.10g},{},{},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g},{:.10g}\n",
+                     e.step, e.time, e.strain, e.id_i, e.id_j, e.midpoint.x, e.midpoint.y,
+                     e.midpoint.z, e.rest_gap, e.normal_energy, e.tangential_energy);
+}
+
+constexpr const char* kBreakColumns =
+    "step,time,strain,id_i,id_j,x,y,z,rest_gap,normal_energy,tangential_energy\n";
+
+void write_summary(const std::filesystem::path& dir, const RunSummary& s, const Config& c) {
+  nlohmann::ordered_json j;
+  j["program"] = "cgdem";
+  j["version"] = kVersion;
+  j["status"] = s.status;
+  j["message"] = s.message;
+  j["units"] = "scaled (D = 1, m = 1, k_n^glass(default) = 1); *_mpa in MPa, *_seconds in s";
+  j["n_particles"] = s.n_particles;
+  j["packing_fraction"] = s.packing_fraction;
+  j["mean_bonds_per_particle"] = s.mean_bonds_per_particle;
+  j["n_bonds"] = s.n_bonds;
+  j["steps"] = s.steps;
+  j["dt"] = s.dt;
+  j["final_strain"] = s.final_strain;
+  j["peak_stress"] = s.peak_stress;
+  j["peak_stress_mpa"] = c.units.to_si(s.peak_stress, Dimension::stress) / 1e6;
+  j["peak_strain"] = s.peak_strain;
+  j["broken_bonds"] = s.broken_bonds;
+  j["bond_modulus"] = option_name(c.bond.modulus_rule);
+  j["ends"] = option_name(c.loading.ends);
+  j["seed"] = c.sample.seed;
+  j["wall_seconds"] = s.wall_seconds;
+  j["particle_steps_per_second"] = s.particle_steps_per_second;
+  j["threads"] = s.threads;
+  j["config"] = nlohmann::ordered_json::parse(resolved_json(c));
+  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+}
+
+/// The run loop shared by a fresh and a resumed run.
+RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& series,
+                 AppendLog& breaks, const RunOptions& opt) {
+  const auto t_start = Clock::now();
+  const std::filesystem::path snap_dir = opt.dir / "snapshots";
+  const std::uint64_t start_step = sim.step_count();
+  const std::uint64_t final_step = step_at_strain(sim, c.loading.final_strain);
+  const double n = static_cast<double>(sim.particles().size());
+  const auto& snaps = c.output.snapshots;
+  RunSummary s;
+  s.n_particles = sim.particles().size();
+  double vol = 0.0;
+  for (double dd : sim.particles().diameter) vol += std::numbers::pi / 6.0 * dd * dd * dd;
+  s.packing_fraction = vol / sim.cylinder().volume();
+  s.n_bonds = sim.bonds().size();
+  s.mean_bonds_per_particle = n > 0 ? 2.0 * static_cast<double>(s.n_bonds) / n : 0.0;
+  s.threads = omp_get_max_threads();
+  s.dt = sim.dt();
+
+  auto finish = [&](std::string status, std::string message) {
+    series.flush();
+    breaks.flush();
+    const double session = std::chrono::duration<double>(Clock::now() - t_start).count();
+    s.status = std::move(status);
+    s.message = std::move(message);
+    s.steps = sim.step_count();
+    s.final_strain = sim.strain();
+    s.peak_stress = d.peak_stress;
+    s.peak_strain = d.peak_strain;
+    s.broken_bonds = d.n_breaks;
+    s.wall_seconds = d.wall_seconds + session;
+    s.particle_steps_per_second =
+        session > 0 ? n * static_cast<double>(sim.step_count() - start_step) / session : 0.0;
+    write_summary(opt.dir, s, c);
+    return s;
+  };
+  auto checkpoint = [&] {
+    series.flush();
+    breaks.flush();
+    DriverState now = d;
+    now.series_bytes = series.length();
+    now.breaks_bytes = breaks.length();
+    now.wall_seconds = d.wall_seconds + std::chrono::duration<double>(Clock::now() - t_start).count();
+    write_checkpoint(opt.dir / "checkpoint.bin", sim, now);
+  };
+  auto snapshot_due = [&] {
+    return d.next_snapshot < snaps.size() && snaps[d.next_snapshot] <= c.loading.final_strain &&
+           sim.step_count() >= step_at_strain(sim, snaps[d.next_snapshot]);
+  };
+  auto write_snapshot = [&] {
+    const Snapshot snap = make_snapshot(sim.particles(), sim.bonds_per_particle(), sim.step_count(), sim.strain());
+    const std::string stem = fmt::format("snap_{:04d}", d.next_snapshot);
+    write_snapshot_npy(snap_dir / (stem + ".npy"), snap);
+    if (c.output.vtk) write_snapshot_vtu(snap_dir / (stem + ".vtu"), snap);
+    // index.csv is rewritten whole, from the snapshots written so far.
+    std::string index = "index,step,strain,file\n";
+    for (std::uint64_t k = 0; k <= d.next_snapshot; ++k) {
+      index += fmt::format("{},{},{:.10g},snap_{:04d}.npy\n", k,
+                           step_at_strain(sim, snaps[k]), sim.loading().strain(static_cast<double>(step_at_strain(sim, snaps[k])) * sim.dt()), k);
+    }
+    write_file_atomic(snap_dir / "index.csv", index);
+    ++d.next_snapshot;
+  };
+  auto record_row = [&] {
+    const Observables o = sim.observe();
+    series.append(series_row(o, c));
+    if (o.stress > d.peak_stress) {
+      d.peak_stress = o.stress;
+      d.peak_strain = o.strain;
+    }
+    ++d.next_row;
+    return o;
+  };
+
+  std::filesystem::create_directories(snap_dir);
+  if (sim.step_count() == 0) {
+    if (d.next_row == 0) record_row();
+    while (snapshot_due()) write_snapshot();
+  }
+  auto last_report = Clock::now();
+  std::uint64_t last_row_step = sim.step_count();
+  try {
+    while (sim.step_count() < final_step) {
+      if ((opt.interrupt && *opt.interrupt) ||
+          (opt.stop_after_steps > 0 && sim.step_count() - start_step >= opt.stop_after_steps)) {
+        checkpoint();
+        return finish("interrupted", fmt::format("interrupted at step {}; continue with "
+                                                 "`cgdem run --resume {}`",
+                                                 sim.step_count(), opt.dir.string()));
+      }
+      sim.step();
+      for (const auto& e : sim.take_breaks()) {
+        breaks.append(break_row(e));
+        ++d.n_breaks;
+      }
+      const double row_strain = static_cast<double>(d.next_row) * c.output.series_interval;
+      const bool last = sim.step_count() == final_step;
+      if (sim.step_count() >= step_at_strain(sim, row_strain) || last) {
+        sim.check_health();
+        const Observables o = record_row();
+        last_row_step = sim.step_count();
+        series.flush();
+        breaks.flush();
+        if (c.loading.stop_fraction > 0.0 && d.peak_stress > 0.0 && o.strain > d.peak_strain &&
+            o.stress < c.loading.stop_fraction * d.peak_stress) {
+          while (snapshot_due()) write_snapshot();
+          checkpoint();
+          return finish("stopped", fmt::format("the stress fell below {} of its peak",
+                                               c.loading.stop_fraction));
+        }
+        const auto now = Clock::now();
+        if (opt.progress && now - last_report > std::chrono::seconds(1)) {
+          last_report = now;
+          const double el = std::chrono::duration<double>(now - t_start).count();
+          const double done = static_cast<double>(sim.step_count() - start_step);
+          RunProgress p;
+          p.strain = o.strain;
+          p.final_strain = c.loading.final_strain;
+          p.stress = o.stress;
+          p.stress_mpa = c.units.to_si(o.stress, Dimension::stress) / 1e6;
+          p.breaks = d.n_breaks;
+          p.particle_steps_per_second = el > 0 ? n * done / el : 0.0;
+          p.eta_seconds = done > 0 ? el * static_cast<double>(final_step - sim.step_count()) / done : 0.0;
+          opt.progress(p);
+        }
+      }
+      while (snapshot_due()) write_snapshot();
+      if (c.output.checkpoint_interval > 0.0 &&
+          sim.step_count() >= step_at_strain(sim, static_cast<double>(d.next_checkpoint) *
+                                                      c.output.checkpoint_interval)) {
+        ++d.next_checkpoint;
+        checkpoint();
+      }
+    }
+  } catch (const SimulationError& e) {
+    finish("failed", e.what());
+    throw;
+  }
+  (void)last_row_step;
+  checkpoint();
+  return finish("completed", "reached the final strain");
+}
+
+}  // namespace
+
+RunSummary run_compression(const Config& c, const Sample& sample, const RunOptions& opt) {
+  if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
+  std::filesystem::create_directories(opt.dir);
+  std::filesystem::remove(opt.dir / "checkpoint.bin");
+  std::filesystem::remove(opt.dir / "summary.json");
+  std::filesystem::remove_all(opt.dir / "snapshots");
+  write_file_atomic(opt.dir / "config.toml", resolved_toml(c));
+  write_sample(opt.dir / "sample", sample, c);
+  Simulation sim(sample, c);
+  AppendLog series, breaks;
+  series.create(opt.dir / "series.csv",
+                file_preamble(c, "series") + series_columns() + std::string("\n"));
+  breaks.create(opt.dir / "breaks.csv", file_preamble(c, "breaks") + kBreakColumns);
+  return drive(c, sim, DriverState{}, series, breaks, opt);
+}
+
+RunSummary resume_compression(const RunOptions& opt) {
+  if (!std::filesystem::exists(opt.dir / "checkpoint.bin")) {
+    throw InputError((opt.dir / "checkpoint.bin").string() + " does not exist: nothing to resume");
+  }
+  const Config c = load_config(opt.dir / "config.toml");
+  if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
+  const Sample sample = read_sample(opt.dir / "sample", c.material, c.bond);
+  Simulation sim(sample, c);
+  const DriverState d = read_checkpoint(opt.dir / "checkpoint.bin", sim);
+  AppendLog series, breaks;
+  series.reopen(opt.dir / "series.csv", d.series_bytes);
+  breaks.reopen(opt.dir / "breaks.csv", d.breaks_bytes);
+  return drive(c, sim, d, series, breaks, opt);
+}
+
+}  // namespace cgdem

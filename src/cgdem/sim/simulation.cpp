@@ -1,0 +1,368 @@
+#include "cgdem/sim/simulation.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+
+#include "cgdem/core/error.hpp"
+
+namespace cgdem {
+
+double choose_timestep(const Config& c) {
+  if (c.run.timestep > 0.0) return c.run.timestep;
+  const double t_c = std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness);
+  return t_c / c.run.dt_fraction;
+}
+
+void check_timestep(double dt, const Config& c, double min_mass) {
+  const double k_max = std::max(c.material.glass_normal_stiffness, c.material.bond_normal_stiffness);
+  const double omega_max = std::sqrt(12.0 * k_max / min_mass);
+  if (dt >= 2.0 / omega_max) {
+    throw SimulationError(fmt::format(
+        "run.timestep: dt = {} is unstable for k_n = {} (needs dt < 2 / sqrt(12 k_n / m_min) = {}; "
+        "the default is t_c / 50 = {})",
+        dt, k_max, 2.0 / omega_max,
+        std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness) / 50.0));
+  }
+  if (c.material.damping > 0.0 && dt >= min_mass / c.material.damping) {
+    throw SimulationError(fmt::format(
+        "run.timestep: dt = {} is unstable for the damping zeta = {} (needs dt < m_min / zeta = {})",
+        dt, c.material.damping, min_mass / c.material.damping));
+  }
+}
+
+Simulation::Simulation(Sample sample, const Config& c)
+    : p_(std::move(sample.particles)),
+      bonds_(std::move(sample.bonds)),
+      cylinder_(sample.cylinder) {
+  const auto& m = c.material;
+  loading_.ends = c.loading.ends;
+  loading_.velocity = c.loading.velocity;
+  loading_.height = cylinder_.height;
+  loading_.clamp_depth = c.loading.clamp_depth;
+  griffith_ = Griffith{m.surface_energy, m.bond_diameter, m.bond_normal_stiffness,
+                       c.bond.modulus_rule, c.bond.modulus};
+  dt_ = choose_timestep(c);
+  double min_mass = 1e300;
+  for (double mass : p_.mass) min_mass = std::min(min_mass, mass);
+  if (p_.size() > 0) check_timestep(dt_, c, min_mass);
+  law_.contact = ContactLaw{m.glass_normal_stiffness, m.glass_tangential_stiffness, m.friction,
+                            m.damping};
+  law_.bond = BondLaw{m.bond_normal_stiffness, m.bond_tangential_stiffness, m.damping};
+  law_.dt = dt_;
+  list_options_.skin = c.run.skin;
+  list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
+
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    p_.position0[i] = p_.position[i];
+    p_.velocity[i] = {};
+    p_.omega[i] = {};
+  }
+  loading_.assign_families(p_);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.family[i] == Family::top) top_.push_back(static_cast<std::uint32_t>(i));
+  }
+  threshold_.resize(bonds_.size());
+  intact_ = 0;
+  for (std::size_t b = 0; b < bonds_.size(); ++b) {
+    threshold_[b] = griffith_.threshold(bonds_[b].length);
+    intact_ += bonds_[b].intact ? 1 : 0;
+  }
+  bond_offset_ = bond_offsets(bonds_, p_.size());
+  if (loading_.ends == EndRule::platens) platen_top_.assign(p_.size(), 0.0);
+  thread_breaks_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  rebuild_pairs();
+  compute_pair_forces();
+  gather_forces_and_kick(false);
+  breaks_.clear();  // nothing can break at rest; keep the log clean if it did
+}
+
+void Simulation::rebuild_pairs() {
+  build_pair_list(list_, p_, bonds_, bond_offset_, list_options_);
+  pair_force_.resize(list_.size());
+  pair_lever_.resize(list_.size());
+}
+
+void Simulation::step() {
+  const double h = 0.5 * dt_;
+  const double t1 = static_cast<double>(step_ + 1) * dt_;  // no drift: t = n dt
+  const double lift = loading_.displacement(t1);
+  const double v_load = loading_.velocity;
+  const std::size_t n = p_.size();
+  Vec3* x = p_.position.data();
+  Vec3* v = p_.velocity.data();
+  Vec3* w = p_.omega.data();
+  const Vec3* f = p_.force.data();
+  const Vec3* t = p_.torque.data();
+  const Vec3* x0 = p_.position0.data();
+  const double* m = p_.mass.data();
+  const double* I = p_.inertia.data();
+  const Family* fam = p_.family.data();
+  // First half kick and drift; clamped layers follow their prescribed motion.
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    switch (fam[i]) {
+      case Family::free:
+        v[i] += (h / m[i]) * f[i];
+        w[i] += (h / I[i]) * t[i];
+        x[i] += dt_ * v[i];
+        break;
+      case Family::bottom:
+        x[i] = {x0[i].x, x0[i].y, x0[i].z + lift};
+        v[i] = {0.0, 0.0, v_load};
+        w[i] = {};
+        break;
+      case Family::top:
+        x[i] = x0[i];
+        v[i] = {};
+        w[i] = {};
+        break;
+    }
+  }
+  time_ = t1;
+  ++step_;
+  const double half_skin = 0.5 * list_.skin;
+  if (max_displacement2(list_, p_) > half_skin * half_skin) rebuild_pairs();
+  compute_pair_forces();
+  gather_forces_and_kick(true);
+}
+
+void Simulation::compute_pair_forces() {
+  const std::size_t np = list_.size();
+  const std::uint32_t* first = list_.first.data();
+  const std::uint32_t* second = list_.second.data();
+  const std::int32_t* bond = list_.bond.data();
+  Vec3* s_c = list_.s_c.data();
+  Vec3* pf = pair_force_.data();
+  Vec3* pl = pair_lever_.data();
+  const Vec3* x = p_.position.data();
+  const Vec3* v = p_.velocity.data();
+  const Vec3* w = p_.omega.data();
+  const double* d = p_.diameter.data();
+  Bond* bonds = bonds_.data();
+  const double* thr = threshold_.data();
+  const PairInteraction law = law_;
+  std::size_t touching = 0;
+  for (auto& tb : thread_breaks_) tb.clear();
+#pragma omp parallel reduction(+ : touching)
+  {
+    auto& my_breaks = thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())];
+#pragma omp for schedule(static)
+    for (std::size_t p = 0; p < np; ++p) {
+      const std::uint32_t i = first[p];
+      const std::uint32_t j = second[p];
+      const PairKinematics k{x[i], x[j], v[i], v[j], w[i], w[j], d[i], d[j]};
+      const std::int32_t b = bond[p];
+      PairResult r;
+      if (b >= 0 && bonds[b].intact) {
+        Bond& bd = bonds[b];
+        BondState bs{bd.rest_gap, thr[b], bd.s_b, true};
+        r = law.evaluate(k, s_c[p], &bs);
+        bd.s_b = bs.s_b;
+        if (r.broke) {
+          bd.intact = false;
+          my_breaks.push_back(static_cast<std::uint32_t>(p));
+        }
+      } else {
+        r = law.evaluate(k, s_c[p], nullptr);
+      }
+      touching += r.touching ? 1 : 0;
+      pf[p] = r.force;
+      pl[p] = r.lever;
+    }
+  }
+  contacts_ = touching;
+  // Break events in pair order (thread chunks are contiguous and in order).
+  for (const auto& tb : thread_breaks_) {
+    for (std::uint32_t p : tb) {
+      const std::uint32_t i = first[p];
+      const std::uint32_t j = second[p];
+      const Bond& bd = bonds[bond[p]];
+      const Vec3 dx = x[i] - x[j];
+      const double gap = norm(dx) - 0.5 * (d[i] + d[j]);
+      const double dr = gap - bd.rest_gap;
+      const auto e = griffith_.energy(bd.length, dr, norm2(bd.s_b));
+      BreakEvent ev;
+      ev.step = step_;
+      ev.time = time_;
+      ev.strain = loading_.strain(time_);
+      ev.id_i = p_.id[i];
+      ev.id_j = p_.id[j];
+      ev.midpoint = 0.5 * (x[i] + x[j]);
+      ev.rest_gap = bd.rest_gap;
+      ev.normal_energy = e.normal;
+      ev.tangential_energy = e.tangential;
+      breaks_.push_back(ev);
+      --intact_;
+    }
+  }
+}
+
+void Simulation::platen_forces(std::size_t i, Vec3& f) {
+  // The platens are the glass contact law against an infinite mass, frictionless.
+  const ContactLaw& c = law_.contact;
+  const double r = 0.5 * p_.diameter[i];
+  const double z = p_.position[i].z;
+  const double vz = p_.velocity[i].z;
+  const double gap_bottom = (z - r) - loading_.displacement(time_);
+  if (gap_bottom <= 0.0) f.z += c.normal(gap_bottom, vz - loading_.velocity);
+  const double gap_top = loading_.height - (z + r);
+  const double on_top = gap_top <= 0.0 ? c.normal(gap_top, -vz) : 0.0;
+  f.z -= on_top;
+  platen_top_[i] = on_top;
+}
+
+double Simulation::platen_stress() const {
+  double force = 0.0;
+  for (double fz : platen_top_) force += fz;  // fixed order: independent of the threads
+  return force / (std::numbers::pi * cylinder_.radius * cylinder_.radius);
+}
+
+void Simulation::gather_forces_and_kick(bool kick) {
+  const std::size_t n = p_.size();
+  const std::uint32_t* off = list_.offset.data();
+  const std::uint32_t* roff = list_.rev_offset.data();
+  const std::uint32_t* rp = list_.rev_pair.data();
+  const Vec3* pf = pair_force_.data();
+  const Vec3* pl = pair_lever_.data();
+  Vec3* f = p_.force.data();
+  Vec3* t = p_.torque.data();
+  Vec3* v = p_.velocity.data();
+  Vec3* w = p_.omega.data();
+  const double* d = p_.diameter.data();
+  const double* m = p_.mass.data();
+  const double* I = p_.inertia.data();
+  const Family* fam = p_.family.data();
+  const bool platens = loading_.ends == EndRule::platens;
+  const double h = 0.5 * dt_;
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < n; ++i) {
+    // Fixed order: pairs where i is first (by j), then where i is second (by i').
+    Vec3 fi{};
+    Vec3 lever{};
+    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
+      fi += pf[k];
+      lever += pl[k];
+    }
+    for (std::uint32_t k = roff[i]; k < roff[i + 1]; ++k) {
+      fi -= pf[rp[k]];
+      lever += pl[rp[k]];
+    }
+    if (platens) platen_forces(i, fi);
+    f[i] = fi;
+    t[i] = (0.5 * d[i]) * lever;
+    if (kick && fam[i] == Family::free) {
+      v[i] += (h / m[i]) * fi;
+      w[i] += (h / I[i]) * t[i];
+    }
+  }
+}
+
+double Simulation::stress() const {
+  if (loading_.ends == EndRule::platens) return platen_stress();
+  double force = 0.0;
+  for (std::uint32_t i : top_) force += p_.force[i].z;
+  return force / (std::numbers::pi * cylinder_.radius * cylinder_.radius);
+}
+
+std::vector<int> Simulation::bonds_per_particle() const {
+  std::vector<int> z(p_.size(), 0);
+  for (const auto& b : bonds_) {
+    if (b.intact) {
+      ++z[b.i];
+      ++z[b.j];
+    }
+  }
+  return z;
+}
+
+Observables Simulation::observe() const {
+  Observables o;
+  o.step = step_;
+  o.time = time_;
+  o.strain = strain();
+  o.stress = stress();
+  o.intact_bonds = intact_;
+  o.broken_bonds = bonds_.size() - intact_;
+  o.mean_z = p_.size() ? 2.0 * static_cast<double>(intact_) / static_cast<double>(p_.size()) : 0.0;
+  o.contacts = contacts_;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (p_.family[i] != Family::free) continue;
+    o.kinetic_energy += 0.5 * p_.mass[i] * norm2(p_.velocity[i]) +
+                        0.5 * p_.inertia[i] * norm2(p_.omega[i]);
+  }
+  for (std::size_t k = 0; k < list_.size(); ++k) {
+    const std::uint32_t i = list_.first[k];
+    const std::uint32_t j = list_.second[k];
+    const double gap = norm(p_.position[i] - p_.position[j]) - 0.5 * (p_.diameter[i] + p_.diameter[j]);
+    if (gap <= 0.0) o.elastic_energy += law_.contact.energy(gap, list_.s_c[k]);
+    const std::int32_t b = list_.bond[k];
+    if (b >= 0 && bonds_[b].intact) {
+      o.elastic_energy += law_.bond.energy(gap, bonds_[b].rest_gap, bonds_[b].s_b);
+    }
+  }
+  if (loading_.ends == EndRule::platens) {
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      const double r = 0.5 * p_.diameter[i];
+      const double gb = (p_.position[i].z - r) - loading_.displacement(time_);
+      const double gt = loading_.height - (p_.position[i].z + r);
+      if (gb <= 0.0) o.elastic_energy += 0.5 * law_.contact.k_n * gb * gb;
+      if (gt <= 0.0) o.elastic_energy += 0.5 * law_.contact.k_n * gt * gt;
+    }
+  }
+  return o;
+}
+
+std::vector<BreakEvent> Simulation::take_breaks() {
+  std::vector<BreakEvent> out;
+  out.swap(breaks_);
+  return out;
+}
+
+void Simulation::check_health() const {
+  const double limit = 4.0 * std::max(cylinder_.radius, cylinder_.height);
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    if (!is_finite(p_.position[i]) || !is_finite(p_.velocity[i]) || !is_finite(p_.force[i])) {
+      throw SimulationError(fmt::format(
+          "non-finite state of particle {} at step {} (strain {:.5f}): the run blew up; check the "
+          "time step and the stiffnesses",
+          p_.id[i], step_, strain()));
+    }
+    if (norm(p_.position[i] - p_.position0[i]) > limit) {
+      throw SimulationError(fmt::format(
+          "particle {} moved {:.3g} D from its start at step {} (strain {:.5f}): particles are "
+          "flying apart; check the time step and the loading velocity",
+          p_.id[i], norm(p_.position[i] - p_.position0[i]), step_, strain()));
+    }
+  }
+}
+
+void Simulation::restore(std::uint64_t step, double time, const std::vector<ContactHistory>& history) {
+  step_ = step;
+  time_ = time;
+  intact_ = 0;
+  for (const auto& b : bonds_) intact_ += b.intact ? 1 : 0;
+  rebuild_pairs();
+  for (const auto& h : history) {
+    for (std::uint32_t k = list_.offset[h.i]; k < list_.offset[h.i + 1]; ++k) {
+      if (list_.second[k] == h.j) {
+        list_.s_c[k] = h.s_c;
+        break;
+      }
+    }
+  }
+  breaks_.clear();
+}
+
+std::vector<Simulation::ContactHistory> Simulation::contact_history() const {
+  std::vector<ContactHistory> out;
+  for (std::size_t k = 0; k < list_.size(); ++k) {
+    if (list_.s_c[k] != Vec3{}) out.push_back({list_.first[k], list_.second[k], list_.s_c[k]});
+  }
+  return out;
+}
+
+}  // namespace cgdem

@@ -1,0 +1,118 @@
+#pragma once
+/// \file simulation.hpp
+/// The step loop of the compression test: velocity Verlet for translation and
+/// rotation, the pair list with a skin, the pair interaction of law/, the
+/// loading of boundary/, and the Griffith break events.
+
+#include <cstdint>
+#include <vector>
+
+#include "cgdem/boundary/loading.hpp"
+#include "cgdem/io/params.hpp"
+#include "cgdem/law/griffith.hpp"
+#include "cgdem/law/pair_interaction.hpp"
+#include "cgdem/neighbor/pair_list.hpp"
+#include "cgdem/sim/break_event.hpp"
+#include "cgdem/state/sample.hpp"
+
+namespace cgdem {
+
+/// What one looks at in a row of series.csv (scaled units).
+struct Observables {
+  std::uint64_t step = 0;
+  double time = 0.0;
+  double strain = 0.0;
+  double stress = 0.0;          ///< F_wall / (pi R^2), positive in compression
+  std::size_t intact_bonds = 0;
+  std::size_t broken_bonds = 0;
+  double mean_z = 0.0;          ///< intact bonds per particle, 2 n_b / N
+  std::size_t contacts = 0;     ///< overlapping pairs
+  double kinetic_energy = 0.0;  ///< free particles, translation + rotation
+  double elastic_energy = 0.0;  ///< bonds + contacts (+ platens)
+};
+
+/// The time step: `run.timestep`, or t_c / dt_fraction with
+/// t_c = pi sqrt(m_eff / k_n^glass), m_eff = 1/2 (MODEL.md section 6).
+[[nodiscard]] double choose_timestep(const Config& config);
+
+/// Throws SimulationError if `dt` is unstable for the stiffest interaction:
+/// dt must be below 2 / omega_max, omega_max = sqrt(12 k_max / m_min) (a bead
+/// pressed by twelve neighbours), and below m_min / zeta (the dashpot).
+void check_timestep(double dt, const Config& config, double min_mass);
+
+/// A compression test in progress. The state is explicit and owned here.
+class Simulation {
+ public:
+  Simulation(Sample sample, const Config& config);
+
+  /// Advances one step of dt.
+  void step();
+
+  /// Observables of the current state (stress, counts, energies).
+  [[nodiscard]] Observables observe() const;
+
+  /// Current compressive stress (scaled).
+  [[nodiscard]] double stress() const;
+
+  /// The breaks since the last call, in a fixed order (by pair).
+  [[nodiscard]] std::vector<BreakEvent> take_breaks();
+
+  /// Throws SimulationError if a value is not finite or particles fly apart.
+  void check_health() const;
+
+  [[nodiscard]] const Particles& particles() const noexcept { return p_; }
+  [[nodiscard]] Particles& particles() noexcept { return p_; }
+  [[nodiscard]] const Bonds& bonds() const noexcept { return bonds_; }
+  [[nodiscard]] Bonds& bonds() noexcept { return bonds_; }
+  [[nodiscard]] const PairList& pairs() const noexcept { return list_; }
+  [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
+  [[nodiscard]] const Loading& loading() const noexcept { return loading_; }
+  [[nodiscard]] double dt() const noexcept { return dt_; }
+  [[nodiscard]] double time() const noexcept { return time_; }
+  [[nodiscard]] std::uint64_t step_count() const noexcept { return step_; }
+  [[nodiscard]] double strain() const noexcept { return loading_.strain(time_); }
+  [[nodiscard]] std::size_t intact_bonds() const noexcept { return intact_; }
+  /// Intact bonds of each particle.
+  [[nodiscard]] std::vector<int> bonds_per_particle() const;
+
+  /// Restores a checkpointed state: clock and the contact histories (i, j, s_c);
+  /// particles and bonds are set through particles() / bonds() before.
+  struct ContactHistory {
+    std::uint32_t i, j;
+    Vec3 s_c;
+  };
+  void restore(std::uint64_t step, double time, const std::vector<ContactHistory>& history);
+  /// The contact histories that are not zero.
+  [[nodiscard]] std::vector<ContactHistory> contact_history() const;
+
+ private:
+  void rebuild_pairs();
+  void compute_pair_forces();
+  void gather_forces_and_kick(bool kick);
+  void platen_forces(std::size_t i, Vec3& f);
+  [[nodiscard]] double platen_stress() const;
+
+  Particles p_;
+  Bonds bonds_;
+  std::vector<std::uint32_t> bond_offset_;
+  std::vector<double> threshold_;  // 2 G l / E_p per bond
+  Cylinder cylinder_;
+  Loading loading_;
+  Griffith griffith_;
+  PairInteraction law_;
+  PairListOptions list_options_;
+  PairList list_;
+  std::vector<Vec3> pair_force_;
+  std::vector<Vec3> pair_lever_;
+  std::vector<std::vector<std::uint32_t>> thread_breaks_;
+  std::vector<BreakEvent> breaks_;
+  std::vector<std::uint32_t> top_;  // indices of the top layer
+  std::vector<double> platen_top_;  // force of each particle on the top platen (platens only)
+  double dt_ = 0.0;
+  double time_ = 0.0;
+  std::uint64_t step_ = 0;
+  std::size_t intact_ = 0;
+  std::size_t contacts_ = 0;
+};
+
+}  // namespace cgdem

@@ -1,0 +1,162 @@
+// Configuration: defaults from MODEL.md, SI and scaled values, overrides, and
+// a clear error naming the key for every kind of bad input.
+
+#include <gtest/gtest.h>
+
+#include <string>
+
+#include "cgdem/core/error.hpp"
+#include "cgdem/io/config.hpp"
+#include "support.hpp"
+
+namespace cgdem {
+namespace {
+
+using test::near;
+
+std::string error_of(std::string_view text, const std::vector<std::string>& sets = {}) {
+  try {
+    (void)parse_config(text, "study.toml", sets);
+  } catch (const ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+TEST(Config, DefaultsAreTheMaterialTableOfModelMd) {
+  const Config c = default_config();
+  // MODEL.md section 1 gives the scaled values to 5 significant digits.
+  EXPECT_TRUE(near(c.sample.radius, 21.005 / 2, 1e-4));
+  EXPECT_TRUE(near(c.sample.height, 29.418, 1e-4));
+  EXPECT_TRUE(near(c.material.bond_diameter, 0.37531, 1e-4));
+  EXPECT_TRUE(near(c.material.bond_normal_stiffness, 0.1, 1e-12));
+  EXPECT_TRUE(near(c.material.bond_tangential_stiffness, 0.0055556, 1e-4));
+  EXPECT_TRUE(near(c.material.glass_normal_stiffness, 1.0, 1e-12));
+  EXPECT_TRUE(near(c.material.glass_tangential_stiffness, 0.056424, 1e-4));
+  EXPECT_TRUE(near(c.material.surface_energy, 1.2153e-4, 1e-4));
+  EXPECT_TRUE(near(c.loading.velocity, 1e-4, 1e-3));  // 46.4 mm/s / 463.96 m/s
+  EXPECT_EQ(c.bond.modulus_rule, BondModulusRule::material);
+  EXPECT_TRUE(near(c.bond.modulus, 1.8e6 / 286.71e6, 1e-4));
+  EXPECT_EQ(c.sample.phi, 0.58);
+  EXPECT_EQ(c.sample.bond_cutoff, 0.1);
+  EXPECT_EQ(c.loading.final_strain, 0.30);
+  EXPECT_EQ(c.run.threads, 0);
+}
+
+TEST(Config, BareNumberIsScaledAndStringIsSi) {
+  const Config a = parse_config("[sample]\nradius = 10.5\n", "a.toml");
+  EXPECT_EQ(a.sample.radius, 10.5);
+  const Config b = parse_config("[sample]\nradius = \"2.11 mm\"\n", "b.toml");
+  EXPECT_TRUE(near(b.sample.radius, 2.11e-3 / 200.9e-6, 1e-14));
+  const Config c = parse_config("[material]\nbond_normal_stiffness = \"5.76 kN/m\"\n", "c.toml");
+  EXPECT_TRUE(near(c.material.bond_normal_stiffness, 0.1, 1e-14));
+}
+
+TEST(Config, SetOverridesTheFile) {
+  const Config c = parse_config("[sample]\nphi = 0.4\n", "a.toml",
+                                {"sample.phi=0.45", "loading.velocity=\"4.64 mm/s\"",
+                                 "bond.modulus=from-stiffness"});
+  EXPECT_EQ(c.sample.phi, 0.45);
+  EXPECT_TRUE(near(c.loading.velocity, 1e-5, 1e-3));
+  EXPECT_EQ(c.bond.modulus_rule, BondModulusRule::from_stiffness);
+}
+
+TEST(Config, StiffnessRatioSetsTheGlass) {
+  const Config c = parse_config("[material]\nstiffness_ratio = 20\n", "a.toml");
+  EXPECT_TRUE(near(c.material.glass_normal_stiffness, 2.0, 1e-14));
+  EXPECT_TRUE(near(c.material.glass_tangential_stiffness, 2.0 * 0.0564236, 1e-5));
+}
+
+TEST(Config, ResolvedTomlRoundTripsBitForBit) {
+  const Config c = parse_config("[sample]\nphi = 0.4123\nradius = \"1.7 mm\"\n[bond]\nmodulus = "
+                                "\"2.5 MPa\"\n",
+                                "a.toml");
+  const std::string text = resolved_toml(c);
+  const Config d = parse_config(text, "resolved.toml");
+  EXPECT_EQ(resolved_toml(d), text);
+  EXPECT_EQ(d.sample.radius, c.sample.radius);
+  EXPECT_EQ(d.bond.modulus, c.bond.modulus);
+}
+
+TEST(Config, DefaultsFileParsesToTheDefaults) {
+  const Config c = parse_config(defaults_toml(), "defaults.toml");
+  EXPECT_EQ(resolved_toml(c), resolved_toml(default_config()));
+}
+
+TEST(Config, UnknownKeyNamesKeyFileAndLine) {
+  const std::string e = error_of("[sample]\nphi = 0.5\nphii = 0.5\n");
+  EXPECT_NE(e.find("sample.phii"), std::string::npos) << e;
+  EXPECT_NE(e.find("study.toml:3"), std::string::npos) << e;
+  EXPECT_NE(e.find("unknown key"), std::string::npos) << e;
+}
+
+TEST(Config, UnknownSectionIsAnError) {
+  const std::string e = error_of("[smaple]\nphi = 0.5\n");
+  EXPECT_NE(e.find("smaple"), std::string::npos) << e;
+}
+
+TEST(Config, WrongTypeNamesTheKey) {
+  const std::string e = error_of("[sample]\nseed = 1.5\n");
+  EXPECT_NE(e.find("sample.seed"), std::string::npos) << e;
+  EXPECT_NE(e.find("integer"), std::string::npos) << e;
+  EXPECT_NE(error_of("[output]\nvtk = 1\n").find("output.vtk"), std::string::npos);
+  EXPECT_NE(error_of("[sample]\nphi = [0.5]\n").find("sample.phi"), std::string::npos);
+}
+
+TEST(Config, BadUnitNamesTheKey) {
+  const std::string e = error_of("[sample]\nradius = \"2.11 kg\"\n");
+  EXPECT_NE(e.find("sample.radius"), std::string::npos) << e;
+  EXPECT_NE(e.find("bad unit"), std::string::npos) << e;
+  const std::string f = error_of("[sample]\nradius = \"2.11 parsecs\"\n");
+  EXPECT_NE(f.find("unknown unit"), std::string::npos) << f;
+  EXPECT_NE(error_of("[sample]\nradius = \"two mm\"\n").find("sample.radius"), std::string::npos);
+}
+
+TEST(Config, OutOfRangeNamesTheKey) {
+  const std::string e = error_of("[sample]\nphi = 0.9\n");
+  EXPECT_NE(e.find("sample.phi"), std::string::npos) << e;
+  EXPECT_NE(e.find("out of range"), std::string::npos) << e;
+  EXPECT_NE(error_of("[loading]\nvelocity = -1e-4\n").find("loading.velocity"), std::string::npos);
+  EXPECT_NE(error_of("[run]\nthreads = -2\n").find("run.threads"), std::string::npos);
+  EXPECT_NE(error_of("[loading]\nclamp_depth = 20\n").find("loading.clamp_depth"),
+            std::string::npos);
+}
+
+TEST(Config, BadChoiceListsTheOptions) {
+  const std::string e = error_of("[loading]\nends = \"glue\"\n");
+  EXPECT_NE(e.find("loading.ends"), std::string::npos) << e;
+  EXPECT_NE(e.find("platens"), std::string::npos) << e;
+}
+
+TEST(Config, SyntaxErrorGivesFileAndLine) {
+  const std::string e = error_of("[sample]\nphi = = 0.5\n");
+  EXPECT_NE(e.find("study.toml:2"), std::string::npos) << e;
+}
+
+TEST(Config, BadSetIsAnError) {
+  EXPECT_NE(error_of("", {"sample.nope=1"}).find("sample.nope"), std::string::npos);
+  EXPECT_NE(error_of("", {"sample.phi"}).find("section.key=value"), std::string::npos);
+  EXPECT_NE(error_of("", {"sample.phi=2"}).find("--set sample.phi=2"), std::string::npos);
+}
+
+TEST(Units, DerivedUnitsOfModelMd) {
+  const UnitSystem u;
+  // MODEL.md section 1 quotes them to 5 significant digits.
+  EXPECT_TRUE(near(u.unit(Dimension::time), 4.330e-7, 1e-3));
+  EXPECT_TRUE(near(u.unit(Dimension::velocity), 463.96, 1e-4));
+  EXPECT_TRUE(near(u.unit(Dimension::stress), 286.71e6, 1e-4));
+  EXPECT_TRUE(near(u.unit(Dimension::energy), 2.3248e-3, 1e-4));
+}
+
+TEST(Units, ParseQuantity) {
+  EXPECT_TRUE(near(parse_quantity("4.22 mm").value_si, 4.22e-3, 1e-15));
+  EXPECT_EQ(parse_quantity("4.22 mm").dimension, Dimension::length);
+  EXPECT_TRUE(near(parse_quantity("7 J/m^2").value_si, 7.0, 1e-15));
+  EXPECT_TRUE(near(parse_quantity("46.4mm/s").value_si, 0.0464, 1e-15));
+  EXPECT_THROW((void)parse_quantity("4.22"), std::invalid_argument);
+  EXPECT_THROW((void)parse_quantity("mm"), std::invalid_argument);
+  EXPECT_THROW((void)parse_quantity("4 furlongs"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cgdem
