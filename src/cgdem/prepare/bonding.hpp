@@ -19,9 +19,12 @@ namespace cgdem {
 [[nodiscard]] Bonds bond_pairs_brute_force(const Particles& particles, double cutoff,
                                            double bond_diameter, CapHeightRule cap_rule);
 
-/// The cutoff gap that yields a mean of `target_z` bonds per particle, by
-/// bisection on the sorted gaps; throws InputError if it is not reachable
-/// with a cutoff in [0, 1].
+/// The cutoff gap that yields a mean of `target_z` bonds per particle
+/// (Z = 2 n_bonds / N, MODEL.md section 5, step 4): with the gaps below 1
+/// sorted, g_0 <= g_1 <= ..., and k = round(target_z N / 2), the midpoint of
+/// (g_{k-1}, g_k], so that exactly k pairs have gap < cutoff and Z is within
+/// 1/N of the target. Throws InputError if it is not reachable with a cutoff
+/// in [0, 1].
 [[nodiscard]] double cutoff_for_mean_z(const Particles& particles, double target_z);
 
 }  // namespace cgdem

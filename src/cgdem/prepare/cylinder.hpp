@@ -9,7 +9,11 @@
 namespace cgdem {
 
 /// Keeps the particles of `cylinder` (axis z through x = y = 0, z in [0, H])
-/// by `rule`: centre inside, or sphere entirely inside. Order is kept.
+/// by `rule` (MODEL.md section 5, step 2, Decision `sample.select`), the
+/// boundary counting as inside:
+///   centre: x^2 + y^2 <= R^2 and 0 <= z <= H;
+///   entire: sqrt(x^2 + y^2) + D/2 <= R and D/2 <= z <= H - D/2.
+/// Order and ids are kept (ids are not renumbered).
 void cut_cylinder(Particles& particles, const Cylinder& cylinder, SelectRule rule);
 
 }  // namespace cgdem

@@ -7,8 +7,6 @@
 #include <cmath>
 #include <numbers>
 #include <vector>
-#include <cstdio>
-#include <cstdlib>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/core/rng.hpp"
@@ -43,9 +41,25 @@ constexpr double kSkin = 0.3;
 /// is considered unreachable (the packing has jammed).
 constexpr double kMinGrowth = 1e-7;
 
-/// Largest number of relaxation sweeps in all (a deterministic limit, so that
-/// an unreachable target fails the same way on every machine).
-constexpr long kMaxSweeps = 2'000'000;
+/// Growth schedule (see grow_packing): first and largest relative growth
+/// step of the diameters; overlap to relax to between steps and the most
+/// sweeps spent on it; over-relaxation factors of the growth and the final
+/// sweeps, and how many final sweeps use the latter. Tuned on the default box
+/// (phi 0.35 to 0.62): larger step overlaps or factors gain little, smaller
+/// ones cost many more sweeps; the packings' Z and fabric barely depend on them.
+constexpr double kFirstGrowth = 0.02;
+constexpr double kMaxGrowth = 0.05;
+constexpr double kStepOverlap = 0.03;
+constexpr int kStepSweeps = 30;
+constexpr double kGrowthOmega = 1.6;
+constexpr double kFinalOmega = 1.9;
+constexpr long kFinalSorSweeps = 5000;
+
+/// Largest number of sweeps of the growth and of the final relaxation
+/// (deterministic limits, so that an unreachable target fails the same way on
+/// every machine; the default box needs ~1,000 and ~300 at phi = 0.60).
+constexpr long kMaxGrowthSweeps = 100'000;
+constexpr long kMaxFinalSweeps = 20'000;
 
 /// A candidate pair of the Verlet list: j's image is at r_j + (sx, sy, 0);
 /// h = (D_i + D_j)/2 is the contact distance at full size.
@@ -205,17 +219,11 @@ struct Growth {
       const double r2 = norm2(dr);
       if (r2 >= sigma * sigma) continue;
       double dist = std::sqrt(r2);
+      const double overlap = sigma - dist;
       if (dist < 1e-12) {  // coincident centres: any direction will do, take z
         dr = {0.0, 0.0, 1.0};
         dist = 1.0;
-        const double overlap = sigma;
-        max_overlap = std::max(max_overlap, overlap);
-        const Vec3 move = dr * (0.5 * omega * overlap);
-        ri += move;
-        rj -= move;
-        continue;
       }
-      const double overlap = sigma - dist;
       max_overlap = std::max(max_overlap, overlap);
       const Vec3 move = dr * (0.5 * omega * overlap / dist);
       ri += move;
@@ -357,27 +365,22 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   };
 
   // Growth: grow all diameters by the factor (1 + growth), then relax by
-  // sweeps until the overlaps are small. The step adapts: it grows while one
-  // sweep suffices and shrinks when relaxation takes many, which slows the
-  // growth down as the packing nears the target (or jamming).
-  double growth = 0.02;
-  constexpr double kMaxGrowth = 0.05;
-  auto envd=[](const char* k,double def){const char* v=std::getenv(k);return v?std::atof(v):def;};
-  const double kStepOverlap = envd("P_STEPOV",2e-3);
-  const int kStepSweeps = (int)envd("P_STEPSW",30);
-  const double omega = envd("P_OMEGA",1.0);
-  const double omega_final = envd("P_OMEGAF",1.0);
+  // over-relaxed sweeps until the overlaps are below kStepOverlap (at most
+  // kStepSweeps). The step adapts: it grows while a sweep or two suffice and
+  // shrinks when relaxation takes many, which slows the growth down as the
+  // packing nears the target (or jamming).
+  double growth = kFirstGrowth;
   bool backwards = false;
   double max_overlap = 0.0;
-  while (true) {
+  for (;;) {
     int k = 0;
     do {
-      max_overlap = g.sweep(omega, backwards);
+      max_overlap = g.sweep(kGrowthOmega, backwards);
       backwards = !backwards;
       ++k;
     } while (max_overlap > kStepOverlap && k < kStepSweeps);
     report(max_overlap, false);
-    if (g.sweeps > kMaxSweeps) give_up(max_overlap);
+    if (g.sweeps > kMaxGrowthSweeps) give_up(max_overlap);
     if (g.s >= 1.0) break;
     if (k <= 2) growth = std::min(growth * 1.5, kMaxGrowth);
     else if (k >= kStepSweeps) growth *= 0.5;
@@ -386,22 +389,22 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
     g.s = std::min(1.0, g.s * (1.0 + growth));
   }
 
-  if (std::getenv("PACKDBG")) std::fprintf(stderr, "growth done: %.3f s sweeps %ld builds %ld pairs %zu\n", elapsed(), g.sweeps, g.builds, g.pairs.size());
   // Final relaxation at full size, until the largest overlap is within the
-  // tolerance (checked with all pairs, not only those met in a sweep).
+  // tolerance (checked over all pairs, not only as met during a sweep).
+  // Strong over-relaxation converges fastest; should it ever cycle, plain
+  // projection (omega = 1) takes over.
   const double tol = options.overlap_tolerance;
-  for (;;) {
-    max_overlap = g.sweep(omega_final, backwards);
+  for (long k = 0;; ++k) {
+    max_overlap = g.sweep(k < kFinalSorSweeps ? kFinalOmega : 1.0, backwards);
     backwards = !backwards;
     if (max_overlap <= tol) {
       max_overlap = g.max_overlap();
       if (max_overlap <= tol) break;
     }
     report(max_overlap, false);
-    if (g.sweeps > kMaxSweeps) give_up(max_overlap);
+    if (k >= kMaxFinalSweeps) give_up(max_overlap);
   }
   report(max_overlap, true);
-  if (std::getenv("PACKDBG")) std::fprintf(stderr, "final done: %.3f s sweeps %ld builds %ld\n", elapsed(), g.sweeps, g.builds);
 
   Particles out;
   for (std::size_t i = 0; i < n; ++i) {

@@ -33,17 +33,33 @@ struct PackingOptions {
   double polydispersity = 0.01;   ///< std/mean of the Gaussian diameters
   std::uint64_t seed = 1;
   double overlap_tolerance = 1e-4;  ///< largest overlap left at the end (D)
-  std::function<void(const PackingProgress&)> progress;  ///< may be empty
+  /// Called about every 0.5 s and once at the end; may be empty.
+  std::function<void(const PackingProgress&)> progress;
 };
 
 /// Number of beads that fill `box` to `phi` with diameters of mean 1 and
 /// relative std `polydispersity` (expected volume (pi/6)(1 + 3 s^2) each).
 [[nodiscard]] std::size_t particles_for(const PackingBox& box, double phi, double polydispersity);
 
-/// Grows a random, isotropic, overlap-free packing of particles_for() beads.
-/// Deterministic: the same options give the same bytes on every machine.
-/// Ids are 0..N-1 in creation order. Throws SimulationError if the target
-/// cannot be reached.
+/// Grows a random, isotropic, overlap-free packing of particles_for() beads
+/// (MODEL.md section 5, step 1; a Clarke-Wiley / Jodrey-Tory growth):
+///  1. diameters D_i ~ Gaussian(1, polydispersity), redrawn beyond 5 sigma
+///     (and below 0.1), then random centres, stratified over cells of ~2 D
+///     (a fixed count per cell, uniform inside) so that the packing fraction
+///     of any large sub-volume, e.g. the cylinder, matches the box's;
+///  2. all diameters scaled by s (from the s giving phi = 0.25) grow step by
+///     step, s <- s (1 + g), each step followed by Gauss-Seidel sweeps of
+///     pairwise projections (each overlapping pair pushed apart along its line
+///     of centres, over-relaxed) and the wall constraint
+///     D_i/2 <= z_i <= lz - D_i/2; g adapts to the sweeps a step needs, so the
+///     growth slows down as the packing approaches the target;
+///  3. at full size, sweeps until the largest overlap (over all pairs, minimum
+///     image in x and y) is at most options.overlap_tolerance.
+/// Positions are returned wrapped into the box, ids 0..N-1 in creation order.
+/// Single-threaded and deterministic: the same options give the same bytes
+/// (progress reports, timed by the clock, change nothing). Reaches phi = 0.62
+/// on the default box (0.60 in ~1-2 s). Throws ConfigError for a bad box or
+/// options and SimulationError if the target cannot be reached (jammed).
 [[nodiscard]] Particles grow_packing(const PackingBox& box, const PackingOptions& options);
 
 }  // namespace cgdem
