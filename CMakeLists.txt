@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(CGDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(CGDEM_NATIVE "Optimise for the build machine (-march=native)" OFF)
+option(CGDEM_NATIVE "Optimise for the build machine (-march=native; results stay bit-identical: no FP contraction in ISO C++ mode)" ON)
 option(CGDEM_BUILD_TESTS "Build the tests" ON)
 option(CGDEM_BUILD_BENCH "Build the benchmarks" ON)
 
@@ -23,7 +23,8 @@ find_library(VORO_LIB voro++ REQUIRED)
 find_path(VORO_INCLUDE voro++/voro++.hh REQUIRED)
 
 set(CGDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
-set(CGDEM_FLAGS "")
+# sqrt without errno and no trapping math: the same IEEE results, fewer branches in the pair loop.
+set(CGDEM_FLAGS -fno-math-errno -fno-trapping-math)
 if(CGDEM_SANITIZE)
   list(APPEND CGDEM_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 #include "cgdem/io/config.hpp"
@@ -44,10 +45,14 @@ void add_bench_command(CLI::App& app, int& status) {
     std::vector<double> rates;
     for (int r = 0; r < std::max(1, opts->repeat); ++r) {
       const auto t0 = std::chrono::steady_clock::now();
+      const std::clock_t c0 = std::clock();
       for (int k = 0; k < opts->steps; ++k) sim.step();
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       rates.push_back(static_cast<double>(sim.particles().size()) * opts->steps / s);
-      fmt::print("repeat {}: {:.3f} s, {:.4g} particle-steps/s\n", r + 1, s, rates.back());
+      // CPU seconds over all threads: on a loaded machine, wall / cpu shows the contention.
+      fmt::print("repeat {}: {:.3f} s wall, {:.3f} s cpu, {:.4g} particle-steps/s\n", r + 1, s, cpu,
+                 rates.back());
     }
     std::sort(rates.begin(), rates.end());
     const double median = rates[rates.size() / 2];

@@ -31,5 +31,6 @@ void add_config_command(CLI::App& app, int& status);
 void add_pack_command(CLI::App& app, int& status);
 void add_run_command(CLI::App& app, int& status);
 void add_bench_command(CLI::App& app, int& status);
+void add_analyze_command(CLI::App& app, int& status);
 
 }  // namespace cgdem::cli

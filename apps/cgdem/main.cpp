@@ -19,6 +19,7 @@ int main(int argc, char** argv) {
   cgdem::cli::add_pack_command(app, status);
   cgdem::cli::add_run_command(app, status);
   cgdem::cli::add_bench_command(app, status);
+  cgdem::cli::add_analyze_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

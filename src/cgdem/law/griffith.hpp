@@ -60,7 +60,8 @@ struct Griffith {
 
   /// True when the bond breaks: dr^2 + |s_b|^2 / 12 >= threshold.
   [[nodiscard]] static bool breaks(double dr, double s_b2, double threshold) noexcept {
-    return dr * dr + s_b2 / 12.0 >= threshold;
+    constexpr double kTwelfth = 1.0 / 12.0;  // a multiply, not a division, in the hot loop
+    return dr * dr + s_b2 * kTwelfth >= threshold;
   }
 };
 

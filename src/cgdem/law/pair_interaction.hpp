@@ -52,18 +52,22 @@ struct PairInteraction {
   /// Evaluates the pair. `s_c` is the contact spring (zeroed when the contact
   /// opens); `b` is the bond or nullptr. A bond that meets the Griffith rule
   /// breaks before the forces are computed: it carries no force from then on.
-  [[nodiscard]] PairResult evaluate(const PairKinematics& k, Vec3& s_c, BondState* b) const noexcept {
+  [[nodiscard]] [[gnu::always_inline]] inline PairResult evaluate(const PairKinematics& k, Vec3& s_c,
+                                                                  BondState* b) const noexcept {
     PairResult out;
     const Vec3 d = k.r_i - k.r_j;
-    const double r = norm(d);
-    const Vec3 n = d * (1.0 / r);  // n_ij points from j to i
-    const double gap = r - 0.5 * (k.d_i + k.d_j);
-    out.gap = gap;
+    const double r2 = norm2(d);
+    const double sum_r = 0.5 * (k.d_i + k.d_j);
     bool bonded = b != nullptr && b->intact;
-    if (!bonded && gap > 0.0) {
+    if (!bonded && r2 > sum_r * sum_r) {
       s_c = Vec3{};  // s_c is forgotten when the contact opens
+      out.gap = std::sqrt(r2) - sum_r;
       return out;
     }
+    const double r = std::sqrt(r2);
+    const Vec3 n = d * (1.0 / r);  // n_ij points from j to i
+    const double gap = r - sum_r;
+    out.gap = gap;
     // Relative velocity of the contact point (lever arms without the overlap).
     const Vec3 v = k.v_i - k.v_j + cross(n, 0.5 * k.d_i * k.w_i + 0.5 * k.d_j * k.w_j);
     const double v_n = dot(v, n);

@@ -71,8 +71,10 @@ struct CellGrid {
   }
 };
 
+/// Both in the same clamped layer: they move rigidly together, so the pair
+/// never changes and never needs evaluating.
 bool both_clamped(const Particles& p, std::uint32_t i, std::uint32_t j) {
-  return p.family[i] != Family::free && p.family[j] != Family::free;
+  return p.family[i] != Family::free && p.family[i] == p.family[j];
 }
 
 }  // namespace

@@ -11,6 +11,50 @@
 
 namespace cgdem {
 
+namespace {
+
+/// Orders particles along a space-filling (Morton) curve of cells of one
+/// diameter, so that neighbours are close in memory, and renumbers the bonds
+/// to match (i < j, sorted). Deterministic: ties keep the input order.
+void sort_spatially(Particles& p, Bonds& bonds) {
+  const std::size_t n = p.size();
+  if (n == 0) return;
+  Vec3 lo = p.position[0];
+  for (const auto& r : p.position) lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
+  auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
+    v &= 0x1fffff;
+    v = (v | v << 32) & 0x1f00000000ffffULL;
+    v = (v | v << 16) & 0x1f0000ff0000ffULL;
+    v = (v | v << 8) & 0x100f00f00f00f00fULL;
+    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
+    v = (v | v << 2) & 0x1249249249249249ULL;
+    return v;
+  };
+  std::vector<std::uint64_t> key(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3 c = p.position[i] - lo;
+    key[i] = spread(static_cast<std::uint64_t>(c.x)) | spread(static_cast<std::uint64_t>(c.y)) << 1 |
+             spread(static_cast<std::uint64_t>(c.z)) << 2;
+  }
+  std::vector<std::uint32_t> order(n);
+  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
+  p.permute(order);
+  std::vector<std::uint32_t> new_index(n);
+  for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
+  for (auto& b : bonds) {
+    const std::uint32_t a = new_index[b.i];
+    const std::uint32_t c = new_index[b.j];
+    b.i = std::min(a, c);
+    b.j = std::max(a, c);
+  }
+  std::sort(bonds.begin(), bonds.end(),
+            [](const Bond& x, const Bond& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+}
+
+}  // namespace
+
 double choose_timestep(const Config& c) {
   if (c.run.timestep > 0.0) return c.run.timestep;
   const double t_c = std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness);
@@ -56,6 +100,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   list_options_.skin = c.run.skin;
   list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
 
+  sort_spatially(p_, bonds_);
   for (std::size_t i = 0; i < p_.size(); ++i) {
     p_.position0[i] = p_.position[i];
     p_.velocity[i] = {};
@@ -75,8 +120,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   if (loading_.ends == EndRule::platens) platen_top_.assign(p_.size(), 0.0);
   thread_breaks_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   rebuild_pairs();
-  compute_pair_forces();
-  gather_forces_and_kick(false);
+  compute_forces(false);
   breaks_.clear();  // nothing can break at rest; keep the log clean if it did
 }
 
@@ -126,78 +170,174 @@ void Simulation::step() {
   ++step_;
   const double half_skin = 0.5 * list_.skin;
   if (max_displacement2(list_, p_) > half_skin * half_skin) rebuild_pairs();
-  compute_pair_forces();
-  gather_forces_and_kick(true);
+  compute_forces(true);
 }
 
-void Simulation::compute_pair_forces() {
+void Simulation::prepare_partition(int nthreads) {
+  // Thread t owns the particles [range_[t], range_[t+1]) and the pairs whose
+  // first particle it owns. A pair whose second particle belongs to a later
+  // thread is a cross pair; its force is computed first and kept in a buffer.
+  const std::size_t n = p_.size();
+  const auto nt = static_cast<std::size_t>(nthreads);
+  range_.resize(nt + 1);
+  for (std::size_t t = 0; t <= nt; ++t) range_[t] = static_cast<std::uint32_t>(n * t / nt);
+  owner_.resize(n);
+  for (std::size_t t = 0; t < nt; ++t) {
+    for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i) owner_[i] = static_cast<std::uint32_t>(t);
+  }
+  cross_offset_.assign(n + 1, 0);
+  cross_pair_.clear();
   const std::size_t np = list_.size();
+  for (std::size_t k = 0; k < np; ++k) {
+    if (owner_[list_.second[k]] != owner_[list_.first[k]]) ++cross_offset_[list_.second[k] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) cross_offset_[i + 1] += cross_offset_[i];
+  cross_pair_.resize(cross_offset_[n]);
+  std::vector<std::uint32_t> fill(cross_offset_.begin(), cross_offset_.end() - 1);
+  for (std::size_t k = 0; k < np; ++k) {  // ascending pair order within each particle
+    if (owner_[list_.second[k]] != owner_[list_.first[k]]) {
+      cross_pair_[fill[list_.second[k]]++] = static_cast<std::uint32_t>(k);
+    }
+  }
+  partition_threads_ = nthreads;
+  partition_build_ = list_.builds;
+}
+
+void Simulation::compute_forces(bool kick) {
+  // Every particle sums its pair forces in ascending pair order (the order a
+  // serial loop over the pairs gives), whatever the number of threads: the
+  // result is bit-identical for 1, 2, ... threads.
+  const int nthreads = omp_get_max_threads();
+  if (partition_threads_ != nthreads || partition_build_ != list_.builds) prepare_partition(nthreads);
   const std::uint32_t* first = list_.first.data();
   const std::uint32_t* second = list_.second.data();
+  const std::uint32_t* off = list_.offset.data();
   const std::int32_t* bond = list_.bond.data();
   Vec3* s_c = list_.s_c.data();
   Vec3* pf = pair_force_.data();
   Vec3* pl = pair_lever_.data();
   const Vec3* x = p_.position.data();
-  const Vec3* v = p_.velocity.data();
-  const Vec3* w = p_.omega.data();
+  Vec3* v = p_.velocity.data();
+  Vec3* w = p_.omega.data();
+  Vec3* f = p_.force.data();
+  Vec3* t = p_.torque.data();
   const double* d = p_.diameter.data();
+  const double* m = p_.mass.data();
+  const double* I = p_.inertia.data();
+  const Family* fam = p_.family.data();
   Bond* bonds = bonds_.data();
   const double* thr = threshold_.data();
+  const std::uint32_t* coff = cross_offset_.data();
+  const std::uint32_t* cpair = cross_pair_.data();
   const PairInteraction law = law_;
+  const bool platens = loading_.ends == EndRule::platens;
+  const double h = 0.5 * dt_;
   std::size_t touching = 0;
+  if (thread_breaks_.size() < static_cast<std::size_t>(nthreads)) {
+    thread_breaks_.resize(static_cast<std::size_t>(nthreads));
+  }
   for (auto& tb : thread_breaks_) tb.clear();
-#pragma omp parallel reduction(+ : touching)
-  {
-    auto& my_breaks = thread_breaks_[static_cast<std::size_t>(omp_get_thread_num())];
-#pragma omp for schedule(static)
-    for (std::size_t p = 0; p < np; ++p) {
-      const std::uint32_t i = first[p];
-      const std::uint32_t j = second[p];
-      const PairKinematics k{x[i], x[j], v[i], v[j], w[i], w[j], d[i], d[j]};
-      const std::int32_t b = bond[p];
-      PairResult r;
-      if (b >= 0 && bonds[b].intact) {
-        Bond& bd = bonds[b];
-        BondState bs{bd.rest_gap, thr[b], bd.s_b, true};
-        r = law.evaluate(k, s_c[p], &bs);
-        bd.s_b = bs.s_b;
-        if (r.broke) {
-          bd.intact = false;
-          my_breaks.push_back(static_cast<std::uint32_t>(p));
-        }
-      } else {
-        r = law.evaluate(k, s_c[p], nullptr);
+
+  // One pair: advances its histories, returns its force and lever.
+  auto evaluate = [&](std::size_t k, std::vector<std::uint32_t>& my_breaks) __attribute__((always_inline)) {
+    const std::uint32_t i = first[k];
+    const std::uint32_t j = second[k];
+    const PairKinematics kin{x[i], x[j], v[i], v[j], w[i], w[j], d[i], d[j]};
+    const std::int32_t b = bond[k];
+    if (b >= 0 && bonds[b].intact) {
+      Bond& bd = bonds[b];
+      BondState bs{bd.rest_gap, thr[b], bd.s_b, true};
+      const PairResult r = law.evaluate(kin, s_c[k], &bs);
+      bd.s_b = bs.s_b;
+      if (r.broke) {
+        bd.intact = false;
+        my_breaks.push_back(static_cast<std::uint32_t>(k));
       }
+      return r;
+    }
+    return law.evaluate(kin, s_c[k], nullptr);
+  };
+
+#pragma omp parallel num_threads(nthreads) reduction(+ : touching)
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    auto& my_breaks = thread_breaks_[tid];
+    const std::uint32_t lo = range_[tid];
+    const std::uint32_t hi = range_[tid + 1];
+    // 1. The cross pairs of this thread, into the buffer.
+    for (std::uint32_t k = off[lo]; k < off[hi]; ++k) {
+      if (second[k] < hi) continue;
+      const PairResult r = evaluate(k, my_breaks);
       touching += r.touching ? 1 : 0;
-      pf[p] = r.force;
-      pl[p] = r.lever;
+      pf[k] = r.force;
+      pl[k] = r.lever;
+    }
+#pragma omp barrier
+    // 2. Own particles start from the cross pairs of earlier threads (they
+    //    come first in pair order), then take the own pairs in order.
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      Vec3 fi{};
+      Vec3 li{};
+      for (std::uint32_t c = coff[i]; c < coff[i + 1]; ++c) {
+        fi -= pf[cpair[c]];
+        li += pl[cpair[c]];
+      }
+      f[i] = fi;
+      t[i] = li;  // the lever sum; scaled by D_i / 2 below
+    }
+    for (std::uint32_t k = off[lo]; k < off[hi]; ++k) {
+      const std::uint32_t i = first[k];
+      const std::uint32_t j = second[k];
+      if (j >= hi) {
+        f[i] += pf[k];
+        t[i] += pl[k];
+        continue;
+      }
+      const PairResult r = evaluate(k, my_breaks);
+      touching += r.touching ? 1 : 0;
+      f[i] += r.force;
+      t[i] += r.lever;
+      f[j] -= r.force;
+      t[j] += r.lever;
+    }
+    // 3. Torques, platens and the second half kick of the own particles.
+    for (std::uint32_t i = lo; i < hi; ++i) {
+      t[i] = (0.5 * d[i]) * t[i];
+      if (platens) platen_forces(i, f[i]);
+      if (kick && fam[i] == Family::free) {
+        v[i] += (h / m[i]) * f[i];
+        w[i] += (h / I[i]) * t[i];
+      }
     }
   }
   contacts_ = touching;
-  // Break events in pair order (thread chunks are contiguous and in order).
-  for (const auto& tb : thread_breaks_) {
-    for (std::uint32_t p : tb) {
-      const std::uint32_t i = first[p];
-      const std::uint32_t j = second[p];
-      const Bond& bd = bonds[bond[p]];
-      const Vec3 dx = x[i] - x[j];
-      const double gap = norm(dx) - 0.5 * (d[i] + d[j]);
-      const double dr = gap - bd.rest_gap;
-      const auto e = griffith_.energy(bd.length, dr, norm2(bd.s_b));
-      BreakEvent ev;
-      ev.step = step_;
-      ev.time = time_;
-      ev.strain = loading_.strain(time_);
-      ev.id_i = p_.id[i];
-      ev.id_j = p_.id[j];
-      ev.midpoint = 0.5 * (x[i] + x[j]);
-      ev.rest_gap = bd.rest_gap;
-      ev.normal_energy = e.normal;
-      ev.tangential_energy = e.tangential;
-      breaks_.push_back(ev);
-      --intact_;
-    }
+  record_breaks();
+}
+
+void Simulation::record_breaks() {
+  std::vector<std::uint32_t> broken;
+  for (const auto& tb : thread_breaks_) broken.insert(broken.end(), tb.begin(), tb.end());
+  std::sort(broken.begin(), broken.end());  // pair order: independent of the threads
+  const Vec3* x = p_.position.data();
+  const double* d = p_.diameter.data();
+  for (std::uint32_t k : broken) {
+    const std::uint32_t i = list_.first[k];
+    const std::uint32_t j = list_.second[k];
+    const Bond& bd = bonds_[list_.bond[k]];
+    const double gap = norm(x[i] - x[j]) - 0.5 * (d[i] + d[j]);
+    const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(bd.s_b));
+    BreakEvent ev;
+    ev.step = step_;
+    ev.time = time_;
+    ev.strain = loading_.strain(time_);
+    ev.id_i = p_.id[i];
+    ev.id_j = p_.id[j];
+    ev.midpoint = 0.5 * (x[i] + x[j]);
+    ev.rest_gap = bd.rest_gap;
+    ev.normal_energy = e.normal;
+    ev.tangential_energy = e.tangential;
+    breaks_.push_back(ev);
+    --intact_;
   }
 }
 
@@ -219,46 +359,6 @@ double Simulation::platen_stress() const {
   double force = 0.0;
   for (double fz : platen_top_) force += fz;  // fixed order: independent of the threads
   return force / (std::numbers::pi * cylinder_.radius * cylinder_.radius);
-}
-
-void Simulation::gather_forces_and_kick(bool kick) {
-  const std::size_t n = p_.size();
-  const std::uint32_t* off = list_.offset.data();
-  const std::uint32_t* roff = list_.rev_offset.data();
-  const std::uint32_t* rp = list_.rev_pair.data();
-  const Vec3* pf = pair_force_.data();
-  const Vec3* pl = pair_lever_.data();
-  Vec3* f = p_.force.data();
-  Vec3* t = p_.torque.data();
-  Vec3* v = p_.velocity.data();
-  Vec3* w = p_.omega.data();
-  const double* d = p_.diameter.data();
-  const double* m = p_.mass.data();
-  const double* I = p_.inertia.data();
-  const Family* fam = p_.family.data();
-  const bool platens = loading_.ends == EndRule::platens;
-  const double h = 0.5 * dt_;
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    // Fixed order: pairs where i is first (by j), then where i is second (by i').
-    Vec3 fi{};
-    Vec3 lever{};
-    for (std::uint32_t k = off[i]; k < off[i + 1]; ++k) {
-      fi += pf[k];
-      lever += pl[k];
-    }
-    for (std::uint32_t k = roff[i]; k < roff[i + 1]; ++k) {
-      fi -= pf[rp[k]];
-      lever += pl[rp[k]];
-    }
-    if (platens) platen_forces(i, fi);
-    f[i] = fi;
-    t[i] = (0.5 * d[i]) * lever;
-    if (kick && fam[i] == Family::free) {
-      v[i] += (h / m[i]) * fi;
-      w[i] += (h / I[i]) * t[i];
-    }
-  }
 }
 
 double Simulation::stress() const {

@@ -87,8 +87,9 @@ class Simulation {
 
  private:
   void rebuild_pairs();
-  void compute_pair_forces();
-  void gather_forces_and_kick(bool kick);
+  void prepare_partition(int nthreads);
+  void compute_forces(bool kick);
+  void record_breaks();
   void platen_forces(std::size_t i, Vec3& f);
   [[nodiscard]] double platen_stress() const;
 
@@ -105,6 +106,13 @@ class Simulation {
   std::vector<Vec3> pair_force_;
   std::vector<Vec3> pair_lever_;
   std::vector<std::vector<std::uint32_t>> thread_breaks_;
+  // The split of particles and pairs over threads (see compute_forces).
+  std::vector<std::uint32_t> range_;
+  std::vector<std::uint32_t> owner_;
+  std::vector<std::uint32_t> cross_offset_;  // cross pairs of j as second: cross_pair_[...]
+  std::vector<std::uint32_t> cross_pair_;
+  int partition_threads_ = 0;
+  std::uint64_t partition_build_ = 0;
   std::vector<BreakEvent> breaks_;
   std::vector<std::uint32_t> top_;  // indices of the top layer
   std::vector<double> platen_top_;  // force of each particle on the top platen (platens only)

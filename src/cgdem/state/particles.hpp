@@ -62,6 +62,16 @@ struct Particles {
     resize(out);
   }
 
+  /// Reorders all fields together: particle k of the result is particle order[k].
+  void permute(const std::vector<std::uint32_t>& order) {
+    auto apply = [&order](auto& v) {
+      auto copy = v;
+      for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
+    };
+    apply(id); apply(position); apply(position0); apply(velocity); apply(omega); apply(force);
+    apply(torque); apply(diameter); apply(mass); apply(inertia); apply(family);
+  }
+
   void resize(std::size_t n) {
     id.resize(n); position.resize(n); position0.resize(n); velocity.resize(n); omega.resize(n);
     force.resize(n); torque.resize(n); diameter.resize(n); mass.resize(n);

@@ -1,0 +1,271 @@
+#include "cgdem/analysis/analyze_run.hpp"
+
+#include <fmt/format.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+#include <numbers>
+
+#include "cgdem/analysis/run_reader.hpp"
+
+namespace cgdem::analysis {
+
+namespace {
+
+class Stopwatch {
+ public:
+  explicit Stopwatch(std::vector<std::pair<std::string, double>>& out, std::string name)
+      : out_(out), name_(std::move(name)), t0_(std::chrono::steady_clock::now()) {}
+  ~Stopwatch() {
+    out_.emplace_back(name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
+  }
+  Stopwatch(const Stopwatch&) = delete;
+  Stopwatch& operator=(const Stopwatch&) = delete;
+
+ private:
+  std::vector<std::pair<std::string, double>>& out_;
+  std::string name_;
+  std::chrono::steady_clock::time_point t0_;
+};
+
+void stress_curve(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
+  Stopwatch sw(a.timing_s, "stress_strain");
+  for (const SeriesRow& r : run.series) {
+    a.strain.push_back(r.strain);
+    a.stress.push_back(r.stress);
+    a.stress_mpa.push_back(r.stress_mpa);
+  }
+  if (a.strain.size() < 3) {
+    a.skipped.push_back({"youngs_modulus, peak, post_peak_drop",
+                         fmt::format("series.csv has {} rows (needs 3 or more)", a.strain.size())});
+    return;
+  }
+  a.has_stress = true;
+  a.peak = find_peak(a.strain, a.stress);
+  a.post_peak_drop = post_peak_drop(a.stress, a.peak);
+  a.fit = fit_modulus(a.strain, a.stress, o.modulus);
+  if (a.fit.ok) {
+    a.modulus_mpa = a.fit.modulus * run.mpa_per_stress;
+    a.modulus_stderr_mpa = a.fit.modulus_stderr * run.mpa_per_stress;
+  } else {
+    a.skipped.push_back({"youngs_modulus", a.fit.message});
+  }
+  if (a.peak.stress > 0) a.drops = find_stress_drops(a.strain, a.stress, o.failure.drop_step * a.peak.stress);
+  if (a.peak.index + 1 == a.strain.size() && !run.complete) {
+    a.notes.push_back("the curve ends at its highest stress and the run is not finished: the peak "
+                      "stress and post_peak_drop are provisional");
+  }
+}
+
+void activity_and_entropy(const RunData& run, AnalyzeOptions o, AnalysisReport& a) {
+  o.entropy.clamp = a.frame.clamp;
+  std::vector<double> strains;
+  std::vector<Vec3> where;
+  strains.reserve(run.breaks.size());
+  where.reserve(run.breaks.size());
+  for (const BreakRecord& b : run.breaks) {
+    strains.push_back(b.strain);
+    where.push_back(b.position);
+  }
+  {
+    Stopwatch sw(a.timing_s, "activity");
+    a.activity = microcrack_activity(strains, o.activity_step, a.strain_end);
+  }
+  if (run.breaks.size() < 2) {
+    a.skipped.push_back({"entropy", fmt::format("{} breaks (needs 2 or more)", run.breaks.size())});
+    return;
+  }
+  Stopwatch sw(a.timing_s, "entropy");
+  a.entropy = configuration_entropy(where, strains, run.cylinder, a.strain_end, o.entropy);
+  double best = std::numeric_limits<double>::infinity();
+  for (std::size_t w = 0; w < a.entropy.size(); ++w) {
+    const EntropyWindow& x = a.entropy[w];
+    if (x.n_breaks >= o.entropy_min_breaks && std::isfinite(x.entropy) && x.entropy < best) {
+      best = x.entropy;
+      a.entropy_min_window = w;
+    }
+  }
+  if (std::isfinite(best)) {
+    a.entropy_min = best;
+    a.has_entropy_min = true;
+  } else {
+    a.skipped.push_back({"entropy_min", fmt::format("no strain window has {} breaks or more",
+                                                    o.entropy_min_breaks)});
+  }
+}
+
+void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
+  if (run.snapshots.empty()) {
+    a.skipped.push_back({"local packing fraction, dilatancy, profiles, cross-sections",
+                         "the run has no snapshots yet"});
+    return;
+  }
+  std::vector<Snapshot> snaps;
+  std::vector<SnapshotEntry> entries;
+  {
+    Stopwatch sw(a.timing_s, "read_snapshots");
+    for (const SnapshotEntry& e : run.snapshots) {
+      try {
+        snaps.push_back(load_snapshot(e));
+        entries.push_back(e);
+      } catch (const std::exception& ex) {
+        a.notes.push_back(fmt::format("snapshot {} left out: {}", e.file.filename().string(), ex.what()));
+      }
+    }
+  }
+  if (snaps.empty()) {
+    a.skipped.push_back({"local packing fraction, dilatancy, profiles, cross-sections",
+                         "no snapshot could be read"});
+    return;
+  }
+  // The reference (Z_i(0), the Lagrangian frame): the snapshot of the smallest strain.
+  std::size_t ref = 0;
+  for (std::size_t k = 1; k < snaps.size(); ++k) {
+    if (entries[k].strain < entries[ref].strain) ref = k;
+  }
+  if (entries[ref].strain > 0) {
+    a.notes.push_back(fmt::format("no snapshot at strain 0: changes of Z_i are relative to strain {:g}",
+                                  entries[ref].strain));
+  }
+  const double H = run.cylinder.height;
+  const std::size_t bins =
+      o.profile_bins > 0 ? o.profile_bins : std::max<std::size_t>(5, static_cast<std::size_t>(std::lround(H)));
+  a.snapshots.resize(snaps.size());
+  {
+    Stopwatch sw(a.timing_s, "voronoi");
+    // One Voro++ container per snapshot: independent, so the snapshots run in parallel.
+#pragma omp parallel for schedule(dynamic, 1)
+    for (std::size_t k = 0; k < snaps.size(); ++k) {
+      a.snapshots[k].packing = local_packing(snaps[k], o.voronoi);
+      a.snapshots[k].phi = distribution(a.snapshots[k].packing.phi);
+    }
+  }
+  {
+    Stopwatch sw(a.timing_s, "profiles");
+    for (std::size_t k = 0; k < snaps.size(); ++k) {
+      SnapshotAnalysis& s = a.snapshots[k];
+      s.entry = entries[k];
+      s.profile = vertical_profile(snaps[k], &snaps[ref], a.frame, bins);
+      s.section = cross_section(snaps[k], snaps[ref], a.frame, o.slab_half_width);
+    }
+    const std::size_t levels = std::max<std::size_t>(2, o.z_map_levels);
+    std::vector<double> eps(levels);
+    for (std::size_t l = 0; l < levels; ++l) {
+      eps[l] = a.strain_end * static_cast<double>(l) / static_cast<double>(levels - 1);
+    }
+    a.z_map = coordination_map(snaps[ref], run.breaks, eps, H, bins);
+    a.has_z_map = true;
+    if (a.z_map.unknown_ids > 0) {
+      a.notes.push_back(fmt::format("{} break ends name beads not in the reference snapshot", a.z_map.unknown_ids));
+    }
+  }
+  std::vector<double> x, med;
+  for (const SnapshotAnalysis& s : a.snapshots) {
+    if (s.packing.phi.empty()) continue;
+    x.push_back(s.entry.strain);
+    med.push_back(s.phi.median);
+  }
+  for (const SnapshotAnalysis& s : a.snapshots) {
+    if (s.packing.phi.empty()) {
+      a.notes.push_back(fmt::format("snapshot at strain {:g} has no interior bead (all {} excluded)",
+                                    s.entry.strain, s.packing.n_particles));
+    }
+  }
+  a.dilatancy = dilatancy_trend(x, med, o.dilatancy_threshold);
+  if (!a.dilatancy.ok) a.skipped.push_back({"dilatancy", a.dilatancy.message});
+}
+
+void correlation(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
+  if (run.breaks.size() < 2) {
+    a.skipped.push_back({"damage correlation", fmt::format("{} breaks (needs 2 or more)", run.breaks.size())});
+    return;
+  }
+  Stopwatch sw(a.timing_s, "correlation");
+  std::vector<Vec3> where;
+  where.reserve(run.breaks.size());
+  double mean_strain = 0.0;
+  for (const BreakRecord& b : run.breaks) {
+    where.push_back(b.position);
+    mean_strain += b.strain;
+  }
+  mean_strain /= static_cast<double>(run.breaks.size());
+  // Random points where the breaks can be: the free part (or the whole cylinder), as
+  // short as it was at the mean strain of the breaks.
+  Cylinder cyl = run.cylinder;
+  cyl.height = std::max(0.1 * a.frame.height, a.frame.free_height(std::clamp(mean_strain, 0.0, 0.9)));
+  a.correlation = damage_correlation(where, cyl, o.correlation);
+  a.has_correlation = true;
+  const double hi = o.signature_delta_hi > 0 ? o.signature_delta_hi
+                                              : 0.75 * std::min(2 * run.cylinder.radius, run.cylinder.height);
+  a.signature = angular_signature(a.correlation, o.signature_delta_lo, hi);
+  if (!a.signature.ok) {
+    a.skipped.push_back({"correlation signature",
+                         fmt::format("no pair of breaks {:g} to {:g} D apart", o.signature_delta_lo, hi)});
+  }
+}
+
+void failure(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
+  FailureEvidence& e = a.evidence;
+  e.n_breaks = run.breaks.size();
+  e.has_stress = a.has_stress;
+  if (a.has_stress) {
+    e.peak_stress = a.peak.stress;
+    e.peak_strain = a.peak.strain;
+    e.strain_end = a.strain.back();
+    e.post_peak_drop = a.post_peak_drop;
+    e.modulus = a.fit.ok ? a.fit.modulus : 0.0;
+    e.past_peak = run.complete || a.post_peak_drop >= o.failure.brittle_drop ||
+                  e.strain_end - e.peak_strain >= 0.5 * e.peak_strain;
+    e.stress_drops = a.drops.drops;
+    e.recovered_drops = a.drops.recovered;
+    // Slope of the last quarter of the curve, by least squares (less noisy than a secant).
+    ModulusOptions last;
+    last.strain_range = std::make_pair(a.strain.front() + 0.75 * (e.strain_end - a.strain.front()), e.strain_end);
+    const ModulusFit tail = fit_modulus(a.strain, a.stress, last);
+    e.end_slope = tail.ok ? tail.modulus : 0.0;
+  }
+  e.has_correlation = a.has_correlation && a.signature.ok;
+  if (e.has_correlation) {
+    e.theta_peak_deg = a.signature.theta_peak * 180.0 / std::numbers::pi;
+    e.correlation_strength = a.signature.strength;
+  }
+  e.has_dilatancy = a.dilatancy.ok;
+  e.phi_change = a.dilatancy.change;
+  e.phi_threshold = a.dilatancy.threshold;
+  e.has_entropy = a.has_entropy_min;
+  e.entropy_min = a.entropy_min;
+  a.failure = classify_failure(e, o.failure);
+  for (const Criterion& c : a.failure.criteria) {
+    if (!c.available) a.notes.push_back(fmt::format("failure mode: the sign '{}' ({}) has no evidence", c.name, c.mode));
+  }
+}
+
+}  // namespace
+
+CompressionFrame compression_frame(const RunData& run, ReferenceRegion region) {
+  CompressionFrame f{run.cylinder.height, 0.0};
+  if (region == ReferenceRegion::free && run.config.loading.ends == EndRule::clamped) {
+    f.clamp = std::clamp(run.config.loading.clamp_depth, 0.0, 0.45 * run.cylinder.height);
+  }
+  return f;
+}
+
+AnalysisReport analyze_run(const RunData& run, const AnalyzeOptions& o) {
+  AnalysisReport a;
+  a.frame = compression_frame(run, o.region);
+  a.notes = run.notes;
+  a.n_breaks = run.breaks.size();
+  stress_curve(run, o, a);
+  a.strain_end = a.strain.empty() ? 0.0 : a.strain.back();
+  for (const BreakRecord& b : run.breaks) a.strain_end = std::max(a.strain_end, b.strain);
+  activity_and_entropy(run, o, a);
+  snapshot_analyses(run, o, a);
+  correlation(run, o, a);
+  failure(run, o, a);
+  return a;
+}
+
+}  // namespace cgdem::analysis

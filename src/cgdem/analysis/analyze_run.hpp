@@ -1,0 +1,109 @@
+#pragma once
+/// \file analyze_run.hpp
+/// All the analyses of MODEL.md section 7 (items 1 to 7) of one run, from the
+/// plain RunData of run_reader.hpp to the plain AnalysisReport. What cannot
+/// be computed (a partial run, no breaks yet, no snapshots) is listed in
+/// AnalysisReport::skipped with the reason, and the rest is still computed.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "cgdem/analysis/activity.hpp"
+#include "cgdem/analysis/correlation.hpp"
+#include "cgdem/analysis/entropy.hpp"
+#include "cgdem/analysis/failure_mode.hpp"
+#include "cgdem/analysis/modulus.hpp"
+#include "cgdem/analysis/profiles.hpp"
+#include "cgdem/analysis/run_data.hpp"
+#include "cgdem/analysis/voronoi.hpp"
+
+namespace cgdem::analysis {
+
+/// Every choice of the analyses (defaults from MODEL.md section 7 and issue 4).
+/// Which part of the sample random damage and uniform strain refer to
+/// (compression_frame.hpp, Decision `--reference-region`).
+enum class ReferenceRegion {
+  free,      ///< between the clamped layers (the whole cylinder with platen ends)
+  cylinder,  ///< the whole cylinder (MODEL.md section 7's letter)
+};
+
+struct AnalyzeOptions {
+  ReferenceRegion region = ReferenceRegion::free;
+  ModulusOptions modulus;
+  double activity_step = 3e-4;        ///< strain step of the microcrack activity
+  EntropyOptions entropy;             ///< 10 x 10 x 15 cells, 20 windows (its clamp is set from `region`)
+  std::size_t entropy_min_breaks = 20;  ///< windows with fewer breaks do not enter entropy_min
+  LocalPackingOptions voronoi;
+  double dilatancy_threshold = 0.003;
+  std::size_t profile_bins = 0;       ///< layers of z_0; 0: about one bead diameter each (>= 5)
+  std::size_t z_map_levels = 100;     ///< strains of the Z(strain, z_0/H) map from the break log
+  double slab_half_width = 0.5;       ///< cross-sections: beads with |y| <= this (D)
+  CorrelationOptions correlation;
+  double signature_delta_lo = 2.0;    ///< the delta range of the angular signature (D)
+  double signature_delta_hi = 0.0;    ///< 0: 0.75 min(2R, H)
+  FailureRule failure;
+};
+
+/// Something that was not computed, and why.
+struct Skipped {
+  std::string what;
+  std::string why;
+};
+
+/// The analyses of one snapshot.
+struct SnapshotAnalysis {
+  SnapshotEntry entry;
+  LocalPacking packing;
+  Distribution phi;
+  Profile profile;
+  std::vector<SectionBead> section;
+};
+
+struct AnalysisReport {
+  // Item 1: the stress-strain curve.
+  bool has_stress = false;
+  std::vector<double> strain, stress, stress_mpa;
+  Peak peak;                 ///< scaled stress
+  double post_peak_drop = 0.0;
+  ModulusFit fit;            ///< scaled stress per unit strain
+  double modulus_mpa = 0.0;
+  double modulus_stderr_mpa = 0.0;
+  StressDrops drops;         ///< scaled
+  double strain_end = 0.0;   ///< the last strain of the curve (or of the breaks)
+  // Item 2.
+  std::vector<ActivityBin> activity;
+  // Item 3.
+  std::vector<EntropyWindow> entropy;
+  double entropy_min = 0.0;
+  std::size_t entropy_min_window = 0;
+  bool has_entropy_min = false;
+  // Items 4 and 5 (per snapshot), 9 (cross-sections).
+  std::vector<SnapshotAnalysis> snapshots;
+  DilatancyTrend dilatancy;
+  CoordinationMap z_map;
+  bool has_z_map = false;
+  // Item 6.
+  bool has_correlation = false;
+  CorrelationMap correlation;
+  AngularSignature signature;
+  // Item 7.
+  FailureEvidence evidence;
+  FailureModeResult failure;
+
+  std::size_t n_breaks = 0;
+  CompressionFrame frame;      ///< the frame used (H, c)
+  std::vector<Skipped> skipped;
+  std::vector<std::string> notes;                         ///< from reading the run, and more
+  std::vector<std::pair<std::string, double>> timing_s;  ///< wall seconds per analysis
+};
+
+/// The frame of `run` for `region`: c = loading.clamp_depth when the ends
+/// are clamped and region is free, else 0.
+[[nodiscard]] CompressionFrame compression_frame(const RunData& run, ReferenceRegion region);
+
+/// Runs every analysis on `run`. Throws nothing for missing data (see skipped);
+/// std::invalid_argument for bad options.
+[[nodiscard]] AnalysisReport analyze_run(const RunData& run, const AnalyzeOptions& options = {});
+
+}  // namespace cgdem::analysis

@@ -1,0 +1,71 @@
+#pragma once
+/// \file run_data.hpp
+/// The contents of a run directory of `cgdem run` (sim/run.hpp) as plain data,
+/// which every analysis of MODEL.md section 7 takes as input. Scaled units
+/// (D = 1, m = 1, k_n^glass = 1) unless a name ends in _mpa or _s.
+
+#include <cstdint>
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "cgdem/core/vec3.hpp"
+#include "cgdem/io/params.hpp"
+#include "cgdem/state/sample.hpp"
+
+namespace cgdem::analysis {
+
+/// One row of series.csv (MODEL.md section 6, "Record").
+struct SeriesRow {
+  std::uint64_t step = 0;
+  double time = 0.0;
+  double strain = 0.0;      ///< epsilon = displacement of the bottom layer / H
+  double stress = 0.0;      ///< sigma = F_wall / (pi R^2), scaled
+  double stress_mpa = 0.0;  ///< sigma in MPa
+  std::int64_t intact_bonds = 0;
+  std::int64_t broken_bonds = 0;
+  double mean_z = 0.0;
+  std::int64_t contacts = 0;
+  double kinetic_energy = 0.0;
+  double elastic_energy = 0.0;
+  double time_s = 0.0;
+};
+
+/// One row of breaks.csv (MODEL.md section 4, "Every break is recorded").
+struct BreakRecord {
+  std::uint64_t step = 0;
+  double time = 0.0;
+  double strain = 0.0;
+  std::uint32_t id_i = 0;
+  std::uint32_t id_j = 0;
+  Vec3 position{};  ///< bond midpoint at breaking (D = 1; axis z through x = y = 0, bottom z = 0)
+  double rest_gap = 0.0;
+  double normal_energy = 0.0;
+  double tangential_energy = 0.0;
+};
+
+/// One row of snapshots/index.csv.
+struct SnapshotEntry {
+  int index = 0;
+  std::uint64_t step = 0;
+  double strain = 0.0;
+  std::filesystem::path file;  ///< absolute path of snap_NNNN.npy
+};
+
+/// Everything `cgdem analyze` reads from a run directory.
+struct RunData {
+  std::filesystem::path dir;
+  Config config;              ///< config.toml (defaults, with a note, if it is missing)
+  bool has_config = false;
+  Cylinder cylinder;          ///< R and H of the sample (scaled)
+  double mpa_per_stress = 0.0;  ///< MPa in one scaled stress unit (k/D)
+  std::string status;         ///< summary.json "status", or "running or unknown" without one
+  bool complete = false;      ///< status is "completed" or "stopped" (the run ended normally)
+  double final_strain = 0.0;  ///< the strain the run was asked to reach (loading.final_strain)
+  std::vector<SeriesRow> series;
+  std::vector<BreakRecord> breaks;
+  std::vector<SnapshotEntry> snapshots;
+  std::vector<std::string> notes;  ///< what was missing or malformed, for the user
+};
+
+}  // namespace cgdem::analysis

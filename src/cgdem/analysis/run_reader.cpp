@@ -1,0 +1,287 @@
+#include "cgdem/analysis/run_reader.hpp"
+
+#include <fmt/format.h>
+
+#include <charconv>
+#include <nlohmann/json.hpp>
+#include <system_error>
+
+#include "cgdem/core/error.hpp"
+#include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/config.hpp"
+
+namespace cgdem::analysis {
+
+namespace fs = std::filesystem;
+
+int CsvTable::column(std::string_view name) const {
+  for (std::size_t k = 0; k < columns.size(); ++k) {
+    if (columns[k] == name) return static_cast<int>(k);
+  }
+  return -1;
+}
+
+namespace {
+
+std::string_view trim(std::string_view s) {
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  return s;
+}
+
+bool parse_number(std::string_view s, double& out) {
+  s = trim(s);
+  if (s.empty()) return false;
+  if (s.front() == '+') s.remove_prefix(1);
+  const auto [ptr, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
+  return ec == std::errc{} && ptr == s.data() + s.size();
+}
+
+}  // namespace
+
+CsvTable parse_csv(std::string_view text) {
+  CsvTable t;
+  std::size_t pos = 0;
+  bool header_done = false;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    const bool last_without_newline = end == std::string_view::npos;
+    if (last_without_newline) end = text.size();
+    const std::string_view line = trim(text.substr(pos, end - pos));
+    pos = end + 1;
+    if (line.empty() || line.front() == '#') continue;
+    if (!header_done) {
+      if (last_without_newline) break;  // a header still being written
+      std::size_t p = 0;
+      while (p <= line.size()) {
+        std::size_t q = line.find(',', p);
+        if (q == std::string_view::npos) q = line.size();
+        t.columns.emplace_back(trim(line.substr(p, q - p)));
+        p = q + 1;
+      }
+      header_done = true;
+      continue;
+    }
+    if (last_without_newline) {
+      // A writer appends whole lines; a line without its newline is being written.
+      t.partial_last_line = true;
+      ++t.dropped_rows;
+      break;
+    }
+    std::vector<double> row;
+    row.reserve(t.columns.size());
+    bool ok = true;
+    std::size_t p = 0;
+    while (p <= line.size() && ok) {
+      std::size_t q = line.find(',', p);
+      if (q == std::string_view::npos) q = line.size();
+      double v = 0.0;
+      ok = parse_number(line.substr(p, q - p), v);
+      row.push_back(v);
+      p = q + 1;
+    }
+    if (!ok || row.size() != t.columns.size()) {
+      ++t.dropped_rows;
+      continue;
+    }
+    t.rows.push_back(std::move(row));
+  }
+  return t;
+}
+
+namespace {
+
+/// Reads `path` as a CsvTable, or notes why it cannot and returns nothing.
+bool read_table(const fs::path& path, const std::vector<std::string_view>& required, CsvTable& t,
+                std::vector<std::string>& notes) {
+  if (!fs::exists(path)) {
+    notes.push_back(fmt::format("{} is missing", path.filename().string()));
+    return false;
+  }
+  t = parse_csv(read_file(path));
+  for (auto name : required) {
+    if (t.column(name) < 0) {
+      notes.push_back(fmt::format("{} has no column '{}': not used", path.filename().string(), name));
+      return false;
+    }
+  }
+  if (t.partial_last_line) {
+    notes.push_back(fmt::format("{}: left out a partial last line (the run is still writing it)",
+                                path.filename().string()));
+  }
+  if (t.dropped_rows > (t.partial_last_line ? 1u : 0u)) {
+    notes.push_back(fmt::format("{}: left out {} malformed rows", path.filename().string(),
+                                t.dropped_rows - (t.partial_last_line ? 1u : 0u)));
+  }
+  return true;
+}
+
+/// Getter of a named column of a row (0 when the column is absent).
+struct Col {
+  int k = -1;
+  Col(const CsvTable& t, std::string_view name) : k(t.column(name)) {}
+  [[nodiscard]] double operator()(const std::vector<double>& row) const {
+    return k < 0 ? 0.0 : row[static_cast<std::size_t>(k)];
+  }
+};
+
+void read_series(RunData& run) {
+  CsvTable t;
+  if (!read_table(run.dir / "series.csv", {"step", "strain", "stress"}, t, run.notes)) return;
+  const Col step(t, "step"), time(t, "time"), strain(t, "strain"), stress(t, "stress"),
+      mpa(t, "stress_mpa"), intact(t, "intact_bonds"), broken(t, "broken_bonds"), z(t, "mean_z"),
+      contacts(t, "contacts"), ke(t, "kinetic_energy"), ee(t, "elastic_energy"), ts(t, "time_s");
+  const bool has_mpa = t.column("stress_mpa") >= 0;
+  run.series.reserve(t.rows.size());
+  for (const auto& r : t.rows) {
+    SeriesRow s;
+    s.step = static_cast<std::uint64_t>(step(r));
+    s.time = time(r);
+    s.strain = strain(r);
+    s.stress = stress(r);
+    s.stress_mpa = has_mpa ? mpa(r) : stress(r) * run.mpa_per_stress;
+    s.intact_bonds = static_cast<std::int64_t>(intact(r));
+    s.broken_bonds = static_cast<std::int64_t>(broken(r));
+    s.mean_z = z(r);
+    s.contacts = static_cast<std::int64_t>(contacts(r));
+    s.kinetic_energy = ke(r);
+    s.elastic_energy = ee(r);
+    s.time_s = ts(r);
+    run.series.push_back(s);
+  }
+}
+
+void read_breaks(RunData& run) {
+  CsvTable t;
+  if (!read_table(run.dir / "breaks.csv", {"step", "strain", "id_i", "id_j", "x", "y", "z"}, t,
+                  run.notes)) {
+    return;
+  }
+  const Col step(t, "step"), time(t, "time"), strain(t, "strain"), id_i(t, "id_i"), id_j(t, "id_j"),
+      x(t, "x"), y(t, "y"), z(t, "z"), gap(t, "rest_gap"), en(t, "normal_energy"),
+      et(t, "tangential_energy");
+  run.breaks.reserve(t.rows.size());
+  for (const auto& r : t.rows) {
+    BreakRecord b;
+    b.step = static_cast<std::uint64_t>(step(r));
+    b.time = time(r);
+    b.strain = strain(r);
+    b.id_i = static_cast<std::uint32_t>(id_i(r));
+    b.id_j = static_cast<std::uint32_t>(id_j(r));
+    b.position = {x(r), y(r), z(r)};
+    b.rest_gap = gap(r);
+    b.normal_energy = en(r);
+    b.tangential_energy = et(r);
+    run.breaks.push_back(b);
+  }
+}
+
+void read_snapshot_index(RunData& run) {
+  const fs::path dir = run.dir / "snapshots";
+  if (!fs::exists(dir / "index.csv")) {
+    run.notes.push_back("snapshots/index.csv is missing: no snapshot analyses");
+    return;
+  }
+  // index,step,strain,file: the file column is text, so not parse_csv.
+  const std::string text = read_file(dir / "index.csv");
+  std::size_t pos = 0;
+  bool header = true;
+  while (pos < text.size()) {
+    std::size_t end = text.find('\n', pos);
+    if (end == std::string::npos) break;  // partial line
+    std::string_view line = trim(std::string_view(text).substr(pos, end - pos));
+    pos = end + 1;
+    if (line.empty() || line.front() == '#') continue;
+    if (header) {
+      header = false;
+      continue;
+    }
+    // index,step,strain,file
+    std::vector<std::string_view> f;
+    std::size_t p = 0;
+    while (p <= line.size()) {
+      std::size_t q = line.find(',', p);
+      if (q == std::string_view::npos) q = line.size();
+      f.push_back(trim(line.substr(p, q - p)));
+      p = q + 1;
+    }
+    double vi = 0, vs = 0, ve = 0;
+    if (f.size() < 4 || !parse_number(f[0], vi) || !parse_number(f[1], vs) || !parse_number(f[2], ve)) {
+      run.notes.push_back(fmt::format("snapshots/index.csv: malformed line '{}'", line));
+      continue;
+    }
+    SnapshotEntry e;
+    e.index = static_cast<int>(vi);
+    e.step = static_cast<std::uint64_t>(vs);
+    e.strain = ve;
+    e.file = dir / std::string(f[3]);
+    if (!fs::exists(e.file)) {
+      run.notes.push_back(fmt::format("snapshot {} is listed but missing", e.file.filename().string()));
+      continue;
+    }
+    run.snapshots.push_back(e);
+  }
+}
+
+}  // namespace
+
+RunData read_run(const fs::path& dir) {
+  if (!fs::is_directory(dir)) throw InputError(dir.string() + " is not a run directory");
+  RunData run;
+  run.dir = dir;
+  if (fs::exists(dir / "config.toml")) {
+    try {
+      run.config = load_config(dir / "config.toml");
+      run.has_config = true;
+    } catch (const std::exception& e) {
+      run.notes.push_back(std::string("config.toml could not be read (defaults used): ") + e.what());
+      run.config = default_config();
+    }
+  } else {
+    run.notes.push_back("config.toml is missing: the MODEL.md defaults are assumed");
+    run.config = default_config();
+  }
+  run.cylinder = Cylinder{run.config.sample.radius, run.config.sample.height};
+  run.final_strain = run.config.loading.final_strain;
+  // An imported packing has its own cylinder: sample.json says which.
+  if (fs::exists(dir / "sample" / "sample.json")) {
+    try {
+      const auto j = nlohmann::json::parse(read_file(dir / "sample" / "sample.json"));
+      if (j.contains("radius") && j.contains("height")) {
+        run.cylinder = Cylinder{j["radius"].get<double>(), j["height"].get<double>()};
+      }
+    } catch (const std::exception& e) {
+      run.notes.push_back(std::string("sample/sample.json could not be read: ") + e.what());
+    }
+  }
+  run.mpa_per_stress = run.config.units.to_si(1.0, Dimension::stress) / 1e6;
+
+  run.status = "running or unknown";
+  if (fs::exists(dir / "summary.json")) {
+    try {
+      const auto j = nlohmann::json::parse(read_file(dir / "summary.json"));
+      run.status = j.value("status", std::string("unknown"));
+      if (run.status != "completed" && run.status != "stopped") {
+        run.notes.push_back(fmt::format("the run is '{}': {}", run.status, j.value("message", std::string())));
+      }
+    } catch (const std::exception& e) {
+      run.notes.push_back(std::string("summary.json could not be read: ") + e.what());
+    }
+  } else {
+    run.notes.push_back("summary.json is missing: the run is still going or was killed");
+  }
+  run.complete = run.status == "completed" || run.status == "stopped";
+  read_series(run);
+  read_breaks(run);
+  read_snapshot_index(run);
+  return run;
+}
+
+Snapshot load_snapshot(const SnapshotEntry& entry) {
+  Snapshot s = read_snapshot_npy(entry.file);
+  s.step = entry.step;
+  s.strain = entry.strain;
+  return s;
+}
+
+}  // namespace cgdem::analysis
