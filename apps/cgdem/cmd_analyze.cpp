@@ -84,7 +84,7 @@ analysis::FigureStatus make_figures(const fs::path& out, const std::string& pyth
     f.message = fmt::format("{} exited with status {}", script.string(), code);
   }
   std::error_code ec;
-  if (fs::is_directory(out / "figures", ec)) {
+  if (f.status == "written" && fs::is_directory(out / "figures", ec)) {
     for (const auto& e : fs::directory_iterator(out / "figures", ec)) {
       f.files.push_back("figures/" + e.path().filename().string());
     }

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 #include <nlohmann/json.hpp>
 #include <numbers>
@@ -33,7 +34,6 @@ double stress_at(const AnalysisReport& a, double e) {
   return a.stress_mpa[k - 1] + t * (a.stress_mpa[k] - a.stress_mpa[k - 1]);
 }
 
-double null_if_nan(double v) { return v; }  // nlohmann writes NaN as null
 
 }  // namespace
 
@@ -257,7 +257,7 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
     d["n_snapshots"] = t.n_snapshots;
     d["message"] = t.message;
     json med = json::array();
-    for (const SnapshotAnalysis& s : a.snapshots) med.push_back({s.entry.strain, null_if_nan(s.phi.median)});
+    for (const SnapshotAnalysis& s : a.snapshots) med.push_back({s.entry.strain, s.phi.median});
     d["median_phi_local"] = med;
     d["exclusion_rule"] = fmt::format(
         "interior beads: free (family 0); their radical Voronoi cell does not reach the container walls "

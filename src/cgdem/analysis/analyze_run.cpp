@@ -238,9 +238,11 @@ void failure(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
   e.has_entropy = a.has_entropy_min;
   e.entropy_min = a.entropy_min;
   a.failure = classify_failure(e, o.failure);
+  std::string missing;
   for (const Criterion& c : a.failure.criteria) {
-    if (!c.available) a.notes.push_back(fmt::format("failure mode: the sign '{}' ({}) has no evidence", c.name, c.mode));
+    if (!c.available) missing += (missing.empty() ? "" : ", ") + c.name;
   }
+  if (!missing.empty()) a.notes.push_back("failure mode: no evidence yet for the signs " + missing);
 }
 
 }  // namespace

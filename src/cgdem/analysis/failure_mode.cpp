@@ -61,22 +61,22 @@ FailureModeResult classify_failure(const FailureEvidence& e, const FailureRule& 
   // Stress-curve signs.
   const bool brittle = add("shear_band", "brittle peak", stress_ok && e.past_peak,
                            e.post_peak_drop >= r.brittle_drop,
-                           fmt::format("post-peak drop {:.3f} (>= {:.2f}); peak at strain {:.4f} of {:.4f}",
+                           fmt::format("post-peak drop {:.3f} (needs >= {:.2f}); peak at strain {:.4f} of {:.4f}",
                                        e.post_peak_drop, r.brittle_drop, e.peak_strain, e.strain_end));
   const bool intermittent =
       add("compaction_band", "intermittent stress drops", stress_ok, e.recovered_drops >= r.intermittent_drops,
-          fmt::format("{} drops of >= {:.0f} % of the peak, {} followed by a recovery (>= {})", e.stress_drops,
+          fmt::format("{} drops of >= {:.0f} % of the peak, {} followed by a recovery (needs >= {})", e.stress_drops,
                       100 * r.drop_step, e.recovered_drops, r.intermittent_drops));
   const bool flat_end = e.modulus > 0 && e.end_slope < r.plateau_slope * e.modulus;
   const bool plateau =
       add("ductile", "plateau", stress_ok && (e.past_peak || flat_end),
           e.post_peak_drop < r.plateau_drop && e.recovered_drops < r.intermittent_drops && flat_end,
-          fmt::format("post-peak drop {:.3f} (< {:.2f}), {} recovered drops (< {}), end slope {:.3g} "
-                      "(< {:.2f} E = {:.3g})",
+          fmt::format("post-peak drop {:.3f} (needs < {:.2f}), {} recovered drops (needs < {}), end slope "
+                      "{:.3g} (needs < {:.2f} E = {:.3g})",
                       e.post_peak_drop, r.plateau_drop, e.recovered_drops, r.intermittent_drops, e.end_slope,
                       r.plateau_slope, r.plateau_slope * e.modulus));
   // Correlation signs.
-  const std::string corr = fmt::format("theta_peak {:.1f} deg, strength {:.3f} (threshold {:.2f})",
+  const std::string corr = fmt::format("theta_peak {:.1f} deg, strength {:.3f} (correlated from {:.2f})",
                                        e.theta_peak_deg, e.correlation_strength, r.min_strength);
   const bool strong = e.correlation_strength >= r.min_strength;
   const bool diagonal = add("shear_band", "diagonal damage correlation", e.has_correlation,
@@ -87,11 +87,11 @@ FailureModeResult classify_failure(const FailureEvidence& e, const FailureRule& 
                               corr + fmt::format(", horizontal range [{:g}, 90] deg", r.horizontal_lo_deg));
   const bool weak = add("ductile", "weak damage correlation", e.has_correlation, !strong, corr);
   // Volume and spread signs.
-  const std::string dil = fmt::format("median phi_l changes by {:+.4f} (threshold {:.4f})", e.phi_change, e.phi_threshold);
+  const std::string dil = fmt::format("median phi_l changes by {:+.4f} (a sign from +-{:.4f})", e.phi_change, e.phi_threshold);
   const bool dilatant = add("shear_band", "dilatant", e.has_dilatancy, e.phi_change < -e.phi_threshold, dil);
   const bool compactant = add("compaction_band", "compactant", e.has_dilatancy, e.phi_change > e.phi_threshold, dil);
   const bool diffuse = add("ductile", "diffuse damage", e.has_entropy, e.entropy_min >= r.diffuse_entropy,
-                           fmt::format("entropy_min {:.3f} (>= {:.2f})", e.entropy_min, r.diffuse_entropy));
+                           fmt::format("entropy_min {:.3f} (needs >= {:.2f})", e.entropy_min, r.diffuse_entropy));
 
   out.score_shear_band = int(brittle) + int(diagonal) + int(dilatant);
   out.score_compaction_band = int(intermittent) + int(horizontal) + int(compactant);

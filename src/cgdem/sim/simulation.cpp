@@ -65,14 +65,14 @@ void check_timestep(double dt, const Config& c, double min_mass) {
   const double k_max = std::max(c.material.glass_normal_stiffness, c.material.bond_normal_stiffness);
   const double omega_max = std::sqrt(12.0 * k_max / min_mass);
   if (dt >= 2.0 / omega_max) {
-    throw SimulationError(fmt::format(
+    throw ConfigError(fmt::format(
         "run.timestep: dt = {} is unstable for k_n = {} (needs dt < 2 / sqrt(12 k_n / m_min) = {}; "
         "the default is t_c / 50 = {})",
         dt, k_max, 2.0 / omega_max,
         std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness) / 50.0));
   }
   if (c.material.damping > 0.0 && dt >= min_mass / c.material.damping) {
-    throw SimulationError(fmt::format(
+    throw ConfigError(fmt::format(
         "run.timestep: dt = {} is unstable for the damping zeta = {} (needs dt < m_min / zeta = {})",
         dt, c.material.damping, min_mass / c.material.damping));
   }

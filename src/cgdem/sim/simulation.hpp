@@ -35,7 +35,7 @@ struct Observables {
 /// t_c = pi sqrt(m_eff / k_n^glass), m_eff = 1/2 (MODEL.md section 6).
 [[nodiscard]] double choose_timestep(const Config& config);
 
-/// Throws SimulationError if `dt` is unstable for the stiffest interaction:
+/// Throws ConfigError (naming run.timestep) if `dt` is unstable for the stiffest interaction:
 /// dt must be below 2 / omega_max, omega_max = sqrt(12 k_max / m_min) (a bead
 /// pressed by twelve neighbours), and below m_min / zeta (the dashpot).
 void check_timestep(double dt, const Config& config, double min_mass);

@@ -1,0 +1,108 @@
+// The command line as a user meets it: exit statuses, messages that name the
+// key at fault, and outputs that exist and say what they hold.
+
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <string>
+
+#include "cgdem/io/atomic_file.hpp"
+#include "small_run.hpp"
+
+namespace cgdem {
+namespace {
+
+struct Result {
+  int status;
+  std::string err;
+  std::string out;
+};
+
+Result cgdem_cli(const std::string& args) {
+  const auto dir = std::filesystem::temp_directory_path();
+  const auto out = dir / "cgdem_cli_out.txt";
+  const auto err = dir / "cgdem_cli_err.txt";
+  const std::string cmd = std::string(CGDEM_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const int raw = std::system(cmd.c_str());
+  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_file(err), read_file(out)};
+}
+
+TEST(Cli, DefaultsPrintEveryKey) {
+  const Result r = cgdem_cli("config --defaults");
+  ASSERT_EQ(r.status, 0) << r.err;
+  for (const char* key : {"phi = 0.58", "seed = 1", "radius = \"2.11 mm\"", "height = \"5.91 mm\"",
+                          "bond_cutoff = 0.1", "velocity = \"46.4 mm/s\"", "final_strain = 0.30",
+                          "threads = 0"}) {
+    EXPECT_NE(r.out.find(key), std::string::npos) << key;
+  }
+}
+
+TEST(Cli, BadConfigExitsTwoNamingTheKey) {
+  const auto dir = test::scratch("cli_bad");
+  std::filesystem::create_directories(dir);
+  std::ofstream(dir / "bad.toml") << "[sample]\nphi = 0.5\nradius = \"3 kg\"\n";
+  const Result r = cgdem_cli("pack " + (dir / "bad.toml").string() + " --out " + (dir / "s").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("sample.radius"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("bad.toml:3"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "s"));  // nothing written
+  const Result s = cgdem_cli("run --set loading.velocity=abc --out " + (dir / "r").string());
+  EXPECT_EQ(s.status, 2);
+  EXPECT_NE(s.err.find("loading.velocity"), std::string::npos) << s.err;
+}
+
+TEST(Cli, UnstableTimestepIsRefused) {
+  const auto dir = test::scratch("cli_dt");
+  const Result r = cgdem_cli("run --set sample.radius=2 --set sample.height=5 --set loading.clamp_depth=1 "
+                             "--set run.timestep=1.0 --out " + dir.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("run.timestep"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("unstable"), std::string::npos) << r.err;
+}
+
+TEST(Cli, PackWritesTheContractAndTargetZIsHit) {
+  const auto dir = test::scratch("cli_pack");
+  const Result r = cgdem_cli("pack --set sample.radius=4 --set sample.height=8 --target-z 5.5 --out " +
+                             dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_file(dir / "sample.json"));
+  for (const char* key : {"n_particles", "packing_fraction", "target_packing_fraction", "seed", "n_bonds",
+                          "mean_bonds_per_particle", "std_bonds_per_particle", "bond_cutoff", "radius",
+                          "height", "config"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  // --target-z chooses the cutoff from the sorted gaps: within 1/N of the target.
+  EXPECT_NEAR(j["mean_bonds_per_particle"].get<double>(), 5.5, 0.05);
+  EXPECT_NE(r.out.find("bond cutoff"), std::string::npos);
+}
+
+TEST(Cli, RunWritesTheContract) {
+  const auto dir = test::scratch("cli_run");
+  const Result r = cgdem_cli("run --set sample.radius=2.5 --set sample.height=6 --set loading.clamp_depth=1 "
+                             "--set loading.final_strain=0.002 --set loading.velocity=1e-3 --out " +
+                             dir.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_file(dir / "summary.json"));
+  for (const char* key : {"n_particles", "packing_fraction", "mean_bonds_per_particle", "steps",
+                          "final_strain", "peak_stress", "peak_stress_mpa", "peak_strain", "broken_bonds",
+                          "wall_seconds", "particle_steps_per_second", "threads"}) {
+    EXPECT_TRUE(j.contains(key)) << key;
+  }
+  const std::string series = read_file(dir / "series.csv");
+  EXPECT_NE(series.find("step,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,contacts,"
+                        "kinetic_energy"),
+            std::string::npos);
+  EXPECT_NE(series.find("# cgdem"), std::string::npos);
+  EXPECT_NE(series.find("seed 1"), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_0000.npy"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_0000.vtu"));
+  EXPECT_TRUE(std::filesystem::exists(dir / "breaks.csv"));
+  // Resuming a completed run is an input error, not a crash.
+  std::filesystem::remove(dir / "checkpoint.bin");
+  EXPECT_EQ(cgdem_cli("run --resume " + dir.string()).status, 2);
+}
+
+}  // namespace
+}  // namespace cgdem
