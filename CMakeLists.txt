@@ -35,6 +35,8 @@ endif()
 
 # The library: physics, state, preparation, analysis, I/O. No CLI inside.
 file(GLOB_RECURSE CGDEM_CORE_SOURCES CONFIGURE_DEPENDS src/cgdem/*.cpp)
+# The MPI part of `cgdem sweep` (study/mpi_*.cpp) is built only with MPI, below.
+list(FILTER CGDEM_CORE_SOURCES EXCLUDE REGEX "/study/mpi_[^/]*\\.cpp$")
 add_library(cgdem_core STATIC ${CGDEM_CORE_SOURCES})
 target_include_directories(cgdem_core PUBLIC src)
 target_include_directories(cgdem_core SYSTEM PRIVATE ${VORO_INCLUDE})
@@ -49,6 +51,19 @@ file(GLOB CGDEM_APP_SOURCES CONFIGURE_DEPENDS apps/cgdem/*.cpp)
 add_executable(cgdem ${CGDEM_APP_SOURCES})
 target_compile_options(cgdem PRIVATE ${CGDEM_WARNINGS})
 target_link_libraries(cgdem PRIVATE cgdem_core CLI11::CLI11)
+
+# Sweeps over the processes of mpirun (OpenMPI): on when MPI is found. Only the
+# front end links MPI; the library and the tests do not need it.
+find_package(MPI QUIET COMPONENTS CXX)
+option(CGDEM_MPI "Spread `cgdem sweep` over the processes of mpirun (needs MPI)" ${MPI_CXX_FOUND})
+if(CGDEM_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  add_library(cgdem_mpi STATIC src/cgdem/study/mpi_sweep.cpp)
+  target_compile_options(cgdem_mpi PRIVATE ${CGDEM_WARNINGS})
+  target_link_libraries(cgdem_mpi PUBLIC cgdem_core MPI::MPI_CXX)
+  target_link_libraries(cgdem PRIVATE cgdem_mpi)
+  target_compile_definitions(cgdem PRIVATE CGDEM_HAVE_MPI=1)
+endif()
 
 if(CGDEM_BUILD_TESTS)
   enable_testing()

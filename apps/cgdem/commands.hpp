@@ -32,5 +32,7 @@ void add_pack_command(CLI::App& app, int& status);
 void add_run_command(CLI::App& app, int& status);
 void add_bench_command(CLI::App& app, int& status);
 void add_analyze_command(CLI::App& app, int& status);
+void add_sweep_command(CLI::App& app, int& status);
+void add_report_command(CLI::App& app, int& status);
 
 }  // namespace cgdem::cli

@@ -20,6 +20,8 @@ int main(int argc, char** argv) {
   cgdem::cli::add_run_command(app, status);
   cgdem::cli::add_bench_command(app, status);
   cgdem::cli::add_analyze_command(app, status);
+  cgdem::cli::add_sweep_command(app, status);
+  cgdem::cli::add_report_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,0 +1,228 @@
+/// `cgdem sweep STUDY --out DIR`: every case of a study (pack, run, analyze),
+/// on this machine or over the processes of mpirun; `cgdem sweep --status DIR`.
+
+#include <fcntl.h>
+#include <fmt/chrono.h>
+#include <fmt/core.h>
+#include <sys/file.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <csignal>
+#include <ctime>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+
+#include "cgdem/core/error.hpp"
+#include "cgdem/study/mpi_sweep.hpp"
+#include "cgdem/study/report.hpp"
+#include "cgdem/study/study.hpp"
+#include "cgdem/study/sweep.hpp"
+#include "commands.hpp"
+
+namespace cgdem::cli {
+
+namespace {
+
+namespace fs = std::filesystem;
+
+volatile std::sig_atomic_t g_sweep_interrupt = 0;
+
+extern "C" void on_sweep_signal(int) { g_sweep_interrupt = 1; }
+
+std::mutex g_log_mutex;
+
+void log_line(const std::string& who, const std::string& line) {
+  const std::lock_guard<std::mutex> lock(g_log_mutex);
+  const std::time_t t = std::time(nullptr);
+  char stamp[16] = {};
+  std::strftime(stamp, sizeof stamp, "%H:%M:%S", std::localtime(&t));
+  fmt::print("[{}{}] {}\n", stamp, who, line);
+  std::fflush(stdout);
+}
+
+std::string clock_text(double s) {
+  if (s < 0) return "-";
+  const auto t = static_cast<long>(s + 0.5);
+  return t >= 3600 ? fmt::format("{}:{:02d}:{:02d}", t / 3600, (t / 60) % 60, t % 60)
+                   : fmt::format("{}:{:02d}", t / 60, t % 60);
+}
+
+int print_status(const fs::path& dir) {
+  const auto list = study::sweep_status(dir);
+  std::size_t done = 0, running = 0, waiting = 0, interrupted = 0, failed = 0;
+  for (const auto& s : list) {
+    done += s.state == "done";
+    running += s.state == "running";
+    waiting += s.state == "waiting" || s.state == "interrupted";
+    interrupted += s.state == "interrupted";
+    failed += s.state == "failed";
+  }
+  fmt::print("sweep {}: {} cases: {} done, {} running, {} waiting ({} of them interrupted), {} failed\n",
+             dir.string(), list.size(), done, running, waiting, interrupted, failed);
+  std::size_t width = 4;
+  for (const auto& s : list) width = std::max(width, s.name.size());
+  for (const auto& s : list) {
+    std::string detail;
+    if (s.state == "running") {
+      detail = s.phase == "run" ? fmt::format("run  strain {:.4f}/{:.4f}  ETA {}", s.strain, s.final_strain,
+                                              clock_text(s.eta_seconds))
+                                : s.phase;
+      detail += "  (" + s.worker + ")";
+    } else if (s.state == "interrupted") {
+      detail = fmt::format("checkpoint; strain {:.4f}", s.strain);
+    } else if (s.state == "failed") {
+      detail = s.message;
+    }
+    fmt::print("  {:<{}}  {:<11}  {}\n", s.name, width, s.state, detail);
+  }
+  return kOk;
+}
+
+/// Holds an exclusive lock on DIR/sweep.lock for the life of the process, so
+/// that two sweeps never work on one directory at once.
+void lock_directory(const fs::path& out) {
+  fs::create_directories(out);
+  const fs::path lock = out / "sweep.lock";
+  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT, 0644);
+  if (fd < 0) throw InputError("cannot open " + lock.string());
+  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    ::close(fd);
+    throw InputError(fmt::format("another `cgdem sweep` is working on {} (see cgdem sweep --status {})",
+                                 out.string(), out.string()));
+  }
+  // The descriptor stays open (and locked) until the process exits.
+}
+
+}  // namespace
+
+void add_sweep_command(CLI::App& app, int& status) {
+  struct Options {
+    ConfigOptions config;
+    std::string out;
+    std::string status_dir;
+    int jobs = 0;
+    int threads = 0;
+    bool no_report = false;
+    bool no_figures = false;
+    bool build_info = false;
+    std::string python = "/usr/bin/python3";
+  };
+  auto o = std::make_shared<Options>();
+  auto* cmd = app.add_subcommand(
+      "sweep", "Run every case of a study (pack, run, analyze) into DIR/cases/<name>, skipping finished "
+               "cases and resuming interrupted ones; under mpirun, spread over the ranks");
+  cmd->add_option("study", o->config.file, "Study file: a configuration plus [sweep] \"section.key\" = [values]");
+  cmd->add_option("--set", o->config.sets, "Override a key of every case: --set section.key=value (repeatable)");
+  cmd->add_option("--out", o->out, "Sweep directory");
+  cmd->add_option("--status", o->status_dir, "Show the state of the sweep in DIR (done, running, waiting) and exit");
+  cmd->add_option("--jobs", o->jobs, "Cases at a time on this machine without MPI (default: the cores / --threads)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o->threads, "OpenMP threads per case (default: the cores / cases at a time)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-report", o->no_report, "Do not write DIR/report at the end");
+  cmd->add_flag("--no-figures", o->no_figures, "Report without figures");
+  cmd->add_option("--python", o->python, "Python interpreter for the report's figures")->capture_default_str();
+  cmd->add_flag("--build-info", o->build_info, "Print whether this cgdem can use MPI, and exit");
+  cmd->callback([o, &status] {
+#ifdef CGDEM_HAVE_MPI
+    constexpr bool kMpi = true;
+#else
+    constexpr bool kMpi = false;
+#endif
+    if (o->build_info) {
+      fmt::print("mpi: {}\n", kMpi ? "yes" : "no");
+      status = kOk;
+      return;
+    }
+    if (!o->status_dir.empty()) {
+      status = print_status(o->status_dir);
+      return;
+    }
+    if (o->config.file.empty()) throw CLI::RequiredError("study (or --status DIR)");
+    if (o->out.empty()) throw CLI::RequiredError("--out");
+    const study::Study st = study::load_study(o->config.file, o->config.sets);
+    std::signal(SIGINT, on_sweep_signal);
+    std::signal(SIGTERM, on_sweep_signal);
+    const fs::path out = o->out;
+    study::CaseRunOptions ro;
+    ro.interrupt = &g_sweep_interrupt;
+    ro.cgdem_exe = fs::read_symlink("/proc/self/exe");
+    const auto t0 = std::chrono::steady_clock::now();
+
+    study::SweepCounts counts;
+    bool root = true;
+    const int mpi_size = study::mpi_size_from_environment();
+    if (mpi_size > 1) {
+#ifdef CGDEM_HAVE_MPI
+      const char* r = std::getenv("OMPI_COMM_WORLD_RANK");
+      const std::string who = std::string(" rank ") + (r ? r : "?");
+      ro.log = [who](const std::string& line) { log_line(who, line); };
+      if (std::string(r ? r : "0") == "0") lock_directory(out);
+      const study::MpiSweepResult m = study::run_sweep_mpi(st, out, ro, o->threads);
+      root = m.root;
+      counts = m.counts;
+#else
+      throw InputError(fmt::format("started by mpirun with {} processes, but this cgdem was built without MPI "
+                                   "(cgdem sweep --build-info); run it without mpirun",
+                                   mpi_size));
+#endif
+    } else {
+      ro.log = [](const std::string& line) { log_line("", line); };
+      lock_directory(out);
+      const std::vector<std::size_t> pending = study::prepare_sweep(st, out);
+      const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+      // Cases in parallel, one thread each by default: the cases are independent,
+      // so this uses the cores better than threads inside one case.
+      int jobs = o->jobs > 0 ? o->jobs : std::max(1, cores / std::max(1, o->threads));
+      jobs = std::max(1, std::min<int>(jobs, static_cast<int>(pending.size())));
+      ro.threads = o->threads > 0 ? o->threads : std::max(1, cores / jobs);
+      ro.worker = fmt::format("pid {}", static_cast<long>(::getpid()));
+      ro.log(fmt::format("{} cases, {} to do, {} at a time with {} threads each -> {}", st.cases.size(),
+                         pending.size(), jobs, ro.threads, out.string()));
+      std::atomic<std::size_t> next{0};
+      counts = study::run_cases(
+          st, out,
+          [&]() -> std::optional<std::size_t> {
+            const std::size_t k = next.fetch_add(1);
+            if (k >= pending.size()) return std::nullopt;
+            return pending[k];
+          },
+          jobs, ro);
+    }
+    if (!root) {
+      status = g_sweep_interrupt ? 130 : kOk;
+      return;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const auto list = study::sweep_status(out);
+    const auto finished = std::count_if(list.begin(), list.end(),
+                                        [](const auto& s) { return s.state == "done" || s.state == "failed"; });
+    const auto failed = std::count_if(list.begin(), list.end(), [](const auto& s) { return s.state == "failed"; });
+    fmt::print("sweep: {} of {} cases finished ({} failed); this session {} complete, {} failed, {} interrupted; "
+               "{:.1f} s\n",
+               finished, list.size(), failed, counts.complete, counts.failed, counts.interrupted, wall);
+    if (g_sweep_interrupt || finished < static_cast<long>(list.size())) {
+      fmt::print("sweep interrupted: continue with the same command (finished cases are kept, the others "
+                 "resume from their checkpoints)\n");
+      status = 130;
+      return;
+    }
+    if (!o->no_report) {
+      const study::Report rep = study::build_report(out);
+      study::ReportOptions opt;
+      opt.figures = !o->no_figures;
+      opt.python = o->python;
+      const std::string fig = study::write_report(out, rep, opt);
+      fmt::print("report: xi = {:.4g} +- {:.2g}, alpha = {:.4g} +- {:.2g}; figures {} -> {}\n",
+                 rep.modulus_fit.exponent, rep.modulus_fit.exponent_err, rep.peak_fit.exponent,
+                 rep.peak_fit.exponent_err, fig, (out / "report" / "report.md").string());
+    }
+    status = failed > 0 ? kFailure : kOk;
+  });
+}
+
+}  // namespace cgdem::cli

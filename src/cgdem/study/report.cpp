@@ -1,0 +1,463 @@
+#include "cgdem/study/report.hpp"
+
+#include <fmt/format.h>
+#include <sys/wait.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <limits>
+#include <nlohmann/json.hpp>
+#include <optional>
+#include <source_location>
+
+#include "cgdem/core/error.hpp"
+#include "cgdem/io/atomic_file.hpp"
+#include "cgdem/version.hpp"
+
+namespace cgdem::study {
+
+namespace fs = std::filesystem;
+using json = nlohmann::json;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+/// Resamples of the bootstrap over seeds, and the generator's seed (fixed:
+/// the report is a function of the cases only). 2000 resamples put the
+/// Monte-Carlo error of the bootstrap standard deviation at about 1.6 %.
+constexpr std::size_t kBootstrapResamples = 2000;
+constexpr std::uint64_t kBootstrapSeed = 20240601;
+
+std::optional<json> read_json(const fs::path& path) {
+  std::error_code ec;
+  if (!fs::exists(path, ec)) return std::nullopt;
+  try {
+    return json::parse(read_file(path));
+  } catch (const std::exception&) {
+    return std::nullopt;
+  }
+}
+
+/// A number of `j` at `key` ("a.b" descends), NaN if missing or null.
+double number(const std::optional<json>& j, const std::string& key) {
+  if (!j) return kNaN;
+  const json* p = &*j;
+  std::size_t start = 0;
+  for (;;) {
+    const auto dot = key.find('.', start);
+    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    if (!p->is_object() || !p->contains(part)) return kNaN;
+    p = &(*p)[part];
+    if (dot == std::string::npos) break;
+    start = dot + 1;
+  }
+  return p->is_number() ? p->get<double>() : kNaN;
+}
+
+std::string text(const std::optional<json>& j, const std::string& key, const std::string& dflt,
+                 const std::string& sub = "") {
+  if (!j || !j->is_object() || !j->contains(key)) return dflt;
+  const json& v = (*j)[key];
+  if (!sub.empty()) {
+    if (!v.is_object() || !v.contains(sub) || !v[sub].is_string()) return dflt;
+    return v[sub].get<std::string>();
+  }
+  return v.is_string() ? v.get<std::string>() : dflt;
+}
+
+/// NaN as JSON null.
+json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+json mean_std_json(const MeanStd& m) { return {{"mean", num(m.mean)}, {"std", num(m.std)}, {"n", m.n}}; }
+
+std::string fmt_num(double v, int digits = 4) {
+  return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string("-");
+}
+std::string fmt_ms(const MeanStd& m, int digits = 4) {
+  if (m.n == 0) return "-";
+  return m.n < 2 ? fmt_num(m.mean, digits) : fmt_num(m.mean, digits) + " +- " + fmt_num(m.std, 2);
+}
+
+json fit_json(const PowerLawFit& f, const BootstrapResult& b) {
+  return {{"exponent", num(f.exponent)},
+          {"exponent_err_fit", num(f.exponent_err)},
+          {"exponent_err_bootstrap", num(b.exponent_std)},
+          {"bootstrap_resamples", b.resamples},
+          {"prefactor", num(std::exp(f.log_prefactor))},
+          {"log_prefactor", num(f.log_prefactor)},
+          {"log_prefactor_err", num(f.log_prefactor_err)},
+          {"cov_log_prefactor_exponent", num(f.covariance)},
+          {"r_squared", num(f.r_squared)},
+          {"n_points", f.n}};
+}
+
+std::string shell_quote(const std::string& s) {
+  std::string q = "'";
+  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return q + "'";
+}
+
+/// python/plot_report.py: $CGDEM_REPORT_SCRIPT, beside the executable, or in
+/// the source tree this file was compiled from.
+fs::path find_script(const fs::path& given) {
+  if (!given.empty()) return given;
+  if (const char* env = std::getenv("CGDEM_REPORT_SCRIPT")) return env;
+  std::vector<fs::path> candidates;
+  std::error_code ec;
+  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
+  if (!ec) {
+    const fs::path d = exe.parent_path();
+    candidates.push_back(d / ".." / "share" / "cgdem" / "plot_report.py");
+    candidates.push_back(d / "python" / "plot_report.py");
+    candidates.push_back(d / ".." / "python" / "plot_report.py");
+  }
+  // src/cgdem/study/report.cpp -> <source>/python/plot_report.py
+  const fs::path self = std::source_location::current().file_name();
+  candidates.push_back(self.parent_path().parent_path().parent_path().parent_path() / "python" /
+                       "plot_report.py");
+  for (const auto& c : candidates) {
+    if (fs::exists(c, ec)) return fs::weakly_canonical(c, ec);
+  }
+  return {};
+}
+
+}  // namespace
+
+std::string phi_key(double phi) { return fmt::format("{}", phi); }
+
+MeanStd mean_std(const std::vector<double>& v) {
+  MeanStd m;
+  m.mean = m.std = kNaN;
+  double s = 0.0;
+  for (double x : v) {
+    if (std::isfinite(x)) {
+      s += x;
+      ++m.n;
+    }
+  }
+  if (m.n == 0) return m;
+  m.mean = s / static_cast<double>(m.n);
+  if (m.n < 2) return m;
+  double ss = 0.0;
+  for (double x : v) {
+    if (std::isfinite(x)) ss += (x - m.mean) * (x - m.mean);
+  }
+  m.std = std::sqrt(ss / static_cast<double>(m.n - 1));
+  return m;
+}
+
+Report build_report(const fs::path& dir) {
+  const auto index = read_json(dir / "cases.json");
+  if (!index || !index->contains("cases")) {
+    throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", dir.string()));
+  }
+  Report r;
+  for (const auto& c : index->at("cases")) {
+    CaseRecord rec;
+    rec.name = c.at("name").get<std::string>();
+    rec.values_json = c.value("values", json::object()).dump();
+    const fs::path cd = dir / "cases" / rec.name;
+    const auto done = read_json(cd / "case.json");
+    rec.status = done ? done->value("status", "failed") : "unfinished";
+    rec.message = done ? done->value("message", "") : "";
+    const auto sample = read_json(cd / "sample" / "sample.json");
+    const auto run = read_json(cd / "summary.json");
+    const auto an = read_json(cd / "analysis" / "summary.json");
+    rec.run_status = text(run, "status", "");
+    rec.phi_target = number(sample, "target_packing_fraction");
+    rec.seed = static_cast<long long>(number(sample, "seed"));
+    rec.n_particles = number(sample, "n_particles");
+    rec.packing_fraction = number(sample, "packing_fraction");
+    rec.z = number(sample, "mean_bonds_per_particle");
+    rec.z_phi = rec.z * rec.packing_fraction;
+    rec.final_strain = number(run, "final_strain");
+    rec.youngs_modulus_mpa = number(an, "youngs_modulus_mpa");
+    rec.youngs_modulus_stderr_mpa = number(an, "youngs_modulus_stderr_mpa");
+    rec.peak_stress_mpa = number(an, "peak_stress_mpa");
+    rec.peak_strain = number(an, "peak_strain");
+    rec.post_peak_drop = number(an, "post_peak_drop");
+    rec.failure_mode = text(an, "failure_mode", "undetermined");
+    rec.dilatancy_sign = text(an, "dilatancy", "unknown", "sign");
+    rec.dilatancy_change = number(an, "dilatancy.median_change");
+    rec.dilatancy_threshold = number(an, "dilatancy.threshold");
+    if (rec.status != "complete") {
+      // Unfinished and failed cases enter the list, not the statistics.
+      rec.youngs_modulus_mpa = rec.peak_stress_mpa = rec.dilatancy_change = kNaN;
+      if (rec.status == "unfinished") r.notes.push_back("case " + rec.name + " is not finished");
+      if (rec.status == "failed") r.notes.push_back("case " + rec.name + " failed: " + rec.message);
+    }
+    r.cases.push_back(std::move(rec));
+  }
+  // Groups by packing fraction (the seeds, and any other axis, are its realizations).
+  for (std::size_t i = 0; i < r.cases.size(); ++i) {
+    const CaseRecord& c = r.cases[i];
+    if (c.status != "complete" || !std::isfinite(c.phi_target)) continue;
+    auto it = std::find_if(r.groups.begin(), r.groups.end(), [&](const PhiGroup& g) { return g.phi == c.phi_target; });
+    if (it == r.groups.end()) {
+      r.groups.push_back(PhiGroup{});
+      r.groups.back().phi = c.phi_target;
+      it = r.groups.end() - 1;
+    }
+    it->cases.push_back(i);
+  }
+  std::sort(r.groups.begin(), r.groups.end(), [](const PhiGroup& a, const PhiGroup& b) { return a.phi < b.phi; });
+  for (auto& g : r.groups) {
+    auto col = [&](auto field) {
+      std::vector<double> v;
+      for (auto i : g.cases) v.push_back(field(r.cases[i]));
+      return mean_std(v);
+    };
+    g.n_particles = col([](const CaseRecord& c) { return c.n_particles; });
+    g.packing_fraction = col([](const CaseRecord& c) { return c.packing_fraction; });
+    g.z = col([](const CaseRecord& c) { return c.z; });
+    g.z_phi = col([](const CaseRecord& c) { return c.z_phi; });
+    g.modulus_mpa = col([](const CaseRecord& c) { return c.youngs_modulus_mpa; });
+    g.peak_stress_mpa = col([](const CaseRecord& c) { return c.peak_stress_mpa; });
+    g.dilatancy_change = col([](const CaseRecord& c) { return c.dilatancy_change; });
+    std::size_t best = 0;
+    for (auto i : g.cases) ++g.mode_counts[r.cases[i].failure_mode];
+    for (const auto& [mode, n] : g.mode_counts) {
+      if (mode == "undetermined") continue;
+      if (n > best) {
+        best = n;
+        g.mode = mode;
+      } else if (n == best) {
+        g.mode = "mixed";
+      }
+    }
+    if (best == 0) g.mode = "undetermined";
+    // The threshold of the per-case analysis (the largest, if they differ).
+    double thr = 0.0;
+    for (auto i : g.cases) {
+      if (std::isfinite(r.cases[i].dilatancy_threshold)) thr = std::max(thr, r.cases[i].dilatancy_threshold);
+    }
+    const double mc = g.dilatancy_change.mean;
+    g.dilatancy_sign = !std::isfinite(mc) ? "unknown"
+                       : mc < -thr        ? "dilatant"
+                       : mc > thr         ? "compactant"
+                                          : "none";
+  }
+  for (std::size_t k = 1; k < r.groups.size(); ++k) {
+    const PhiGroup& a = r.groups[k - 1];
+    const PhiGroup& b = r.groups[k];
+    if (a.mode != b.mode) r.mode_changes.push_back({a.phi, b.phi, a.mode, b.mode});
+    const double ca = a.dilatancy_change.mean, cb = b.dilatancy_change.mean;
+    if (std::isfinite(ca) && std::isfinite(cb) && ((ca < 0.0 && cb > 0.0) || (ca > 0.0 && cb < 0.0))) {
+      r.dilatancy_sign_changes.push_back(a.phi + (0.0 - ca) * (b.phi - a.phi) / (cb - ca));
+    }
+  }
+  // The power laws, over every complete case.
+  std::vector<double> x, e, s;
+  std::vector<std::vector<std::size_t>> groups;
+  for (const auto& g : r.groups) {
+    groups.emplace_back();
+    for (auto i : g.cases) {
+      groups.back().push_back(x.size());
+      x.push_back(r.cases[i].z_phi);
+      e.push_back(r.cases[i].youngs_modulus_mpa);
+      s.push_back(r.cases[i].peak_stress_mpa);
+    }
+  }
+  r.modulus_fit = fit_power_law(x, e);
+  r.peak_fit = fit_power_law(x, s);
+  r.modulus_bootstrap = bootstrap_power_law(x, e, groups, kBootstrapResamples, kBootstrapSeed);
+  r.peak_bootstrap = bootstrap_power_law(x, s, groups, kBootstrapResamples, kBootstrapSeed + 1);
+  if (r.groups.size() < 3) r.notes.push_back("fewer than 3 packing fractions: the exponents are poorly constrained");
+  for (const auto& c : r.cases) {
+    if (c.status == "complete" && std::isfinite(c.peak_strain) && std::isfinite(c.final_strain) &&
+        !(c.post_peak_drop > 0.0)) {
+      r.notes.push_back("case " + c.name + ": no drop after the largest stress; sigma_p is the largest "
+                        "stress up to the final strain, not a peak");
+    }
+  }
+  return r;
+}
+
+std::string write_report(const fs::path& dir, const Report& r, const ReportOptions& options) {
+  const fs::path out = dir / "report";
+  fs::create_directories(out / "figures");
+  // summary.json -----------------------------------------------------------
+  json j;
+  j["program"] = "cgdem report";
+  j["version"] = kVersion;
+  j["n_cases"] = r.cases.size();
+  j["n_complete"] = std::count_if(r.cases.begin(), r.cases.end(), [](const CaseRecord& c) { return c.status == "complete"; });
+  json cases = json::array();
+  for (const auto& c : r.cases) {
+    cases.push_back({{"name", c.name},
+                     {"values", json::parse(c.values_json)},
+                     {"status", c.status},
+                     {"run_status", c.run_status},
+                     {"phi_target", num(c.phi_target)},
+                     {"seed", c.seed},
+                     {"n_particles", num(c.n_particles)},
+                     {"packing_fraction", num(c.packing_fraction)},
+                     {"z", num(c.z)},
+                     {"z_phi", num(c.z_phi)},
+                     {"youngs_modulus_mpa", num(c.youngs_modulus_mpa)},
+                     {"youngs_modulus_stderr_mpa", num(c.youngs_modulus_stderr_mpa)},
+                     {"peak_stress_mpa", num(c.peak_stress_mpa)},
+                     {"peak_strain", num(c.peak_strain)},
+                     {"post_peak_drop", num(c.post_peak_drop)},
+                     {"final_strain", num(c.final_strain)},
+                     {"failure_mode", c.failure_mode},
+                     {"dilatancy_sign", c.dilatancy_sign},
+                     {"dilatancy_change", num(c.dilatancy_change)}});
+  }
+  j["cases"] = cases;
+  json by_phi = json::array();
+  json modes = json::object();
+  for (const auto& g : r.groups) {
+    by_phi.push_back({{"phi", g.phi},
+                      {"n_cases", g.cases.size()},
+                      {"n_particles", mean_std_json(g.n_particles)},
+                      {"packing_fraction", mean_std_json(g.packing_fraction)},
+                      {"z", mean_std_json(g.z)},
+                      {"z_phi", mean_std_json(g.z_phi)},
+                      {"youngs_modulus_mpa", mean_std_json(g.modulus_mpa)},
+                      {"peak_stress_mpa", mean_std_json(g.peak_stress_mpa)},
+                      {"dilatancy_change", mean_std_json(g.dilatancy_change)},
+                      {"dilatancy_sign", g.dilatancy_sign},
+                      {"mode", g.mode},
+                      {"mode_counts", g.mode_counts}});
+    modes[phi_key(g.phi)] = g.mode;
+  }
+  j["by_phi"] = by_phi;
+  j["xi"] = num(r.modulus_fit.exponent);
+  j["xi_err"] = num(r.modulus_fit.exponent_err);
+  j["alpha"] = num(r.peak_fit.exponent);
+  j["alpha_err"] = num(r.peak_fit.exponent_err);
+  j["uncertainty"] =
+      "xi_err and alpha_err: standard errors of the log-log least-squares slopes from the fit "
+      "covariance (residual variance / S_uu); fits.*.exponent_err_bootstrap: standard deviation over "
+      "a bootstrap that resamples the seeds of each packing fraction";
+  j["fits"] = {{"modulus", fit_json(r.modulus_fit, r.modulus_bootstrap)},
+               {"peak_stress", fit_json(r.peak_fit, r.peak_bootstrap)}};
+  j["modes"] = modes;
+  json changes = json::array();
+  for (const auto& m : r.mode_changes) {
+    changes.push_back({{"phi_below", m.phi_below}, {"phi_above", m.phi_above}, {"from", m.from}, {"to", m.to}});
+  }
+  j["mode_changes"] = changes;
+  j["dilatancy_sign_changes"] = r.dilatancy_sign_changes;
+  j["notes"] = r.notes;
+  write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+
+  // CSV ------------------------------------------------------------------------
+  std::string csv =
+      "name,status,phi_target,seed,n_particles,packing_fraction,z,z_phi,youngs_modulus_mpa,"
+      "youngs_modulus_stderr_mpa,peak_stress_mpa,peak_strain,post_peak_drop,final_strain,failure_mode,"
+      "dilatancy_sign,dilatancy_change\n";
+  auto g17 = [](double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("nan"); };
+  for (const auto& c : r.cases) {
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.status, g17(c.phi_target),
+                       c.seed, g17(c.n_particles), g17(c.packing_fraction), g17(c.z), g17(c.z_phi),
+                       g17(c.youngs_modulus_mpa), g17(c.youngs_modulus_stderr_mpa), g17(c.peak_stress_mpa),
+                       g17(c.peak_strain), g17(c.post_peak_drop), g17(c.final_strain), c.failure_mode,
+                       c.dilatancy_sign, g17(c.dilatancy_change));
+  }
+  write_file_atomic(out / "cases.csv", csv);
+  std::string bcsv =
+      "phi,n_cases,n_particles_mean,n_particles_std,packing_fraction_mean,packing_fraction_std,z_mean,z_std,"
+      "z_phi_mean,z_phi_std,youngs_modulus_mpa_mean,youngs_modulus_mpa_std,peak_stress_mpa_mean,"
+      "peak_stress_mpa_std,dilatancy_change_mean,dilatancy_change_std,dilatancy_sign,mode\n";
+  for (const auto& g : r.groups) {
+    bcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g17(g.phi), g.cases.size(),
+                        g17(g.n_particles.mean), g17(g.n_particles.std), g17(g.packing_fraction.mean),
+                        g17(g.packing_fraction.std), g17(g.z.mean), g17(g.z.std), g17(g.z_phi.mean),
+                        g17(g.z_phi.std), g17(g.modulus_mpa.mean), g17(g.modulus_mpa.std),
+                        g17(g.peak_stress_mpa.mean), g17(g.peak_stress_mpa.std), g17(g.dilatancy_change.mean),
+                        g17(g.dilatancy_change.std), g.dilatancy_sign, g.mode);
+  }
+  write_file_atomic(out / "by_phi.csv", bcsv);
+
+  // report.md ---------------------------------------------------------------------
+  std::string md;
+  md += "# Study report\n\n";
+  md += fmt::format("cgdem {}. {} cases, {} complete. Means +- standard deviations over the realizations "
+                    "(seeds) of each packing fraction; stresses in MPa.\n\n",
+                    kVersion, r.cases.size(), j["n_complete"].get<long>());
+  md += "## Particles and bonds against phi\n\n";
+  md += "| phi (target) | cases | N | phi (measured) | Z | Z phi |\n|---|---|---|---|---|---|\n";
+  for (const auto& g : r.groups) {
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", phi_key(g.phi), g.cases.size(), fmt_ms(g.n_particles, 5),
+                      fmt_ms(g.packing_fraction), fmt_ms(g.z), fmt_ms(g.z_phi));
+  }
+  md += "\n## Stiffness and strength against Z phi\n\n";
+  md += "| phi | Z phi | E (MPa) | sigma_p (MPa) |\n|---|---|---|---|\n";
+  for (const auto& g : r.groups) {
+    md += fmt::format("| {} | {} | {} | {} |\n", phi_key(g.phi), fmt_ms(g.z_phi), fmt_ms(g.modulus_mpa),
+                      fmt_ms(g.peak_stress_mpa));
+  }
+  auto fit_line = [&](const char* what, const char* sym, const PowerLawFit& f, const BootstrapResult& b) {
+    return fmt::format("- {} ~ (Z phi)^{}: **{} = {} +- {}** (fit covariance; bootstrap over seeds: +- {}), "
+                       "prefactor {} MPa, R^2 = {}, {} cases\n",
+                       what, sym, sym, fmt_num(f.exponent), fmt_num(f.exponent_err, 2), fmt_num(b.exponent_std, 2),
+                       fmt_num(std::exp(f.log_prefactor)), fmt_num(f.r_squared, 3), f.n);
+  };
+  md += "\n" + fit_line("E", "xi", r.modulus_fit, r.modulus_bootstrap);
+  md += fit_line("sigma_p", "alpha", r.peak_fit, r.peak_bootstrap);
+  md += "\nThe exponents are least-squares slopes of ln y against ln(Z phi) over every complete case. "
+        "The first uncertainty is the standard error from the fit covariance (residual variance over "
+        "the spread of ln(Z phi)); the second resamples the seeds of each packing fraction with "
+        "replacement (" + std::to_string(kBootstrapResamples) + " resamples) and refits.\n";
+  md += "\n## Failure mode\n\n| phi | mode | counts |\n|---|---|---|\n";
+  for (const auto& g : r.groups) {
+    std::string counts;
+    for (const auto& [m, n] : g.mode_counts) counts += (counts.empty() ? "" : ", ") + fmt::format("{} {}", m, n);
+    md += fmt::format("| {} | {} | {} |\n", phi_key(g.phi), g.mode, counts);
+  }
+  if (r.mode_changes.empty()) {
+    md += "\nThe mode does not change over the packing fractions studied.\n";
+  } else {
+    md += "\n";
+    for (const auto& m : r.mode_changes) {
+      md += fmt::format("- between phi = {} and {}: {} -> {}\n", phi_key(m.phi_below), phi_key(m.phi_above), m.from, m.to);
+    }
+  }
+  md += "\n## Dilatancy\n\nChange of the median local packing fraction over the run (negative: dilatant).\n\n";
+  md += "| phi | change | sign |\n|---|---|---|\n";
+  for (const auto& g : r.groups) {
+    md += fmt::format("| {} | {} | {} |\n", phi_key(g.phi), fmt_ms(g.dilatancy_change, 3), g.dilatancy_sign);
+  }
+  if (r.dilatancy_sign_changes.empty()) {
+    md += "\nThe sign does not change over the packing fractions studied.\n";
+  } else {
+    for (double p : r.dilatancy_sign_changes) md += fmt::format("\n- the sign changes at phi = {:.4f} (interpolated)\n", p);
+  }
+  md += "\n## Figures\n\n";
+  for (const char* f : {"stress_strain", "power_laws", "mode_map", "dilatancy", "n_z_phi"}) {
+    md += fmt::format("![{}](figures/{}.png)\n\n", f, f);
+  }
+  md += "## Cases\n\n| case | status | N | phi | Z | E (MPa) | sigma_p (MPa) | mode | dilatancy |\n"
+        "|---|---|---|---|---|---|---|---|---|\n";
+  for (const auto& c : r.cases) {
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.name, c.status, fmt_num(c.n_particles, 6),
+                      fmt_num(c.packing_fraction), fmt_num(c.z), fmt_num(c.youngs_modulus_mpa),
+                      fmt_num(c.peak_stress_mpa), c.failure_mode, c.dilatancy_sign);
+  }
+  if (!r.notes.empty()) {
+    md += "\n## Notes\n\n";
+    for (const auto& n : r.notes) md += "- " + n + "\n";
+  }
+  write_file_atomic(out / "report.md", md);
+
+  // Figures --------------------------------------------------------------------------
+  if (!options.figures) return "skipped (--no-figures)";
+  const fs::path script = find_script(options.plot_script);
+  std::error_code ec;
+  if (script.empty()) return "skipped: python/plot_report.py not found (set CGDEM_REPORT_SCRIPT)";
+  if (!fs::exists(options.python, ec)) return "skipped: " + options.python + " not found";
+  const std::string cmd = shell_quote(options.python) + " " + shell_quote(script.string()) + " " +
+                          shell_quote(dir.string());
+  std::fflush(stdout);
+  const int rc = std::system(cmd.c_str());
+  const int code = rc == -1 ? -1 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 128);
+  if (code == 0) return "written by " + script.string();
+  if (code == 3) return "skipped: " + options.python + " has no numpy/matplotlib";
+  throw std::runtime_error(fmt::format("{} exited with status {}", script.string(), code));
+}
+
+}  // namespace cgdem::study
