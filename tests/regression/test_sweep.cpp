@@ -140,7 +140,9 @@ TEST(Sweep, MpiGivesTheSameReportAsOneMachine) {
   if (info.out.find("mpi: yes") == std::string::npos) GTEST_SKIP() << "cgdem was built without MPI";
   const fs::path dir = scratch("mpi");
   const fs::path study = write_study(dir);
-  const Result one = sh(cgdem() + " sweep " + study.string() + " --no-figures --jobs 2 --threads 1 --out " +
+  // One case at a time with 2 threads here, one thread per rank there: neither
+  // the distribution nor the thread count may change a byte.
+  const Result one = sh(cgdem() + " sweep " + study.string() + " --no-figures --jobs 1 --threads 2 --out " +
                             (dir / "one").string(),
                         dir / "log1");
   ASSERT_EQ(one.status, 0) << one.out;
