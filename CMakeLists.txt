@@ -10,7 +10,7 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 
 option(CGDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(CGDEM_NATIVE "Optimise for the build machine (-march=native; results stay bit-identical: no FP contraction in ISO C++ mode)" ON)
+option(CGDEM_NATIVE "Optimise for the build machine (-march=native; no FMA contraction: -ffp-contract=off)" ON)
 option(CGDEM_BUILD_TESTS "Build the tests" ON)
 option(CGDEM_BUILD_BENCH "Build the benchmarks" ON)
 
@@ -24,7 +24,9 @@ find_path(VORO_INCLUDE voro++/voro++.hh REQUIRED)
 
 set(CGDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conversion)
 # sqrt without errno and no trapping math: the same IEEE results, fewer branches in the pair loop.
-set(CGDEM_FLAGS -fno-math-errno -fno-trapping-math)
+# No contraction of a*b+c into FMA: GCC contracts by default even in ISO C++ mode, and then
+# the result of an inlined formula can depend on where it was inlined and on -march.
+set(CGDEM_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off)
 if(CGDEM_SANITIZE)
   list(APPEND CGDEM_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)

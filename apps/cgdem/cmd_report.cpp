@@ -19,12 +19,18 @@ void add_report_command(CLI::App& app, int& status) {
     std::string plot_script;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("report", "Aggregate the cases of a sweep: N and Z against phi, power laws of E "
-                                           "and sigma_p against Z phi, failure modes, dilatancy, figures");
-  cmd->add_option("dir", o->dir, "Sweep directory of `cgdem sweep`")->required()->check(CLI::ExistingDirectory);
+  auto* cmd =
+      app.add_subcommand("report",
+                         "Aggregate the cases of a sweep: N and Z against phi, power laws of E "
+                         "and sigma_p against Z phi, failure modes, dilatancy, figures");
+  cmd->add_option("dir", o->dir, "Sweep directory of `cgdem sweep`")
+      ->required()
+      ->check(CLI::ExistingDirectory);
   cmd->add_flag("--no-figures", o->no_figures, "Write the data and report.md only");
-  cmd->add_option("--python", o->python, "Python interpreter for the figures")->capture_default_str();
-  cmd->add_option("--plot-script", o->plot_script, "The plotting script (default: python/plot_report.py)");
+  cmd->add_option("--python", o->python, "Python interpreter for the figures")
+      ->capture_default_str();
+  cmd->add_option("--plot-script", o->plot_script,
+                  "The plotting script (default: python/plot_report.py)");
   cmd->callback([o, &status] {
     const study::Report r = study::build_report(o->dir);
     study::ReportOptions opt;
@@ -34,23 +40,30 @@ void add_report_command(CLI::App& app, int& status) {
     const std::string fig = study::write_report(o->dir, r, opt);
     std::size_t complete = 0;
     for (const auto& c : r.cases) complete += c.status == "complete";
-    fmt::print("report of {}: {} cases, {} complete, {} packing fractions\n", o->dir, r.cases.size(), complete,
-               r.groups.size());
-    fmt::print("  E       ~ (Z phi)^xi:    xi    = {:.4g} +- {:.2g} (fit), +- {:.2g} (bootstrap over seeds)\n",
-               r.modulus_fit.exponent, r.modulus_fit.exponent_err, r.modulus_bootstrap.exponent_std);
-    fmt::print("  sigma_p ~ (Z phi)^alpha: alpha = {:.4g} +- {:.2g} (fit), +- {:.2g} (bootstrap over seeds)\n",
-               r.peak_fit.exponent, r.peak_fit.exponent_err, r.peak_bootstrap.exponent_std);
+    fmt::print("report of {}: {} cases, {} complete, {} packing fractions\n", o->dir,
+               r.cases.size(), complete, r.groups.size());
+    fmt::print(
+        "  E       ~ (Z phi)^xi:    xi    = {:.4g} +- {:.2g} (fit), +- {:.2g} (bootstrap over "
+        "seeds)\n",
+        r.modulus_fit.exponent, r.modulus_fit.exponent_err, r.modulus_bootstrap.exponent_std);
+    fmt::print(
+        "  sigma_p ~ (Z phi)^alpha: alpha = {:.4g} +- {:.2g} (fit), +- {:.2g} (bootstrap over "
+        "seeds)\n",
+        r.peak_fit.exponent, r.peak_fit.exponent_err, r.peak_bootstrap.exponent_std);
     for (const auto& g : r.groups) {
-      fmt::print("  phi {}: N {:.0f}, Z {:.3f}, E {:.4g} MPa, sigma_p {:.4g} MPa, mode {}, {}\n", study::phi_key(g.phi),
-                 g.n_particles.mean, g.z.mean, g.modulus_mpa.mean, g.peak_stress_mpa.mean, g.mode, g.dilatancy_sign);
+      fmt::print("  phi {}: N {:.0f}, Z {:.3f}, E {:.4g} MPa, sigma_p {:.4g} MPa, mode {}, {}\n",
+                 study::phi_key(g.phi), g.n_particles.mean, g.z.mean, g.modulus_mpa.mean,
+                 g.peak_stress_mpa.mean, g.mode, g.dilatancy_sign);
     }
     for (const auto& m : r.mode_changes) {
       fmt::print("  mode changes between phi {} and {}: {} -> {}\n", study::phi_key(m.phi_below),
                  study::phi_key(m.phi_above), m.from, m.to);
     }
-    for (double p : r.dilatancy_sign_changes) fmt::print("  dilatancy changes sign at phi {:.4f}\n", p);
+    for (double p : r.dilatancy_sign_changes)
+      fmt::print("  dilatancy changes sign at phi {:.4f}\n", p);
     for (const auto& n : r.notes) fmt::print("  note: {}\n", n);
-    fmt::print("  figures: {}\n  -> {}\n", fig, (std::filesystem::path(o->dir) / "report" / "report.md").string());
+    fmt::print("  figures: {}\n  -> {}\n", fig,
+               (std::filesystem::path(o->dir) / "report" / "report.md").string());
     status = kOk;
   });
 }

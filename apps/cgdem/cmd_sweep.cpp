@@ -2,7 +2,6 @@
 /// on this machine or over the processes of mpirun; `cgdem sweep --status DIR`.
 
 #include <fcntl.h>
-#include <fmt/chrono.h>
 #include <fmt/core.h>
 #include <sys/file.h>
 #include <unistd.h>
@@ -31,7 +30,9 @@ namespace fs = std::filesystem;
 
 volatile std::sig_atomic_t g_sweep_interrupt = 0;
 
-extern "C" void on_sweep_signal(int) { g_sweep_interrupt = 1; }
+extern "C" void on_sweep_signal(int) {
+  g_sweep_interrupt = 1;
+}
 
 std::mutex g_log_mutex;
 
@@ -61,15 +62,16 @@ int print_status(const fs::path& dir) {
     interrupted += s.state == "interrupted";
     failed += s.state == "failed";
   }
-  fmt::print("sweep {}: {} cases: {} done, {} running, {} waiting ({} of them interrupted), {} failed\n",
-             dir.string(), list.size(), done, running, waiting, interrupted, failed);
+  fmt::print(
+      "sweep {}: {} cases: {} done, {} running, {} waiting ({} of them interrupted), {} failed\n",
+      dir.string(), list.size(), done, running, waiting, interrupted, failed);
   std::size_t width = 4;
   for (const auto& s : list) width = std::max(width, s.name.size());
   for (const auto& s : list) {
     std::string detail;
     if (s.state == "running") {
-      detail = s.phase == "run" ? fmt::format("run  strain {:.4f}/{:.4f}  ETA {}", s.strain, s.final_strain,
-                                              clock_text(s.eta_seconds))
+      detail = s.phase == "run" ? fmt::format("run  strain {:.4f}/{:.4f}  ETA {}", s.strain,
+                                              s.final_strain, clock_text(s.eta_seconds))
                                 : s.phase;
       detail += "  (" + s.worker + ")";
     } else if (s.state == "interrupted") {
@@ -91,8 +93,9 @@ void lock_directory(const fs::path& out) {
   if (fd < 0) throw InputError("cannot open " + lock.string());
   if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
     ::close(fd);
-    throw InputError(fmt::format("another `cgdem sweep` is working on {} (see cgdem sweep --status {})",
-                                 out.string(), out.string()));
+    throw InputError(
+        fmt::format("another `cgdem sweep` is working on {} (see cgdem sweep --status {})",
+                    out.string(), out.string()));
   }
   // The descriptor stays open (and locked) until the process exits.
 }
@@ -113,19 +116,26 @@ void add_sweep_command(CLI::App& app, int& status) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
-      "sweep", "Run every case of a study (pack, run, analyze) into DIR/cases/<name>, skipping finished "
-               "cases and resuming interrupted ones; under mpirun, spread over the ranks");
-  cmd->add_option("study", o->config.file, "Study file: a configuration plus [sweep] \"section.key\" = [values]");
-  cmd->add_option("--set", o->config.sets, "Override a key of every case: --set section.key=value (repeatable)");
+      "sweep",
+      "Run every case of a study (pack, run, analyze) into DIR/cases/<name>, skipping finished "
+      "cases and resuming interrupted ones; under mpirun, spread over the ranks");
+  cmd->add_option("study", o->config.file,
+                  "Study file: a configuration plus [sweep] \"section.key\" = [values]");
+  cmd->add_option("--set", o->config.sets,
+                  "Override a key of every case: --set section.key=value (repeatable)");
   cmd->add_option("--out", o->out, "Sweep directory");
-  cmd->add_option("--status", o->status_dir, "Show the state of the sweep in DIR (done, running, waiting) and exit");
-  cmd->add_option("--jobs", o->jobs, "Cases at a time on this machine without MPI (default: the cores / --threads)")
+  cmd->add_option("--status", o->status_dir,
+                  "Show the state of the sweep in DIR (done, running, waiting) and exit");
+  cmd->add_option("--jobs", o->jobs,
+                  "Cases at a time on this machine without MPI (default: the cores / --threads)")
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", o->threads, "OpenMP threads per case (default: the cores / cases at a time)")
+  cmd->add_option("--threads", o->threads,
+                  "OpenMP threads per case (default: the cores / cases at a time)")
       ->check(CLI::NonNegativeNumber);
   cmd->add_flag("--no-report", o->no_report, "Do not write DIR/report at the end");
   cmd->add_flag("--no-figures", o->no_figures, "Report without figures");
-  cmd->add_option("--python", o->python, "Python interpreter for the report's figures")->capture_default_str();
+  cmd->add_option("--python", o->python, "Python interpreter for the report's figures")
+      ->capture_default_str();
   cmd->add_flag("--build-info", o->build_info, "Print whether this cgdem can use MPI, and exit");
   cmd->callback([o, &status] {
 #ifdef CGDEM_HAVE_MPI
@@ -166,9 +176,10 @@ void add_sweep_command(CLI::App& app, int& status) {
       root = m.root;
       counts = m.counts;
 #else
-      throw InputError(fmt::format("started by mpirun with {} processes, but this cgdem was built without MPI "
-                                   "(cgdem sweep --build-info); run it without mpirun",
-                                   mpi_size));
+      throw InputError(
+          fmt::format("started by mpirun with {} processes, but this cgdem was built without MPI "
+                      "(cgdem sweep --build-info); run it without mpirun",
+                      mpi_size));
 #endif
     } else {
       ro.log = [](const std::string& line) { log_line("", line); };
@@ -181,8 +192,8 @@ void add_sweep_command(CLI::App& app, int& status) {
       jobs = std::max(1, std::min<int>(jobs, static_cast<int>(pending.size())));
       ro.threads = o->threads > 0 ? o->threads : std::max(1, cores / jobs);
       ro.worker = fmt::format("pid {}", static_cast<long>(::getpid()));
-      ro.log(fmt::format("{} cases, {} to do, {} at a time with {} threads each -> {}", st.cases.size(),
-                         pending.size(), jobs, ro.threads, out.string()));
+      ro.log(fmt::format("{} cases, {} to do, {} at a time with {} threads each -> {}",
+                         st.cases.size(), pending.size(), jobs, ro.threads, out.string()));
       std::atomic<std::size_t> next{0};
       counts = study::run_cases(
           st, out,
@@ -197,17 +208,23 @@ void add_sweep_command(CLI::App& app, int& status) {
       status = g_sweep_interrupt ? 130 : kOk;
       return;
     }
-    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double wall =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const auto list = study::sweep_status(out);
-    const auto finished = std::count_if(list.begin(), list.end(),
-                                        [](const auto& s) { return s.state == "done" || s.state == "failed"; });
-    const auto failed = std::count_if(list.begin(), list.end(), [](const auto& s) { return s.state == "failed"; });
-    fmt::print("sweep: {} of {} cases finished ({} failed); this session {} complete, {} failed, {} interrupted; "
-               "{:.1f} s\n",
-               finished, list.size(), failed, counts.complete, counts.failed, counts.interrupted, wall);
+    const auto finished = std::count_if(list.begin(), list.end(), [](const auto& s) {
+      return s.state == "done" || s.state == "failed";
+    });
+    const auto failed =
+        std::count_if(list.begin(), list.end(), [](const auto& s) { return s.state == "failed"; });
+    fmt::print(
+        "sweep: {} of {} cases finished ({} failed); this session {} complete, {} failed, {} "
+        "interrupted; "
+        "{:.1f} s\n",
+        finished, list.size(), failed, counts.complete, counts.failed, counts.interrupted, wall);
     if (g_sweep_interrupt || finished < static_cast<long>(list.size())) {
-      fmt::print("sweep interrupted: continue with the same command (finished cases are kept, the others "
-                 "resume from their checkpoints)\n");
+      fmt::print(
+          "sweep interrupted: continue with the same command (finished cases are kept, the others "
+          "resume from their checkpoints)\n");
       status = 130;
       return;
     }

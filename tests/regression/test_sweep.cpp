@@ -51,10 +51,12 @@ vtk = false
 "sample.seed" = [1, 2]
 )";
 
-const std::vector<std::string> kCases = {"phi0.45_seed1", "phi0.45_seed2", "phi0.58_seed1", "phi0.58_seed2"};
+const std::vector<std::string> kCases = {"phi0.45_seed1", "phi0.45_seed2", "phi0.58_seed1",
+                                         "phi0.58_seed2"};
 
 fs::path scratch(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / ("cgdem_sweep_" + name + "_" + std::to_string(::getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("cgdem_sweep_" + name + "_" + std::to_string(::getpid()));
   fs::remove_all(dir);
   fs::create_directories(dir);
   return dir;
@@ -78,7 +80,9 @@ Result sh(const std::string& cmd, const fs::path& log) {
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_file(log)};
 }
 
-std::string cgdem() { return CGDEM_BINARY; }
+std::string cgdem() {
+  return CGDEM_BINARY;
+}
 
 /// The files a comparison of two sweeps looks at.
 void expect_same_results(const fs::path& a, const fs::path& b) {
@@ -86,17 +90,20 @@ void expect_same_results(const fs::path& a, const fs::path& b) {
   EXPECT_EQ(read_file(a / "report" / "report.md"), read_file(b / "report" / "report.md"));
   EXPECT_EQ(read_file(a / "report" / "cases.csv"), read_file(b / "report" / "cases.csv"));
   for (const auto& c : kCases) {
-    for (const char* f : {"series.csv", "breaks.csv", "case.json", "sample/particles.csv", "sample/bonds.csv"}) {
+    for (const char* f :
+         {"series.csv", "breaks.csv", "case.json", "sample/particles.csv", "sample/bonds.csv"}) {
       EXPECT_EQ(read_file(a / "cases" / c / f), read_file(b / "cases" / c / f)) << c << "/" << f;
     }
   }
 }
 
 /// Every regular file under dir with its size and modification time.
-std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> file_stamps(const fs::path& dir) {
+std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> file_stamps(
+    const fs::path& dir) {
   std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> m;
   for (const auto& e : fs::recursive_directory_iterator(dir)) {
-    if (e.is_regular_file()) m[fs::relative(e.path(), dir).string()] = {e.file_size(), e.last_write_time()};
+    if (e.is_regular_file())
+      m[fs::relative(e.path(), dir).string()] = {e.file_size(), e.last_write_time()};
   }
   return m;
 }
@@ -104,7 +111,8 @@ std::map<std::string, std::pair<std::uintmax_t, fs::file_time_type>> file_stamps
 TEST(Sweep, ReportHasTheContractAndTheCases) {
   const fs::path dir = scratch("contract");
   const fs::path study = write_study(dir);
-  const Result r = sh(cgdem() + " sweep " + study.string() + " --out " + (dir / "s").string(), dir / "log");
+  const Result r =
+      sh(cgdem() + " sweep " + study.string() + " --out " + (dir / "s").string(), dir / "log");
   ASSERT_EQ(r.status, 0) << r.out;
   const auto j = nlohmann::json::parse(read_file(dir / "s" / "report" / "summary.json"));
   for (const char* key : {"cases", "xi", "xi_err", "alpha", "alpha_err", "modes"}) {
@@ -135,15 +143,16 @@ TEST(Sweep, ReportHasTheContractAndTheCases) {
 }
 
 TEST(Sweep, MpiGivesTheSameReportAsOneMachine) {
-  const Result info = sh(cgdem() + " sweep --build-info", fs::temp_directory_path() / "cgdem_sweep_info");
+  const Result info =
+      sh(cgdem() + " sweep --build-info", fs::temp_directory_path() / "cgdem_sweep_info");
   ASSERT_EQ(info.status, 0);
   if (info.out.find("mpi: yes") == std::string::npos) GTEST_SKIP() << "cgdem was built without MPI";
   const fs::path dir = scratch("mpi");
   const fs::path study = write_study(dir);
   // One case at a time with 2 threads here, one thread per rank there: neither
   // the distribution nor the thread count may change a byte.
-  const Result one = sh(cgdem() + " sweep " + study.string() + " --no-figures --jobs 1 --threads 2 --out " +
-                            (dir / "one").string(),
+  const Result one = sh(cgdem() + " sweep " + study.string() +
+                            " --no-figures --jobs 1 --threads 2 --out " + (dir / "one").string(),
                         dir / "log1");
   ASSERT_EQ(one.status, 0) << one.out;
   // OpenMPI refuses to run as root without these; --oversubscribe lets 2 ranks
@@ -178,8 +187,8 @@ TEST(Sweep, KilledSweepResumesToTheSameReport) {
     ::dup2(fd, 2);
     const std::string exe = cgdem();
     const std::string st = study.string(), o = out.string();
-    ::execl(exe.c_str(), exe.c_str(), "sweep", st.c_str(), "--no-figures", "--jobs", "1", "--threads", "1",
-            "--out", o.c_str(), static_cast<char*>(nullptr));
+    ::execl(exe.c_str(), exe.c_str(), "sweep", st.c_str(), "--no-figures", "--jobs", "1",
+            "--threads", "1", "--out", o.c_str(), static_cast<char*>(nullptr));
     ::_exit(127);
   }
   bool killed = false;
@@ -205,7 +214,8 @@ TEST(Sweep, KilledSweepResumesToTheSameReport) {
   }
   int st = 0;
   ::waitpid(pid, &st, 0);
-  ASSERT_TRUE(killed) << "the sweep finished before it could be killed:\n" << read_file(dir / "log_killed");
+  ASSERT_TRUE(killed) << "the sweep finished before it could be killed:\n"
+                      << read_file(dir / "log_killed");
   ASSERT_TRUE(WIFSIGNALED(st));
 
   const Result status = sh(cgdem() + " sweep --status " + out.string(), dir / "log_status");
@@ -226,7 +236,8 @@ TEST(Sweep, KilledSweepResumesToTheSameReport) {
 TEST(Sweep, FinishedCasesAreNeverRecomputed) {
   const fs::path dir = scratch("again");
   const fs::path study = write_study(dir);
-  const std::string cmd = cgdem() + " sweep " + study.string() + " --no-figures --out " + (dir / "s").string();
+  const std::string cmd =
+      cgdem() + " sweep " + study.string() + " --no-figures --out " + (dir / "s").string();
   ASSERT_EQ(sh(cmd, dir / "log1").status, 0);
   const auto before = file_stamps(dir / "s" / "cases");
   std::this_thread::sleep_for(std::chrono::milliseconds(20));  // a rewrite would show in the mtimes
@@ -240,8 +251,9 @@ TEST(Sweep, FinishedCasesAreNeverRecomputed) {
   changed.replace(changed.find("final_strain = 0.02"), 19, "final_strain = 0.03");
   const fs::path other = dir / "other.toml";
   std::ofstream(other) << changed;
-  const Result bad = sh(cgdem() + " sweep " + other.string() + " --no-figures --out " + (dir / "s").string(),
-                        dir / "log3");
+  const Result bad =
+      sh(cgdem() + " sweep " + other.string() + " --no-figures --out " + (dir / "s").string(),
+         dir / "log3");
   EXPECT_EQ(bad.status, 2) << bad.out;
   EXPECT_NE(bad.out.find("different configuration"), std::string::npos) << bad.out;
   EXPECT_EQ(file_stamps(dir / "s" / "cases"), before);
@@ -250,8 +262,10 @@ TEST(Sweep, FinishedCasesAreNeverRecomputed) {
 
 TEST(Sweep, BadSweepKeyExitsTwoNamingIt) {
   const fs::path dir = scratch("bad");
-  const fs::path study = write_study(dir, "[sample]\nphi = 0.5\n\n[sweep]\n\"sample.sed\" = [1, 2]\n");
-  const Result r = sh(cgdem() + " sweep " + study.string() + " --out " + (dir / "s").string(), dir / "log");
+  const fs::path study =
+      write_study(dir, "[sample]\nphi = 0.5\n\n[sweep]\n\"sample.sed\" = [1, 2]\n");
+  const Result r =
+      sh(cgdem() + " sweep " + study.string() + " --out " + (dir / "s").string(), dir / "log");
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.out.find("sample.sed"), std::string::npos) << r.out;
   EXPECT_NE(r.out.find("study.toml:5"), std::string::npos) << r.out;

@@ -6,11 +6,13 @@
 // slow enough that they never do. Coulomb slip is dissipative even with zeta = 0,
 // so with friction "bounded" means: never (materially) above the start.
 //
-// Also a two-bead case that isolates an energy source of the model as written:
-// while a bonded pair overlaps, the bond's tangential spring exerts no force
-// (MODEL.md section 3) but s_b keeps integrating v_t; when the contact opens the
-// spring acts again with the s_b accumulated meanwhile: 1/2 k_t^bond (|s_open|^2 -
-// |s_close|^2) of energy appears that no force ever paid for.
+// Also a two-bead case for the bond's tangential spring across a contact. s_b
+// integrates v_t since the bond was made; were its spring silent while the beads
+// overlap (bond.shear_in_contact = "none", MODEL.md section 3 as written), the
+// 1/2 k_t^bond (|s_open|^2 - |s_close|^2) gained in contact would appear from
+// nothing at the opening (measured +3.2 % for the pair below, and x 2000 in
+// 2 10^5 steps for the tetrahedron). With the spring acting ("spring", the
+// default) that energy is paid for by the work of the spring.
 
 #include <gtest/gtest.h>
 #include <omp.h>
@@ -167,29 +169,31 @@ TEST(EnergyBounded, FrictionlessNormalForcesOnly) {
 }
 
 TEST(EnergyBounded, FrictionlessContactsWithBondTangentialSprings) {
-  // Frictionless glass (k_t^glass = 0) but the bonds' tangential springs on: the
-  // same 1 % band as without any tangential spring should hold, since a spring
-  // that acts only while apart is conservative on its own... but the pairs slide
-  // freely while in contact, s_b diffuses, and each opening releases the energy
-  // of the new |s_b|: the energy grows without bound (x 1.4 in 10^4 steps,
-  // x 2000 in 2 10^5). (Expected to FAIL; see the report.)
+  // Frictionless glass (k_t^glass = 0) but the bonds' tangential springs on, in
+  // and out of contact: conservative. Beside the random walk of the contact
+  // openings and closings (+-0.3 % here without tangential springs), the
+  // tangent-plane rotation of six fast-turning springs errs by O(dt^2) per step:
+  // measured -2.1 % at the lowest, +0.16 % at the highest over 2 10^5 steps. The
+  // bands (+1 %, -5 %) catch any source (with the spring silent in contact the
+  // energy grew x 1.4 in 10^4 steps) and a loss 2.5 x the one measured.
   const OneThread one;
   Config cfg = conservative_config();
   cfg.material.glass_tangential_stiffness = 0.0;
-  const Record r = run_tetrahedron(cfg, 0.03, 20000);
+  const Record r = run_tetrahedron(cfg, 0.03, 200000);
+  RecordProperty("e_max_over_e0", std::to_string(r.e_max / r.e0));
+  RecordProperty("e_min_over_e0", std::to_string(r.e_min / r.e0));
   EXPECT_TRUE(r.finite);
+  EXPECT_GT(r.contact_samples, r.samples / 10);
   EXPECT_LE(r.e_max, 1.01 * r.e0) << "energy grew to " << r.e_max / r.e0 << " x the start";
+  EXPECT_GE(r.e_min, 0.95 * r.e0) << "energy fell to " << r.e_min / r.e0 << " x the start";
 }
 
 TEST(EnergyBounded, BondedPairSlidingThroughAContactGainsNoEnergy) {
   // Two bonded beads (rest gap 0.01), zeta = 0, frictionless glass, meeting
   // obliquely: they close the gap in 4 steps, slide ~0.11 over each other during
-  // the ~50 steps of contact, and part. Nothing dissipates and nothing should be
+  // the ~50 steps of contact, and part. Nothing dissipates and nothing may be
   // created: the energy after the contact must equal the energy before, to the
   // Verlet fluctuation (omega dt)^2 / 4 = 1e-3 (glass contact, omega = 1.41).
-  // Measured: +3.2 %, which is exactly 1/2 k_t^bond (|s_b|^2 at opening - at
-  // closing): the bond's tangential spring was off while s_b kept growing.
-  // (Expected to FAIL; see the report.)
   const OneThread one;
   Config cfg = conservative_config();
   cfg.material.glass_tangential_stiffness = 0.0;
@@ -209,7 +213,8 @@ TEST(EnergyBounded, BondedPairSlidingThroughAContactGainsNoEnergy) {
     return o.kinetic_energy + o.elastic_energy;
   };
   const double e0 = energy();
-  double e_close = 0.0, s_close = 0.0, e_open = 0.0, s_open = 0.0;
+  double e_close = 0.0, s_close = 0.0, e_open = 0.0, s_open = 0.0, slid = 0.0;
+  Vec3 d_close{};
   int phase = 0;
   for (int n = 1; n < 1000 && phase < 2; ++n) {
     sim.step();
@@ -218,20 +223,18 @@ TEST(EnergyBounded, BondedPairSlidingThroughAContactGainsNoEnergy) {
       phase = 1;
       e_close = energy();
       s_close = norm(sim.bonds()[0].s_b);
+      d_close = p.position[A] - p.position[B];
     } else if (phase == 1 && gap > 0.0) {
       phase = 2;
       e_open = energy();
       s_open = norm(sim.bonds()[0].s_b);
+      slid = norm(cross(p.position[A] - p.position[B], d_close));  // sin of the turn, distance ~1
     }
   }
   ASSERT_EQ(phase, 2);
   EXPECT_TRUE(near(e_close, e0, 1e-3));  // before the contact all is well
-  const double gain = 0.5 * cfg.material.bond_tangential_stiffness * (s_open * s_open - s_close * s_close);
-  EXPECT_GT(s_open, 5.0 * s_close);  // it did slide in contact
-  // The diagnosis: the energy that appeared is the bond spring's (to Verlet's 1e-3
-  // of e0 and the few steps' spring work around the openings: 5 % of the gain).
-  EXPECT_TRUE(near(e_open - e0, gain, 0.05, 1e-3 * e0));
-  // The physics: no energy may appear.
+  EXPECT_GT(slid, 0.05);
+  EXPECT_GT(s_open, 5.0 * s_close);  // so the bridge was sheared while in contact  // the line of centres turned 0.05 rad in contact: frictionless, no spin, so it slid
   EXPECT_TRUE(near(e_open, e0, 2e-3)) << "gained " << (e_open - e0) / e0 * 100.0 << " %";
 }
 

@@ -98,11 +98,20 @@ TEST(ContactLaw, CoulombCapAndSlipRuleOnRandomTrials) {
       // Same direction as the trial force (rounding of a rescale).
       EXPECT_TRUE(near(norm(cross(f, trial_f)), 0.0, 0.0, 1e-14 * norm(f) * norm(trial_f)));
       EXPECT_GT(dot(f, trial_f), 0.0);
-      // s_c = -F_t / k_t: the spring alone reproduces the capped force.
-      const Vec3 back = -c.k_t * s;
-      EXPECT_TRUE(near(back.x, f.x, 1e-13, 1e-18));
-      EXPECT_TRUE(near(back.y, f.y, 1e-13, 1e-18));
-      EXPECT_TRUE(near(back.z, f.z, 1e-13, 1e-18));
+      // The spring points along -F_t and is never lengthened: s_c = -F_t / k_t
+      // (the spring alone reproduces the capped force) when that shortens it,
+      // otherwise it keeps its length (see contact_law.hpp).
+      EXPECT_TRUE(near(norm(cross(s, f)), 0.0, 0.0, 1e-14 * norm(s) * norm(f)));
+      EXPECT_LE(dot(s, f), 0.0);
+      EXPECT_LE(norm(s), norm(s0) * (1.0 + 1e-15));
+      if (cap / c.k_t <= norm(s0)) {
+        const Vec3 back = -c.k_t * s;
+        EXPECT_TRUE(near(back.x, f.x, 1e-13, 1e-18));
+        EXPECT_TRUE(near(back.y, f.y, 1e-13, 1e-18));
+        EXPECT_TRUE(near(back.z, f.z, 1e-13, 1e-18));
+      } else {
+        EXPECT_TRUE(near(norm(s), norm(s0), 1e-14));
+      }
     } else {
       ++free_;
       EXPECT_EQ(s, s0);
@@ -125,7 +134,6 @@ TEST(ContactLaw, SlipRuleOnlyShortensTheSpring) {
   // the trial force is -k_t s - zeta v_t ~ -0.01005, capped to 0.005, and s_c
   // jumps from 8.9e-4 to 0.005 / k_t = 0.0886, storing (1/2) k_t s^2 = 2.2e-4,
   // more than the relative kinetic energy (1/2) m_eff v_t^2 = 1e-4 of the pair.
-  // (Expected to FAIL with contact_law.hpp as written; see the report.)
   const ContactLaw c{1.0, 0.0564236, 0.5, 0.5};
   const Vec3 vt{0.02, 0.0, 0.0};
   const Vec3 trial_spring = 0.0444 * vt;

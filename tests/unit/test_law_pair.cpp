@@ -208,6 +208,7 @@ TEST(PairInteraction, CoulombCapInContact) {
   const PairInteraction p = law();
   std::mt19937_64 rng(9);
   int capped = 0;
+  int kept = 0;
   for (int trial = 0; trial < 500; ++trial) {
     PairKinematics k = sliding_state(rng, -0.005);
     k.v_i += Vec3{0.3, 0.0, 0.0};  // fast sliding
@@ -217,19 +218,28 @@ TEST(PairInteraction, CoulombCapInContact) {
     BondState b{0.05, 1.0, {}, true};
     const PairResult r = p.evaluate(k, s_c, trial % 2 ? &b : nullptr);
     const double fn = dot(r.force, n);
-    const Vec3 ft = r.force - fn * n;
+    Vec3 ft = r.force - fn * n;
+    // The bridge's own shear spring acts beside the glass, outside the cap
+    // (bond.shear_in_contact = "spring"): take it out to see the friction.
+    if (trial % 2 && b.intact) ft += p.bond.k_t * b.s_b;
     // |F_t| <= mu |F_n| (F_n including the bond's share), to rounding.
     EXPECT_LE(norm(ft), 0.5 * std::abs(fn) * (1.0 + 1e-12) + 1e-18) << trial;
     if (norm(ft) > 0.5 * std::abs(fn) * (1.0 - 1e-12)) {
       ++capped;
-      // The slip rule: the stored spring alone gives the capped force.
+      // The slip rule: the stored spring points along -F_t and alone gives the
+      // capped force, unless it was shorter than that (the dashpot made the trial
+      // force exceed the cap), when it keeps its length (contact_law.hpp).
       const Vec3 spring = -p.contact.k_t * s_c;
-      EXPECT_TRUE(near(norm(spring - ft), 0.0, 0.0, 1e-12 * norm(ft) + 1e-18)) << trial;
+      EXPECT_TRUE(near(norm(cross(spring, ft)), 0.0, 0.0, 1e-12 * norm(ft) * norm(spring) + 1e-18));
+      EXPECT_GE(dot(spring, ft), 0.0);
+      EXPECT_LE(norm(spring), norm(ft) * (1.0 + 1e-12)) << trial;
+      if (norm(spring) < norm(ft) * (1.0 - 1e-12)) ++kept;
     }
     // The spring stays in the tangent plane.
     EXPECT_TRUE(near(dot(s_c, n), 0.0, 0.0, 1e-14));
   }
   EXPECT_GT(capped, 250);  // the cap really acted
+  EXPECT_LT(kept, capped);  // and mostly shortened the spring to the cap
 }
 
 TEST(PairInteraction, TorquesSpinTheBeadsSoAsToReduceTheSlip) {
@@ -270,17 +280,24 @@ TEST(PairInteraction, BondTangentialSpringAdvancesAndActsApartOnly) {
   EXPECT_TRUE(near(b.s_b.y, 0.002 + 0.01 * 0.0444, 1e-13));
   EXPECT_TRUE(near(r.force.y, -0.00555556 * b.s_b.y - 0.5 * 0.01, 1e-12));
   EXPECT_TRUE(near(r.force.x, 0.0, 0.0, 1e-16));  // at the rest gap: no normal force
-  // In contact the bond's tangential spring does not act (the glass spring does),
-  // but s_b still integrates v_t (MODEL.md: s_b is the integral of v_t). Slow
-  // enough to stay below the cap: 0.5 * 0.001 + k_t s < mu F_n = 0.003.
-  PairKinematics kc = along({1, 0, 0}, -0.001);
-  kc.v_i = {0.0, 0.001, 0.0};
-  Vec3 s_c2{};
-  BondState bc{0.05, 1.0, {0.0, 0.002, 0.0}, true};
-  const PairResult rc = p.evaluate(kc, s_c2, &bc);
-  EXPECT_TRUE(near(bc.s_b.y, 0.002 + 0.001 * 0.0444, 1e-13));
-  EXPECT_TRUE(near(s_c2.y, 0.001 * 0.0444, 1e-13));
-  EXPECT_TRUE(near(rc.force.y, -0.0564236 * s_c2.y - 0.5 * 0.001, 1e-12));
+  // In contact s_b still integrates v_t (MODEL.md: s_b is the integral of v_t)
+  // and, by default, the bond's spring (not its dashpot) acts beside the glass
+  // contact's spring-dashpot; with bond.shear_in_contact = "none" only the glass
+  // acts. Slow enough to stay below the cap: 0.5 * 0.001 + k_t s < mu F_n = 0.003.
+  for (bool bond_shear : {true, false}) {
+    PairInteraction q = p;
+    q.bond_shear_in_contact = bond_shear;
+    PairKinematics kc = along({1, 0, 0}, -0.001);
+    kc.v_i = {0.0, 0.001, 0.0};
+    Vec3 s_c2{};
+    BondState bc{0.05, 1.0, {0.0, 0.002, 0.0}, true};
+    const PairResult rc = q.evaluate(kc, s_c2, &bc);
+    EXPECT_TRUE(near(bc.s_b.y, 0.002 + 0.001 * 0.0444, 1e-13));
+    EXPECT_TRUE(near(s_c2.y, 0.001 * 0.0444, 1e-13));
+    const double glass = -0.0564236 * s_c2.y - 0.5 * 0.001;
+    const double bridge = bond_shear ? -0.00555556 * bc.s_b.y : 0.0;
+    EXPECT_TRUE(near(rc.force.y, glass + bridge, 1e-12)) << bond_shear;
+  }
 }
 
 TEST(PairInteraction, BondBreaksAtTheThresholdAndThenCarriesNothing) {

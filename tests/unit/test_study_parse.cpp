@@ -24,7 +24,8 @@ std::string config_error(F f) {
 
 TEST(Study, TheCasesAreTheProductInFileOrder) {
   const Study s = parse_study(
-      "[sample]\nradius = 3.0\n\n[sweep]\n\"sample.seed\" = [1, 2]\n\"sample.phi\" = [0.40, 0.45, 0.5]\n\n"
+      "[sample]\nradius = 3.0\n\n[sweep]\n\"sample.seed\" = [1, 2]\n\"sample.phi\" = [0.40, 0.45, "
+      "0.5]\n\n"
       "[loading]\nfinal_strain = 0.01\n",
       "study.toml");
   ASSERT_EQ(s.axes.size(), 2u);
@@ -69,7 +70,9 @@ TEST(Study, SetOverridesEveryCaseAndTheAxesWin) {
 }
 
 TEST(Study, BadSweepKeysAreNamedWithTheirLine) {
-  auto msg = config_error([] { (void)parse_study("[sample]\nphi = 0.5\n[sweep]\n\"sample.phii\" = [1, 2]\n", "st.toml"); });
+  auto msg = config_error([] {
+    (void)parse_study("[sample]\nphi = 0.5\n[sweep]\n\"sample.phii\" = [1, 2]\n", "st.toml");
+  });
   EXPECT_NE(msg.find("sample.phii"), std::string::npos) << msg;
   EXPECT_NE(msg.find("st.toml:4"), std::string::npos) << msg;
   EXPECT_NE(msg.find("unknown configuration key"), std::string::npos) << msg;
@@ -78,23 +81,28 @@ TEST(Study, BadSweepKeysAreNamedWithTheirLine) {
   EXPECT_NE(msg.find("must be a list"), std::string::npos) << msg;
   msg = config_error([] { (void)parse_study("[sweep]\n\"sample.phi\" = []\n", "st.toml"); });
   EXPECT_NE(msg.find("empty"), std::string::npos) << msg;
-  msg = config_error([] { (void)parse_study("[sweep]\n\"sample.phi\" = [0.4, 0.4]\n", "st.toml"); });
+  msg =
+      config_error([] { (void)parse_study("[sweep]\n\"sample.phi\" = [0.4, 0.4]\n", "st.toml"); });
   EXPECT_NE(msg.find("twice"), std::string::npos) << msg;
 }
 
 TEST(Study, BadSweepValuesNameTheKeyAndTheCase) {
-  const auto msg = config_error([] { (void)parse_study("\n[sweep]\n\"sample.phi\" = [0.4, 0.95]\n", "st.toml"); });
+  const auto msg = config_error(
+      [] { (void)parse_study("\n[sweep]\n\"sample.phi\" = [0.4, 0.95]\n", "st.toml"); });
   EXPECT_NE(msg.find("st.toml:3"), std::string::npos) << msg;
   EXPECT_NE(msg.find("sample.phi"), std::string::npos) << msg;
   EXPECT_NE(msg.find("phi0.95"), std::string::npos) << msg;
-  const auto type = config_error([] { (void)parse_study("[sweep]\n\"sample.seed\" = [1.5]\n", "st.toml"); });
+  const auto type =
+      config_error([] { (void)parse_study("[sweep]\n\"sample.seed\" = [1.5]\n", "st.toml"); });
   EXPECT_NE(type.find("sample.seed"), std::string::npos) << type;
 }
 
 TEST(Study, ConfigErrorsKeepTheirLineNumbers) {
   // The [sweep] lines are blanked, not removed: the bad key after it is still on line 6.
-  const auto msg = config_error(
-      [] { (void)parse_study("[sweep]\n\"sample.phi\" = [\n  0.4,\n  0.5]\n[sample]\nradiuss = 3\n", "st.toml"); });
+  const auto msg = config_error([] {
+    (void)parse_study("[sweep]\n\"sample.phi\" = [\n  0.4,\n  0.5]\n[sample]\nradiuss = 3\n",
+                      "st.toml");
+  });
   EXPECT_NE(msg.find("st.toml:6"), std::string::npos) << msg;
   EXPECT_NE(msg.find("sample.radiuss"), std::string::npos) << msg;
   const auto opt = config_error([] { (void)parse_study("[study]\nfigures = true\n", "st.toml"); });

@@ -16,7 +16,8 @@ namespace {
 /// x from 1 to 10, geometric, n points.
 std::vector<double> geom(std::size_t n) {
   std::vector<double> x(n);
-  for (std::size_t i = 0; i < n; ++i) x[i] = std::pow(10.0, static_cast<double>(i) / static_cast<double>(n - 1));
+  for (std::size_t i = 0; i < n; ++i)
+    x[i] = std::pow(10.0, static_cast<double>(i) / static_cast<double>(n - 1));
   return x;
 }
 
@@ -53,11 +54,13 @@ TEST(PowerLaw, UnusablePointsAreLeftOut) {
 }
 
 TEST(PowerLaw, TooFewPointsHaveNoError) {
-  const PowerLawFit two = fit_power_law(std::vector<double>{1.0, 2.0}, std::vector<double>{1.0, 4.0});
+  const PowerLawFit two =
+      fit_power_law(std::vector<double>{1.0, 2.0}, std::vector<double>{1.0, 4.0});
   ASSERT_TRUE(two.ok);
   EXPECT_TRUE(test::near(two.exponent, 2.0, 1e-12));
   EXPECT_TRUE(std::isnan(two.exponent_err));  // n - 2 = 0 degrees of freedom
-  const PowerLawFit flat = fit_power_law(std::vector<double>{3.0, 3.0, 3.0}, std::vector<double>{1.0, 2.0, 3.0});
+  const PowerLawFit flat =
+      fit_power_law(std::vector<double>{3.0, 3.0, 3.0}, std::vector<double>{1.0, 2.0, 3.0});
   EXPECT_FALSE(flat.ok);  // all x equal: no slope
   EXPECT_FALSE(fit_power_law(std::vector<double>{}, std::vector<double>{}).ok);
 }
@@ -74,7 +77,8 @@ TEST(PowerLaw, StandardErrorMatchesTheSpreadOfTheExponent) {
   double sum = 0.0, sum2 = 0.0, sum_err = 0.0;
   std::vector<double> y(x.size());
   for (int t = 0; t < kTrials; ++t) {
-    for (std::size_t i = 0; i < x.size(); ++i) y[i] = a * std::pow(x[i], xi) * std::exp(sigma * rng.normal());
+    for (std::size_t i = 0; i < x.size(); ++i)
+      y[i] = a * std::pow(x[i], xi) * std::exp(sigma * rng.normal());
     const PowerLawFit f = fit_power_law(x, y);
     sum += f.exponent;
     sum2 += f.exponent * f.exponent;

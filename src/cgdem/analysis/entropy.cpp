@@ -14,11 +14,13 @@ double rectangle_disk_area(double x0, double x1, double y0, double y1, double ra
   const double r = radius;
   const double a = std::max(x0, -r), b = std::min(x1, r);
   if (!(a < b) || !(y0 < y1)) return 0.0;
-  auto s = [r](double x) { return std::sqrt(std::max(0.0, r * r - x * x)); };
-  // Antiderivative of sqrt(R^2 - x^2).
-  auto F = [r](double x) {
-    const double c = std::clamp(x / r, -1.0, 1.0);
-    return 0.5 * (x * std::sqrt(std::max(0.0, r * r - x * x)) + r * r * std::asin(c));
+  // (r - x)(r + x) rather than r^2 - x^2: no cancellation near the rim.
+  auto s = [r](double x) { return std::sqrt(std::max(0.0, (r - x) * (r + x))); };
+  // Antiderivative of sqrt(R^2 - x^2); atan2 rather than asin(x / r), whose
+  // slope is infinite at the rim (an error of 1e-8 there from one rounding).
+  auto F = [r, &s](double x) {
+    const double h = s(x);
+    return 0.5 * (x * h + r * r * std::atan2(x, h));
   };
   // Between breakpoints the top edge is y1 or s(x), the bottom edge y0 or -s(x).
   std::vector<double> xs{a, b};

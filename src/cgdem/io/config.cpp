@@ -166,6 +166,13 @@ const std::vector<KeySpec>& schema() {
                                                    : CapHeightRule::mean_diameter;
        },
        [](const Config& c) { return toml_string(option_name(c.bond.cap_height)); }},
+      {"bond.shear_in_contact", Kind::choice, Dimension::dimensionless, "\"spring\"",
+       "The bond's tangential spring while its beads overlap: \"spring\" (it acts beside the "
+       "glass contact, energy-consistent) or \"none\" (MODEL.md section 3 as written: silent "
+       "while s_b keeps integrating, which creates energy when the contact opens).",
+       {}, {"spring", "none"},
+       [](Config& c, const Value& v) { c.bond.shear_in_contact = v.text == "spring"; },
+       [](const Config& c) { return toml_string(c.bond.shear_in_contact ? "spring" : "none"); }},
       // [sample] --------------------------------------------------------------
       {"sample.phi", Kind::number, Dimension::dimensionless, "0.58",
        "Target packing fraction of the cylinder.",

@@ -43,6 +43,9 @@ struct BondParams {
   BondModulusRule modulus_rule = BondModulusRule::material;
   double modulus = 6.27812e-3;  ///< E_p (scaled stress) when modulus_rule == material
   CapHeightRule cap_height = CapHeightRule::mean_diameter;
+  /// The bond's tangential spring while the beads overlap: true = it acts
+  /// beside the glass contact ("spring"); false = silent (MODEL.md as written, "none").
+  bool shear_in_contact = true;
 };
 
 /// Which particles the cylinder cut keeps (MODEL.md section 5, Decision).

@@ -4,6 +4,7 @@
 /// linear tangential spring with Coulomb friction (MODEL.md section 3).
 /// Also used, with an infinite-mass partner, for the platens.
 
+#include <algorithm>
 #include <cmath>
 
 #include "cgdem/core/vec3.hpp"
@@ -28,13 +29,27 @@ struct ContactLaw {
   /// gives the trial force F_t = -k_t s_c - zeta v_t; when |F_t| > mu |F_n|
   /// the force is capped to mu |F_n| along the trial direction and s_c is
   /// shortened so that the spring alone gives the capped force: s_c = -F_t / k_t.
+  ///
+  /// With the dashpot in the trial force the cap can act while the spring is
+  /// still shorter than mu |F_n| / k_t (zeta |v_t| large); s_c = -F_t / k_t
+  /// would then lengthen it and store energy no work put in. The spring is
+  /// therefore never lengthened: it turns to -F_t / |F_t| and keeps its length
+  /// when it is shorter than mu |F_n| / k_t (MODEL.md section 3 says
+  /// "shortened"; this is that rule where it applies).
   [[nodiscard]] Vec3 tangential(Vec3& s_c, const Vec3& v_t, double f_n) const noexcept {
     Vec3 f = -k_t * s_c - zeta * v_t;
     const double cap = mu * std::abs(f_n);
     const double f2 = norm2(f);
     if (f2 > cap * cap) {
-      f *= cap / std::sqrt(f2);
-      s_c = k_t > 0.0 ? f * (-1.0 / k_t) : Vec3{};
+      const double inv = 1.0 / std::sqrt(f2);
+      f *= cap * inv;
+      if (k_t > 0.0 && cap > 0.0) {
+        const double s_len = std::sqrt(norm2(s_c));
+        const double len = std::min(cap / k_t, s_len);  // never longer than before
+        s_c = f * (-len / cap);
+      } else {
+        s_c = Vec3{};
+      }
     }
     return f;
   }

@@ -48,6 +48,7 @@ struct PairInteraction {
   ContactLaw contact;
   BondLaw bond;
   double dt = 0.0444;
+  bool bond_shear_in_contact = true;  ///< bond.shear_in_contact = "spring"
 
   /// Evaluates the pair. `s_c` is the contact spring (zeroed when the contact
   /// opens); `b` is the bond or nullptr. A bond that meets the Griffith rule
@@ -95,6 +96,12 @@ struct PairInteraction {
       rotate_to_tangent_plane(s_c, n);
       s_c += v_t * dt;
       f_t = contact.tangential(s_c, v_t, f_n);
+      // The bridge is still there and still sheared (s_b integrates v_t since
+      // the bond was made): its spring acts beside the glass contact's, outside
+      // the Coulomb cap, which is the glass friction. Without it (MODEL.md
+      // section 3 as written) s_b grows silently through a contact and its
+      // energy appears from nothing when the contact opens.
+      if (bonded && bond_shear_in_contact) f_t -= bond.k_t * b->s_b;
     } else {
       s_c = Vec3{};
       if (bonded) {

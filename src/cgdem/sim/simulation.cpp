@@ -97,6 +97,7 @@ Simulation::Simulation(Sample sample, const Config& c)
                             m.damping};
   law_.bond = BondLaw{m.bond_normal_stiffness, m.bond_tangential_stiffness, m.damping};
   law_.dt = dt_;
+  law_.bond_shear_in_contact = c.bond.shear_in_contact;
   list_options_.skin = c.run.skin;
   list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
 

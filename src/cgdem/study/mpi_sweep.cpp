@@ -20,7 +20,9 @@ constexpr int kTagAssign = 2;   ///< 0 -> worker: long long, a case index or -1 
 constexpr int kWantWork = 0;
 constexpr int kLeaving = 1;
 
-bool interrupted(const CaseRunOptions& o) { return o.interrupt && *o.interrupt; }
+bool interrupted(const CaseRunOptions& o) {
+  return o.interrupt && *o.interrupt;
+}
 
 }  // namespace
 
@@ -43,7 +45,8 @@ MpiSweepResult run_sweep_mpi(const Study& study, const std::filesystem::path& ou
   options.threads = r.threads;
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
-  options.worker = fmt::format("{} pid {} rank {}/{}", host, static_cast<long>(::getpid()), r.rank, r.size);
+  options.worker =
+      fmt::format("{} pid {} rank {}/{}", host, static_cast<long>(::getpid()), r.rank, r.size);
 
   // Rank 0 prepares the directory; every rank learns whether that worked.
   std::vector<std::size_t> pending;
@@ -67,8 +70,8 @@ MpiSweepResult run_sweep_mpi(const Study& study, const std::filesystem::path& ou
   SweepCounts mine;
   if (r.root) {
     if (options.log) {
-      options.log(fmt::format("{} cases, {} to do, over {} ranks with {} threads each", study.cases.size(),
-                              pending.size(), r.size, r.threads));
+      options.log(fmt::format("{} cases, {} to do, over {} ranks with {} threads each",
+                              study.cases.size(), pending.size(), r.size, r.threads));
     }
     std::atomic<std::size_t> next{0};
     auto take = [&]() -> long long {
@@ -127,9 +130,11 @@ MpiSweepResult run_sweep_mpi(const Study& study, const std::filesystem::path& ou
       MPI_Recv(&i, 1, MPI_LONG_LONG, 0, kTagAssign, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       if (i < 0) break;
       try {
-        const CaseOutcome o = run_case(study, study.cases[static_cast<std::size_t>(i)], out, options);
+        const CaseOutcome o =
+            run_case(study, study.cases[static_cast<std::size_t>(i)], out, options);
         (o == CaseOutcome::complete ? mine.complete
-                                    : o == CaseOutcome::failed ? mine.failed : mine.interrupted)++;
+         : o == CaseOutcome::failed ? mine.failed
+                                    : mine.interrupted)++;
       } catch (const std::exception& e) {
         if (options.log) options.log(fmt::format("rank {}: error: {}", r.rank, e.what()));
         ++mine.interrupted;

@@ -29,7 +29,7 @@ namespace cgdem::study {
 
 /// What one rank of an MPI sweep did.
 struct MpiSweepResult {
-  bool root = false;   ///< rank 0 (writes the report)
+  bool root = false;  ///< rank 0 (writes the report)
   int rank = 0;
   int size = 1;
   int threads = 1;     ///< OpenMP threads per case on this rank

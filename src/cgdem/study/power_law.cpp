@@ -11,13 +11,16 @@ namespace {
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
-bool usable(double x, double y) { return std::isfinite(x) && std::isfinite(y) && x > 0.0 && y > 0.0; }
+bool usable(double x, double y) {
+  return std::isfinite(x) && std::isfinite(y) && x > 0.0 && y > 0.0;
+}
 
 }  // namespace
 
 PowerLawFit fit_power_law(std::span<const double> x, std::span<const double> y) {
   PowerLawFit f;
-  f.exponent = f.exponent_err = f.log_prefactor = f.log_prefactor_err = f.covariance = f.r_squared = kNaN;
+  f.exponent = f.exponent_err = f.log_prefactor = f.log_prefactor_err = f.covariance = f.r_squared =
+      kNaN;
   std::vector<double> u, v;
   for (std::size_t i = 0; i < x.size() && i < y.size(); ++i) {
     if (!usable(x[i], y[i])) continue;

@@ -21,11 +21,11 @@ namespace cgdem::study {
 
 /// The result of a power-law fit. NaN where undefined (too few points).
 struct PowerLawFit {
-  bool ok = false;          ///< at least two distinct usable points
-  std::size_t n = 0;        ///< points used (x > 0 and y > 0, finite)
-  double exponent = 0.0;    ///< b
-  double exponent_err = 0.0;    ///< standard error of b from the fit covariance (n >= 3)
-  double log_prefactor = 0.0;   ///< ln A
+  bool ok = false;             ///< at least two distinct usable points
+  std::size_t n = 0;           ///< points used (x > 0 and y > 0, finite)
+  double exponent = 0.0;       ///< b
+  double exponent_err = 0.0;   ///< standard error of b from the fit covariance (n >= 3)
+  double log_prefactor = 0.0;  ///< ln A
   double log_prefactor_err = 0.0;
   double covariance = 0.0;  ///< cov(ln A, b)
   double r_squared = 0.0;   ///< of the log-log fit
@@ -44,8 +44,9 @@ struct BootstrapResult {
 /// Resamples the points of each of `groups` (indices into x, y) with
 /// replacement `n_resamples` times, refitting each time. Deterministic for a
 /// given `seed` (the portable generator of core/rng.hpp).
-[[nodiscard]] BootstrapResult bootstrap_power_law(std::span<const double> x, std::span<const double> y,
-                                                  const std::vector<std::vector<std::size_t>>& groups,
-                                                  std::size_t n_resamples, std::uint64_t seed);
+[[nodiscard]] BootstrapResult bootstrap_power_law(
+    std::span<const double> x, std::span<const double> y,
+    const std::vector<std::vector<std::size_t>>& groups, std::size_t n_resamples,
+    std::uint64_t seed);
 
 }  // namespace cgdem::study

@@ -47,7 +47,8 @@ double number(const std::optional<json>& j, const std::string& key) {
   std::size_t start = 0;
   for (;;) {
     const auto dot = key.find('.', start);
-    const std::string part = key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
+    const std::string part =
+        key.substr(start, dot == std::string::npos ? std::string::npos : dot - start);
     if (!p->is_object() || !p->contains(part)) return kNaN;
     p = &(*p)[part];
     if (dot == std::string::npos) break;
@@ -68,9 +69,13 @@ std::string text(const std::optional<json>& j, const std::string& key, const std
 }
 
 /// NaN as JSON null.
-json num(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json num(double v) {
+  return std::isfinite(v) ? json(v) : json(nullptr);
+}
 
-json mean_std_json(const MeanStd& m) { return {{"mean", num(m.mean)}, {"std", num(m.std)}, {"n", m.n}}; }
+json mean_std_json(const MeanStd& m) {
+  return {{"mean", num(m.mean)}, {"std", num(m.std)}, {"n", m.n}};
+}
 
 std::string fmt_num(double v, int digits = 4) {
   return std::isfinite(v) ? fmt::format("{:.{}g}", v, digits) : std::string("-");
@@ -125,7 +130,9 @@ fs::path find_script(const fs::path& given) {
 
 }  // namespace
 
-std::string phi_key(double phi) { return fmt::format("{}", phi); }
+std::string phi_key(double phi) {
+  return fmt::format("{}", phi);
+}
 
 MeanStd mean_std(const std::vector<double>& v) {
   MeanStd m;
@@ -194,7 +201,8 @@ Report build_report(const fs::path& dir) {
   for (std::size_t i = 0; i < r.cases.size(); ++i) {
     const CaseRecord& c = r.cases[i];
     if (c.status != "complete" || !std::isfinite(c.phi_target)) continue;
-    auto it = std::find_if(r.groups.begin(), r.groups.end(), [&](const PhiGroup& g) { return g.phi == c.phi_target; });
+    auto it = std::find_if(r.groups.begin(), r.groups.end(),
+                           [&](const PhiGroup& g) { return g.phi == c.phi_target; });
     if (it == r.groups.end()) {
       r.groups.push_back(PhiGroup{});
       r.groups.back().phi = c.phi_target;
@@ -202,7 +210,8 @@ Report build_report(const fs::path& dir) {
     }
     it->cases.push_back(i);
   }
-  std::sort(r.groups.begin(), r.groups.end(), [](const PhiGroup& a, const PhiGroup& b) { return a.phi < b.phi; });
+  std::sort(r.groups.begin(), r.groups.end(),
+            [](const PhiGroup& a, const PhiGroup& b) { return a.phi < b.phi; });
   for (auto& g : r.groups) {
     auto col = [&](auto field) {
       std::vector<double> v;
@@ -231,7 +240,8 @@ Report build_report(const fs::path& dir) {
     // The threshold of the per-case analysis (the largest, if they differ).
     double thr = 0.0;
     for (auto i : g.cases) {
-      if (std::isfinite(r.cases[i].dilatancy_threshold)) thr = std::max(thr, r.cases[i].dilatancy_threshold);
+      if (std::isfinite(r.cases[i].dilatancy_threshold))
+        thr = std::max(thr, r.cases[i].dilatancy_threshold);
     }
     const double mc = g.dilatancy_change.mean;
     g.dilatancy_sign = !std::isfinite(mc) ? "unknown"
@@ -244,7 +254,8 @@ Report build_report(const fs::path& dir) {
     const PhiGroup& b = r.groups[k];
     if (a.mode != b.mode) r.mode_changes.push_back({a.phi, b.phi, a.mode, b.mode});
     const double ca = a.dilatancy_change.mean, cb = b.dilatancy_change.mean;
-    if (std::isfinite(ca) && std::isfinite(cb) && ((ca < 0.0 && cb > 0.0) || (ca > 0.0 && cb < 0.0))) {
+    if (std::isfinite(ca) && std::isfinite(cb) &&
+        ((ca < 0.0 && cb > 0.0) || (ca > 0.0 && cb < 0.0))) {
       r.dilatancy_sign_changes.push_back(a.phi + (0.0 - ca) * (b.phi - a.phi) / (cb - ca));
     }
   }
@@ -264,11 +275,13 @@ Report build_report(const fs::path& dir) {
   r.peak_fit = fit_power_law(x, s);
   r.modulus_bootstrap = bootstrap_power_law(x, e, groups, kBootstrapResamples, kBootstrapSeed);
   r.peak_bootstrap = bootstrap_power_law(x, s, groups, kBootstrapResamples, kBootstrapSeed + 1);
-  if (r.groups.size() < 3) r.notes.push_back("fewer than 3 packing fractions: the exponents are poorly constrained");
+  if (r.groups.size() < 3)
+    r.notes.push_back("fewer than 3 packing fractions: the exponents are poorly constrained");
   for (const auto& c : r.cases) {
     if (c.status == "complete" && std::isfinite(c.peak_strain) && std::isfinite(c.final_strain) &&
         !(c.post_peak_drop > 0.0)) {
-      r.notes.push_back("case " + c.name + ": no drop after the largest stress; sigma_p is the largest "
+      r.notes.push_back("case " + c.name +
+                        ": no drop after the largest stress; sigma_p is the largest "
                         "stress up to the final strain, not a peak");
     }
   }
@@ -283,7 +296,8 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   j["program"] = "cgdem report";
   j["version"] = kVersion;
   j["n_cases"] = r.cases.size();
-  j["n_complete"] = std::count_if(r.cases.begin(), r.cases.end(), [](const CaseRecord& c) { return c.status == "complete"; });
+  j["n_complete"] = std::count_if(r.cases.begin(), r.cases.end(),
+                                  [](const CaseRecord& c) { return c.status == "complete"; });
   json cases = json::array();
   for (const auto& c : r.cases) {
     cases.push_back({{"name", c.name},
@@ -331,14 +345,16 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   j["alpha_err"] = num(r.peak_fit.exponent_err);
   j["uncertainty"] =
       "xi_err and alpha_err: standard errors of the log-log least-squares slopes from the fit "
-      "covariance (residual variance / S_uu); fits.*.exponent_err_bootstrap: standard deviation over "
+      "covariance (residual variance / S_uu); fits.*.exponent_err_bootstrap: standard deviation "
+      "over "
       "a bootstrap that resamples the seeds of each packing fraction";
   j["fits"] = {{"modulus", fit_json(r.modulus_fit, r.modulus_bootstrap)},
                {"peak_stress", fit_json(r.peak_fit, r.peak_bootstrap)}};
   j["modes"] = modes;
   json changes = json::array();
   for (const auto& m : r.mode_changes) {
-    changes.push_back({{"phi_below", m.phi_below}, {"phi_above", m.phi_above}, {"from", m.from}, {"to", m.to}});
+    changes.push_back(
+        {{"phi_below", m.phi_below}, {"phi_above", m.phi_above}, {"from", m.from}, {"to", m.to}});
   }
   j["mode_changes"] = changes;
   j["dilatancy_sign_changes"] = r.dilatancy_sign_changes;
@@ -348,27 +364,33 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   // CSV ------------------------------------------------------------------------
   std::string csv =
       "name,status,phi_target,seed,n_particles,packing_fraction,z,z_phi,youngs_modulus_mpa,"
-      "youngs_modulus_stderr_mpa,peak_stress_mpa,peak_strain,post_peak_drop,final_strain,failure_mode,"
+      "youngs_modulus_stderr_mpa,peak_stress_mpa,peak_strain,post_peak_drop,final_strain,failure_"
+      "mode,"
       "dilatancy_sign,dilatancy_change\n";
-  auto g17 = [](double v) { return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("nan"); };
+  auto g17 = [](double v) {
+    return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("nan");
+  };
   for (const auto& c : r.cases) {
-    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.status, g17(c.phi_target),
-                       c.seed, g17(c.n_particles), g17(c.packing_fraction), g17(c.z), g17(c.z_phi),
-                       g17(c.youngs_modulus_mpa), g17(c.youngs_modulus_stderr_mpa), g17(c.peak_stress_mpa),
-                       g17(c.peak_strain), g17(c.post_peak_drop), g17(c.final_strain), c.failure_mode,
-                       c.dilatancy_sign, g17(c.dilatancy_change));
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.status,
+                       g17(c.phi_target), c.seed, g17(c.n_particles), g17(c.packing_fraction),
+                       g17(c.z), g17(c.z_phi), g17(c.youngs_modulus_mpa),
+                       g17(c.youngs_modulus_stderr_mpa), g17(c.peak_stress_mpa), g17(c.peak_strain),
+                       g17(c.post_peak_drop), g17(c.final_strain), c.failure_mode, c.dilatancy_sign,
+                       g17(c.dilatancy_change));
   }
   write_file_atomic(out / "cases.csv", csv);
   std::string bcsv =
-      "phi,n_cases,n_particles_mean,n_particles_std,packing_fraction_mean,packing_fraction_std,z_mean,z_std,"
+      "phi,n_cases,n_particles_mean,n_particles_std,packing_fraction_mean,packing_fraction_std,z_"
+      "mean,z_std,"
       "z_phi_mean,z_phi_std,youngs_modulus_mpa_mean,youngs_modulus_mpa_std,peak_stress_mpa_mean,"
       "peak_stress_mpa_std,dilatancy_change_mean,dilatancy_change_std,dilatancy_sign,mode\n";
   for (const auto& g : r.groups) {
-    bcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g17(g.phi), g.cases.size(),
-                        g17(g.n_particles.mean), g17(g.n_particles.std), g17(g.packing_fraction.mean),
-                        g17(g.packing_fraction.std), g17(g.z.mean), g17(g.z.std), g17(g.z_phi.mean),
-                        g17(g.z_phi.std), g17(g.modulus_mpa.mean), g17(g.modulus_mpa.std),
-                        g17(g.peak_stress_mpa.mean), g17(g.peak_stress_mpa.std), g17(g.dilatancy_change.mean),
+    bcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g17(g.phi),
+                        g.cases.size(), g17(g.n_particles.mean), g17(g.n_particles.std),
+                        g17(g.packing_fraction.mean), g17(g.packing_fraction.std), g17(g.z.mean),
+                        g17(g.z.std), g17(g.z_phi.mean), g17(g.z_phi.std), g17(g.modulus_mpa.mean),
+                        g17(g.modulus_mpa.std), g17(g.peak_stress_mpa.mean),
+                        g17(g.peak_stress_mpa.std), g17(g.dilatancy_change.mean),
                         g17(g.dilatancy_change.std), g.dilatancy_sign, g.mode);
   }
   write_file_atomic(out / "by_phi.csv", bcsv);
@@ -376,37 +398,45 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   // report.md ---------------------------------------------------------------------
   std::string md;
   md += "# Study report\n\n";
-  md += fmt::format("cgdem {}. {} cases, {} complete. Means +- standard deviations over the realizations "
-                    "(seeds) of each packing fraction; stresses in MPa.\n\n",
-                    kVersion, r.cases.size(), j["n_complete"].get<long>());
+  md += fmt::format(
+      "cgdem {}. {} cases, {} complete. Means +- standard deviations over the realizations "
+      "(seeds) of each packing fraction; stresses in MPa.\n\n",
+      kVersion, r.cases.size(), j["n_complete"].get<long>());
   md += "## Particles and bonds against phi\n\n";
   md += "| phi (target) | cases | N | phi (measured) | Z | Z phi |\n|---|---|---|---|---|---|\n";
   for (const auto& g : r.groups) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", phi_key(g.phi), g.cases.size(), fmt_ms(g.n_particles, 5),
-                      fmt_ms(g.packing_fraction), fmt_ms(g.z), fmt_ms(g.z_phi));
+    md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", phi_key(g.phi), g.cases.size(),
+                      fmt_ms(g.n_particles, 5), fmt_ms(g.packing_fraction), fmt_ms(g.z),
+                      fmt_ms(g.z_phi));
   }
   md += "\n## Stiffness and strength against Z phi\n\n";
   md += "| phi | Z phi | E (MPa) | sigma_p (MPa) |\n|---|---|---|---|\n";
   for (const auto& g : r.groups) {
-    md += fmt::format("| {} | {} | {} | {} |\n", phi_key(g.phi), fmt_ms(g.z_phi), fmt_ms(g.modulus_mpa),
-                      fmt_ms(g.peak_stress_mpa));
+    md += fmt::format("| {} | {} | {} | {} |\n", phi_key(g.phi), fmt_ms(g.z_phi),
+                      fmt_ms(g.modulus_mpa), fmt_ms(g.peak_stress_mpa));
   }
-  auto fit_line = [&](const char* what, const char* sym, const PowerLawFit& f, const BootstrapResult& b) {
-    return fmt::format("- {} ~ (Z phi)^{}: **{} = {} +- {}** (fit covariance; bootstrap over seeds: +- {}), "
-                       "prefactor {} MPa, R^2 = {}, {} cases\n",
-                       what, sym, sym, fmt_num(f.exponent), fmt_num(f.exponent_err, 2), fmt_num(b.exponent_std, 2),
-                       fmt_num(std::exp(f.log_prefactor)), fmt_num(f.r_squared, 3), f.n);
+  auto fit_line = [&](const char* what, const char* sym, const PowerLawFit& f,
+                      const BootstrapResult& b) {
+    return fmt::format(
+        "- {} ~ (Z phi)^{}: **{} = {} +- {}** (fit covariance; bootstrap over seeds: +- {}), "
+        "prefactor {} MPa, R^2 = {}, {} cases\n",
+        what, sym, sym, fmt_num(f.exponent), fmt_num(f.exponent_err, 2), fmt_num(b.exponent_std, 2),
+        fmt_num(std::exp(f.log_prefactor)), fmt_num(f.r_squared, 3), f.n);
   };
   md += "\n" + fit_line("E", "xi", r.modulus_fit, r.modulus_bootstrap);
   md += fit_line("sigma_p", "alpha", r.peak_fit, r.peak_bootstrap);
-  md += "\nThe exponents are least-squares slopes of ln y against ln(Z phi) over every complete case. "
-        "The first uncertainty is the standard error from the fit covariance (residual variance over "
-        "the spread of ln(Z phi)); the second resamples the seeds of each packing fraction with "
-        "replacement (" + std::to_string(kBootstrapResamples) + " resamples) and refits.\n";
+  md +=
+      "\nThe exponents are least-squares slopes of ln y against ln(Z phi) over every complete "
+      "case. "
+      "The first uncertainty is the standard error from the fit covariance (residual variance over "
+      "the spread of ln(Z phi)); the second resamples the seeds of each packing fraction with "
+      "replacement (" +
+      std::to_string(kBootstrapResamples) + " resamples) and refits.\n";
   md += "\n## Failure mode\n\n| phi | mode | counts |\n|---|---|---|\n";
   for (const auto& g : r.groups) {
     std::string counts;
-    for (const auto& [m, n] : g.mode_counts) counts += (counts.empty() ? "" : ", ") + fmt::format("{} {}", m, n);
+    for (const auto& [m, n] : g.mode_counts)
+      counts += (counts.empty() ? "" : ", ") + fmt::format("{} {}", m, n);
     md += fmt::format("| {} | {} | {} |\n", phi_key(g.phi), g.mode, counts);
   }
   if (r.mode_changes.empty()) {
@@ -414,29 +444,36 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   } else {
     md += "\n";
     for (const auto& m : r.mode_changes) {
-      md += fmt::format("- between phi = {} and {}: {} -> {}\n", phi_key(m.phi_below), phi_key(m.phi_above), m.from, m.to);
+      md += fmt::format("- between phi = {} and {}: {} -> {}\n", phi_key(m.phi_below),
+                        phi_key(m.phi_above), m.from, m.to);
     }
   }
-  md += "\n## Dilatancy\n\nChange of the median local packing fraction over the run (negative: dilatant).\n\n";
+  md +=
+      "\n## Dilatancy\n\nChange of the median local packing fraction over the run (negative: "
+      "dilatant).\n\n";
   md += "| phi | change | sign |\n|---|---|---|\n";
   for (const auto& g : r.groups) {
-    md += fmt::format("| {} | {} | {} |\n", phi_key(g.phi), fmt_ms(g.dilatancy_change, 3), g.dilatancy_sign);
+    md += fmt::format("| {} | {} | {} |\n", phi_key(g.phi), fmt_ms(g.dilatancy_change, 3),
+                      g.dilatancy_sign);
   }
   if (r.dilatancy_sign_changes.empty()) {
     md += "\nThe sign does not change over the packing fractions studied.\n";
   } else {
-    for (double p : r.dilatancy_sign_changes) md += fmt::format("\n- the sign changes at phi = {:.4f} (interpolated)\n", p);
+    for (double p : r.dilatancy_sign_changes)
+      md += fmt::format("\n- the sign changes at phi = {:.4f} (interpolated)\n", p);
   }
   md += "\n## Figures\n\n";
   for (const char* f : {"stress_strain", "power_laws", "mode_map", "dilatancy", "n_z_phi"}) {
     md += fmt::format("![{}](figures/{}.png)\n\n", f, f);
   }
-  md += "## Cases\n\n| case | status | N | phi | Z | E (MPa) | sigma_p (MPa) | mode | dilatancy |\n"
-        "|---|---|---|---|---|---|---|---|---|\n";
+  md +=
+      "## Cases\n\n| case | status | N | phi | Z | E (MPa) | sigma_p (MPa) | mode | dilatancy |\n"
+      "|---|---|---|---|---|---|---|---|---|\n";
   for (const auto& c : r.cases) {
-    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.name, c.status, fmt_num(c.n_particles, 6),
-                      fmt_num(c.packing_fraction), fmt_num(c.z), fmt_num(c.youngs_modulus_mpa),
-                      fmt_num(c.peak_stress_mpa), c.failure_mode, c.dilatancy_sign);
+    md += fmt::format("| {} | {} | {} | {} | {} | {} | {} | {} | {} |\n", c.name, c.status,
+                      fmt_num(c.n_particles, 6), fmt_num(c.packing_fraction), fmt_num(c.z),
+                      fmt_num(c.youngs_modulus_mpa), fmt_num(c.peak_stress_mpa), c.failure_mode,
+                      c.dilatancy_sign);
   }
   if (!r.notes.empty()) {
     md += "\n## Notes\n\n";

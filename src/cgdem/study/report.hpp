@@ -30,11 +30,11 @@ namespace cgdem::study {
 /// What the report uses of one case. NaN where the case has no value.
 struct CaseRecord {
   std::string name;
-  std::string values_json;   ///< the swept values, a JSON object
-  std::string status;        ///< "complete", "failed", "unfinished"
-  std::string run_status;    ///< of the run: "completed", "stopped", "failed", ""
+  std::string values_json;  ///< the swept values, a JSON object
+  std::string status;       ///< "complete", "failed", "unfinished"
+  std::string run_status;   ///< of the run: "completed", "stopped", "failed", ""
   std::string message;
-  double phi_target = 0.0;   ///< sample.phi of the case
+  double phi_target = 0.0;  ///< sample.phi of the case
   long long seed = 0;
   double n_particles = 0.0;
   double packing_fraction = 0.0;  ///< measured in the cylinder
@@ -46,9 +46,9 @@ struct CaseRecord {
   double peak_strain = 0.0;
   double post_peak_drop = 0.0;
   double final_strain = 0.0;
-  std::string failure_mode;       ///< "shear_band", "ductile", "compaction_band", "undetermined"
-  std::string dilatancy_sign;     ///< "dilatant", "compactant", "none", "unknown"
-  double dilatancy_change = 0.0;  ///< change of the median local phi over the run
+  std::string failure_mode;          ///< "shear_band", "ductile", "compaction_band", "undetermined"
+  std::string dilatancy_sign;        ///< "dilatant", "compactant", "none", "unknown"
+  double dilatancy_change = 0.0;     ///< change of the median local phi over the run
   double dilatancy_threshold = 0.0;  ///< |change| below this is "none" (from the analysis)
 };
 
@@ -64,12 +64,13 @@ struct MeanStd {
 
 /// The realizations (seeds) of one packing fraction.
 struct PhiGroup {
-  double phi = 0.0;                       ///< the target packing fraction
-  std::vector<std::size_t> cases;         ///< indices into Report::cases (complete ones)
+  double phi = 0.0;                ///< the target packing fraction
+  std::vector<std::size_t> cases;  ///< indices into Report::cases (complete ones)
   MeanStd n_particles, packing_fraction, z, z_phi, modulus_mpa, peak_stress_mpa, dilatancy_change;
   std::map<std::string, std::size_t> mode_counts;
-  std::string mode;                       ///< the most frequent determined mode; "mixed" on a tie
-  std::string dilatancy_sign;  ///< of the mean change: "dilatant" (< -threshold), "compactant", "none"
+  std::string mode;  ///< the most frequent determined mode; "mixed" on a tie
+  std::string
+      dilatancy_sign;  ///< of the mean change: "dilatant" (< -threshold), "compactant", "none"
 };
 
 /// A change of the failure mode between two neighbouring packing fractions.
@@ -80,13 +81,14 @@ struct ModeChange {
 
 /// The whole report.
 struct Report {
-  std::vector<CaseRecord> cases;   ///< every case of the sweep, in study order
-  std::vector<PhiGroup> groups;    ///< by increasing phi
-  PowerLawFit modulus_fit;         ///< E ~ (Z phi)^xi over the complete cases
-  PowerLawFit peak_fit;            ///< sigma_p ~ (Z phi)^alpha
+  std::vector<CaseRecord> cases;  ///< every case of the sweep, in study order
+  std::vector<PhiGroup> groups;   ///< by increasing phi
+  PowerLawFit modulus_fit;        ///< E ~ (Z phi)^xi over the complete cases
+  PowerLawFit peak_fit;           ///< sigma_p ~ (Z phi)^alpha
   BootstrapResult modulus_bootstrap, peak_bootstrap;
   std::vector<ModeChange> mode_changes;
-  std::vector<double> dilatancy_sign_changes;  ///< phi where the mean dilatancy crosses 0 (interpolated)
+  std::vector<double>
+      dilatancy_sign_changes;  ///< phi where the mean dilatancy crosses 0 (interpolated)
   std::vector<std::string> notes;
 };
 

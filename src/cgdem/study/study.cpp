@@ -1,13 +1,13 @@
 #include "cgdem/study/study.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <set>
 #include <sstream>
-#include <toml++/toml.h>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/config.hpp"
@@ -53,7 +53,9 @@ std::string sanitize(std::string_view s) {
   throw ConfigError(fmt::format("{}:{}: {}", origin, line, what));
 }
 
-int line_of(const toml::node& n) { return static_cast<int>(n.source().begin.line); }
+int line_of(const toml::node& n) {
+  return static_cast<int>(n.source().begin.line);
+}
 
 /// The last line of `n` and of everything inside it.
 int last_line(const toml::node& n) {
@@ -87,7 +89,8 @@ SweepAxis make_axis(const std::string& key, const toml::node& node, std::string_
       const std::string s = fmt::format("{}", *e.value<double>());
       if (s.find_first_of("eEn") != std::string::npos) exponent = true;
       const auto dot = s.find('.');
-      if (dot != std::string::npos) decimals = std::max(decimals, static_cast<int>(s.size() - dot - 1));
+      if (dot != std::string::npos)
+        decimals = std::max(decimals, static_cast<int>(s.size() - dot - 1));
     }
   }
   for (const auto& e : *arr) {
@@ -96,8 +99,9 @@ SweepAxis make_axis(const std::string& key, const toml::node& node, std::string_
       const auto i = e.as_integer()->get();
       v.literal = fmt::format("{}", i);
       v.json = v.literal;
-      v.label = exponent || decimals == 0 ? v.literal
-                                          : fmt::format("{:.{}f}", static_cast<double>(i), decimals);
+      v.label = exponent || decimals == 0
+                    ? v.literal
+                    : fmt::format("{:.{}f}", static_cast<double>(i), decimals);
     } else if (e.is_floating_point()) {
       const double d = e.as_floating_point()->get();
       if (!std::isfinite(d)) {
@@ -126,7 +130,8 @@ SweepAxis make_axis(const std::string& key, const toml::node& node, std::string_
   std::set<std::string> seen;
   for (const auto& v : axis.values) {
     if (!seen.insert(v.label).second) {
-      fail(origin, axis.line, fmt::format("[sweep] \"{}\": the value {} is given twice", key, v.label));
+      fail(origin, axis.line,
+           fmt::format("[sweep] \"{}\": the value {} is given twice", key, v.label));
     }
   }
   return axis;
@@ -137,7 +142,8 @@ SweepAxis make_axis(const std::string& key, const toml::node& node, std::string_
 void flatten(const toml::table& t, const std::string& prefix,
              std::vector<std::pair<std::string, const toml::node*>>& out) {
   for (auto&& [k, v] : t) {
-    const std::string key = prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
+    const std::string key =
+        prefix.empty() ? std::string(k.str()) : prefix + "." + std::string(k.str());
     if (const auto* sub = v.as_table()) {
       flatten(*sub, key, out);
     } else {
@@ -156,7 +162,8 @@ void read_options(const toml::table& t, std::string_view origin, StudyOptions& o
       const auto* a = v.as_array();
       if (!a) fail(origin, line_of(v), "[study] analyze_args: must be a list of strings");
       for (const auto& e : *a) {
-        if (!e.is_string()) fail(origin, line_of(e), "[study] analyze_args: must be a list of strings");
+        if (!e.is_string())
+          fail(origin, line_of(e), "[study] analyze_args: must be a list of strings");
         o.analyze_args.push_back(e.as_string()->get());
       }
     } else {
@@ -168,7 +175,8 @@ void read_options(const toml::table& t, std::string_view origin, StudyOptions& o
 
 }  // namespace
 
-Study parse_study(std::string_view text, std::string_view origin, const std::vector<std::string>& sets) {
+Study parse_study(std::string_view text, std::string_view origin,
+                  const std::vector<std::string>& sets) {
   Study st;
   st.origin = std::string(origin);
   st.text = std::string(text);
@@ -195,7 +203,8 @@ Study parse_study(std::string_view text, std::string_view origin, const std::vec
   };
   if (const auto* node = root.get("sweep")) {
     const auto* t = node->as_table();
-    if (!t) fail(origin, line_of(*node), "sweep must be a table: [sweep] \"section.key\" = [values]");
+    if (!t)
+      fail(origin, line_of(*node), "sweep must be a table: [sweep] \"section.key\" = [values]");
     std::vector<std::pair<std::string, const toml::node*>> items;
     flatten(*t, "", items);
     std::stable_sort(items.begin(), items.end(), [](const auto& a, const auto& b) {

@@ -33,10 +33,10 @@ struct SweepValue {
 
 /// One axis of the sweep: a configuration key and its values, in file order.
 struct SweepAxis {
-  std::string key;    ///< "sample.phi"
+  std::string key;         ///< "sample.phi"
   std::string short_name;  ///< "phi" (the full key, dots as '-', if two axes share it)
   std::vector<SweepValue> values;
-  int line = 0;       ///< of the key in the study file
+  int line = 0;  ///< of the key in the study file
 };
 
 /// One case: a point of the product of the axes.

@@ -45,7 +45,9 @@ std::optional<json> read_json(const fs::path& path) {
   }
 }
 
-void write_json(const fs::path& path, const json& j) { write_file_atomic(path, j.dump(2) + "\n"); }
+void write_json(const fs::path& path, const json& j) {
+  write_file_atomic(path, j.dump(2) + "\n");
+}
 
 void say(const CaseRunOptions& o, const std::string& line) {
   if (o.log) o.log(line);
@@ -149,7 +151,9 @@ double last_series_strain(const fs::path& series) {
 
 }  // namespace
 
-fs::path case_dir(const fs::path& out, const std::string& name) { return out / "cases" / name; }
+fs::path case_dir(const fs::path& out, const std::string& name) {
+  return out / "cases" / name;
+}
 
 std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) {
   fs::create_directories(out / "cases");
@@ -210,7 +214,8 @@ CaseOutcome run_case(const Study& study, const StudyCase& c, const fs::path& out
       const auto t = std::chrono::steady_clock::now();
       if (t - last < std::chrono::seconds(5)) return;
       last = t;
-      write_progress(dir, o, "run", p.strain, p.final_strain, p.eta_seconds, p.particle_steps_per_second);
+      write_progress(dir, o, "run", p.strain, p.final_strain, p.eta_seconds,
+                     p.particle_steps_per_second);
     };
     RunSummary rs;
     try {
@@ -236,14 +241,16 @@ CaseOutcome run_case(const Study& study, const StudyCase& c, const fs::path& out
     }
     run_status = rs.status;
     if (run_status == "interrupted") {
-      say(o, fmt::format("{}: interrupted at strain {:.4g} (checkpoint written)", c.name, rs.final_strain));
+      say(o, fmt::format("{}: interrupted at strain {:.4g} (checkpoint written)", c.name,
+                         rs.final_strain));
       return CaseOutcome::interrupted;
     }
     say(o, fmt::format("{}: run {} at strain {:.4g}, {:.1f} s", c.name, run_status, rs.final_strain,
                        rs.wall_seconds));
   }
   if (o.interrupt && *o.interrupt) return CaseOutcome::interrupted;
-  write_progress(dir, o, "analyze", config.loading.final_strain, config.loading.final_strain, -1.0, 0.0);
+  write_progress(dir, o, "analyze", config.loading.final_strain, config.loading.final_strain, -1.0,
+                 0.0);
   const int rc = run_analyze(dir, study, o);
   const bool analysed = rc == 0 && fs::exists(dir / "analysis" / "summary.json", ec);
   if (!analysed && o.interrupt && *o.interrupt) return CaseOutcome::interrupted;
@@ -276,7 +283,8 @@ SweepCounts run_cases(const Study& study, const fs::path& out, const CaseSource&
         const CaseOutcome r = run_case(study, study.cases[*i], out, options);
         const std::lock_guard<std::mutex> lock(m);
         (r == CaseOutcome::complete ? counts.complete
-                                    : r == CaseOutcome::failed ? counts.failed : counts.interrupted)++;
+         : r == CaseOutcome::failed ? counts.failed
+                                    : counts.interrupted)++;
       } catch (...) {
         const std::lock_guard<std::mutex> lock(m);
         if (!error) error = std::current_exception();
@@ -294,7 +302,8 @@ SweepCounts run_cases(const Study& study, const fs::path& out, const CaseSource&
 
 std::vector<CaseStatus> sweep_status(const fs::path& out) {
   const auto index = read_json(out / "cases.json");
-  if (!index) throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", out.string()));
+  if (!index)
+    throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", out.string()));
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   std::vector<CaseStatus> list;

@@ -33,14 +33,15 @@
 namespace cgdem::study {
 
 /// The directory of case `name` in the sweep directory `out`.
-[[nodiscard]] std::filesystem::path case_dir(const std::filesystem::path& out, const std::string& name);
+[[nodiscard]] std::filesystem::path case_dir(const std::filesystem::path& out,
+                                             const std::string& name);
 
 /// How a case is run.
 struct CaseRunOptions {
-  int threads = 1;                     ///< OpenMP threads of the run and the analysis
-  std::filesystem::path cgdem_exe;     ///< the executable whose `analyze` subcommand is run
+  int threads = 1;                  ///< OpenMP threads of the run and the analysis
+  std::filesystem::path cgdem_exe;  ///< the executable whose `analyze` subcommand is run
   const volatile std::sig_atomic_t* interrupt = nullptr;  ///< set by a signal: checkpoint and stop
-  std::string worker;                  ///< who works on it ("host pid 123 rank 1"), for progress.json
+  std::string worker;  ///< who works on it ("host pid 123 rank 1"), for progress.json
   std::function<void(const std::string&)> log;  ///< one line per event (may be empty)
 };
 
@@ -55,7 +56,8 @@ enum class CaseOutcome {
 /// cases already there were made with the same configuration (ConfigError
 /// naming the case otherwise). Returns the indices (into study.cases) of the
 /// cases not yet finished, in study order.
-[[nodiscard]] std::vector<std::size_t> prepare_sweep(const Study& study, const std::filesystem::path& out);
+[[nodiscard]] std::vector<std::size_t> prepare_sweep(const Study& study,
+                                                     const std::filesystem::path& out);
 
 /// Runs case `c` (pack, run or resume, analyze) into case_dir(out, c.name), or
 /// does nothing if it is finished. Errors of the simulation become "failed".
@@ -81,13 +83,13 @@ SweepCounts run_cases(const Study& study, const std::filesystem::path& out, cons
 /// The state of one case, for `cgdem sweep --status`.
 struct CaseStatus {
   std::string name;
-  std::string state;          ///< "done", "failed", "running", "interrupted", "waiting"
-  std::string phase;          ///< of a running case: "pack", "run", "analyze"
-  double strain = 0.0;        ///< the strain reached (running or interrupted)
+  std::string state;    ///< "done", "failed", "running", "interrupted", "waiting"
+  std::string phase;    ///< of a running case: "pack", "run", "analyze"
+  double strain = 0.0;  ///< the strain reached (running or interrupted)
   double final_strain = 0.0;
   double eta_seconds = -1.0;  ///< of a running case in its run phase, else -1
   std::string worker;
-  std::string message;        ///< of a failed case
+  std::string message;  ///< of a failed case
 };
 
 /// Reads the state of every case of the sweep directory `out` (InputError if
