@@ -42,6 +42,11 @@ except ImportError as exc:  # pragma: no cover - depends on the machine
 # Reading
 
 
+def eps_label(x):
+    """A strain for a label: 3 significant digits, and no "-0" for the start."""
+    return f"{0.0 if abs(x) < 5e-7 else x:.3g}"
+
+
 def read_table(path):
     """A cgdem CSV: '#' comment lines, a header line, rows of numbers.
 
@@ -190,7 +195,7 @@ def plot_phi_ccdf(ccdf_by_snap, ax=None):
     for n, i in enumerate(chosen):
         t = ccdf_by_snap[keys[i]]
         ax.step(t["phi"], t["ccdf"], where="post", color=cmap(n / max(1, len(chosen) - 1)),
-                label=f"$\\varepsilon$ = {strains[i]:.3g}")
+                label=f"$\\varepsilon$ = {eps_label(strains[i])}")
     ax.set_yscale("log")
     ax.set_xlabel("local packing fraction $\\phi_l$")
     ax.set_ylabel("$F(\\phi_l) = 1 - \\mathrm{CDF}$")
@@ -272,7 +277,7 @@ def plot_profiles(prof_by_snap, column, xlabel, ax=None):
     for n, k in enumerate(keys):
         t = prof_by_snap[k]
         ax.plot(t[column], t["z0_over_h_mid"], "-", color=cmap(n / max(1, len(keys) - 1)),
-                label=f"$\\varepsilon$ = {t['strain'][0]:.3g}")
+                label=f"$\\varepsilon$ = {eps_label(t['strain'][0])}")
     ax.set_xlabel(xlabel)
     ax.set_ylabel("initial height $z_0/H$")
     ax.set_ylim(0, 1)
@@ -481,10 +486,10 @@ def main(adir):
             t = sec[keys[i]]
             plot_section(t, "d_bonds", "change of bonds $\\Delta Z_i$", axes[row, 0], cmap="inferno",
                          symmetric=False)
-            axes[row, 0].set_title(f"$\\Delta Z_i$ at $\\varepsilon$ = {strains[i]:.3g} "
+            axes[row, 0].set_title(f"$\\Delta Z_i$ at $\\varepsilon$ = {eps_label(strains[i])} "
                                    f"(slab |y| $\\leq$ {half:g} D; dots: clamped)", fontsize=10)
             plot_section(t, "uz_residual", "$u_z - u_z^{\\mathrm{uniform}}$ ($D$)", axes[row, 1])
-            axes[row, 1].set_title(f"vertical displacement at $\\varepsilon$ = {strains[i]:.3g}", fontsize=10)
+            axes[row, 1].set_title(f"vertical displacement at $\\varepsilon$ = {eps_label(strains[i])}", fontsize=10)
         fig.tight_layout()
         save(fig, out, "cross_section", written)
     else:

@@ -2,6 +2,7 @@
 
 #include <fmt/core.h>
 #include <omp.h>
+#include <sys/resource.h>
 
 #include <algorithm>
 #include <chrono>
@@ -61,6 +62,12 @@ void add_bench_command(CLI::App& app, int& status) {
                "list_builds: {}\nstrain: {:.5f}\nns_per_particle_step: {:.2f}\n",
                sim.particles().size(), omp_get_max_threads(), sim.pairs().size(), o.intact_bonds,
                o.contacts, sim.pairs().builds, o.strain, 1e9 / median);
+    // Peak resident memory of the whole process (sample preparation included).
+    rusage use{};
+    getrusage(RUSAGE_SELF, &use);
+    const double rss_bytes = static_cast<double>(use.ru_maxrss) * 1024.0;
+    fmt::print("peak_rss_mib: {:.1f}\nbytes_per_particle: {:.0f}\n", rss_bytes / (1 << 20),
+               rss_bytes / static_cast<double>(sim.particles().size()));
     fmt::print("particle_steps_per_second: {:.6g}\n", median);
     status = kOk;
   });
