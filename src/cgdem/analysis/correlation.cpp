@@ -74,18 +74,33 @@ std::vector<std::uint64_t> folded_pair_histogram(std::span<const Vec3> points, s
 #pragma omp parallel num_threads(nt)
   {
     std::vector<std::uint64_t> h(bins, 0);
+    // Blocks of partners: the distances and cosines of a block first, in a loop
+    // without branches that the compiler vectorises (sqrt and division are most
+    // of the cost), then the binning.
+    constexpr std::size_t kBlock = 256;
+    std::array<double, kBlock> rb{}, cb{};
     // Pairs (i, j > i): rows get shorter, so hand them out dynamically.
 #pragma omp for schedule(dynamic, 8)
     for (std::size_t i = 0; i < n; ++i) {
       const double xi = x[i], yi = y[i], zi = z[i];
-      for (std::size_t j = i + 1; j < n; ++j) {
-        const double dx = x[j] - xi, dy = y[j] - yi, dz = z[j] - zi;
-        const double r2 = dx * dx + dy * dy + dz * dz;
-        if (r2 >= dmax2) continue;
-        const double r = std::sqrt(r2);
-        const std::size_t kd = std::min(n_delta - 1, static_cast<std::size_t>(r * inv_dd));
-        const double c = r > 0.0 ? std::abs(dz) / r : 1.0;
-        ++h[kd * n_half + angle(c)];
+      for (std::size_t j0 = i + 1; j0 < n; j0 += kBlock) {
+        const std::size_t m = std::min(kBlock, n - j0);
+        const double* xj = x.data() + j0;
+        const double* yj = y.data() + j0;
+        const double* zj = z.data() + j0;
+        for (std::size_t q = 0; q < m; ++q) {
+          const double dx = xj[q] - xi, dy = yj[q] - yi, dz = zj[q] - zi;
+          const double r2 = dx * dx + dy * dy + dz * dz;
+          const double r = std::sqrt(r2);
+          rb[q] = r2 < dmax2 ? r : -1.0;  // -1: beyond delta_max, not counted
+          cb[q] = std::abs(dz) / (r > 0.0 ? r : 1.0);
+        }
+        for (std::size_t q = 0; q < m; ++q) {
+          if (rb[q] < 0.0) continue;
+          const std::size_t kd = std::min(n_delta - 1, static_cast<std::size_t>(rb[q] * inv_dd));
+          const double c = rb[q] > 0.0 ? cb[q] : 1.0;
+          ++h[kd * n_half + angle(c)];
+        }
       }
     }
     local[static_cast<std::size_t>(omp_get_thread_num())] = std::move(h);
