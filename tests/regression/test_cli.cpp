@@ -3,6 +3,8 @@
 
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
 #include <cstdlib>
 #include <fstream>
 #include <nlohmann/json.hpp>
@@ -21,9 +23,11 @@ struct Result {
 };
 
 Result cgdem_cli(const std::string& args) {
+  // Names of this process: CTest runs the tests of this file in parallel.
   const auto dir = std::filesystem::temp_directory_path();
-  const auto out = dir / "cgdem_cli_out.txt";
-  const auto err = dir / "cgdem_cli_err.txt";
+  const std::string tag = std::to_string(::getpid());
+  const auto out = dir / ("cgdem_cli_out_" + tag + ".txt");
+  const auto err = dir / ("cgdem_cli_err_" + tag + ".txt");
   const std::string cmd = std::string(CGDEM_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int raw = std::system(cmd.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_file(err), read_file(out)};

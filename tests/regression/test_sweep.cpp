@@ -159,6 +159,10 @@ TEST(Sweep, MpiGivesTheSameReportAsOneMachine) {
   // start on a machine with fewer slots.
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT", "1", 1);
   ::setenv("OMPI_ALLOW_RUN_AS_ROOT_CONFIRM", "1", 1);
+  // Under the sanitizer build: OpenMPI's own allocations outlive MPI_Finalize
+  // (LeakSanitizer would fail the ranks for them); cgdem's leaks are checked by
+  // every other test.
+  ::setenv("ASAN_OPTIONS", "detect_leaks=0", 1);
   const Result mpi = sh("mpirun -np 2 --oversubscribe " + cgdem() + " sweep " + study.string() +
                             " --no-figures --threads 1 --out " + (dir / "mpi").string(),
                         dir / "log2");
