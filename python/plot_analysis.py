@@ -320,7 +320,9 @@ def plot_correlation_normalised(corr, ax=None, min_reference=5.0):
     g = np.where(ref >= min_reference, norm_map, np.nan)
     fin = g[np.isfinite(g) & (g > 0)]
     if fin.size:
-        span = max(np.nanpercentile(fin, 99) , 1.0 / np.nanpercentile(fin, 1), 1.5)
+        # The 2nd-98th percentiles set the range (the sparse bins at the largest
+        # distances would otherwise stretch it over decades), at most 1/20 to 20.
+        span = min(max(np.nanpercentile(fin, 98), 1.0 / np.nanpercentile(fin, 2), 1.5), 20.0)
         norm = colors.LogNorm(1.0 / span, span)
     else:
         norm = None
