@@ -5,6 +5,7 @@
 #include <csignal>
 #include <filesystem>
 
+#include "cgdem/core/error.hpp"
 #include "cgdem/io/config.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
@@ -47,6 +48,7 @@ void add_run_command(CLI::App& app, int& status) {
     std::string out;
     std::string sample;
     std::string resume;
+    bool overwrite = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("run", "Compress a bonded sample to failure (MODEL.md section 6)");
@@ -54,6 +56,8 @@ void add_run_command(CLI::App& app, int& status) {
   auto* out = cmd->add_option("--out", opts->out, "Run directory");
   cmd->add_option("--sample", opts->sample, "Use the sample of `cgdem pack --out DIR`");
   auto* resume = cmd->add_option("--resume", opts->resume, "Continue the run in DIR from its checkpoint");
+  cmd->add_flag("--overwrite", opts->overwrite,
+                "Start again in an --out directory that already holds a run (its files are replaced)");
   resume->excludes(out);
   cmd->callback([opts, &status] {
     std::signal(SIGINT, on_signal);
@@ -69,6 +73,15 @@ void add_run_command(CLI::App& app, int& status) {
       if (opts->out.empty()) throw CLI::RequiredError("--out (or --resume)");
       ro.dir = opts->out;
       const Config config = load_config(opts->config.file, opts->config.sets);
+      // Never replace a run by accident: it may be hours of computing.
+      for (const char* f : {"summary.json", "checkpoint.bin", "series.csv"}) {
+        if (!opts->overwrite && std::filesystem::exists(ro.dir / f)) {
+          throw InputError(fmt::format(
+              "--out {}: the directory already holds a run ({} exists); continue it with "
+              "`cgdem run --resume {}`, or pass --overwrite to start again",
+              opts->out, f, opts->out));
+        }
+      }
       Sample sample;
       if (!opts->sample.empty()) {
         sample = read_sample(opts->sample, config.material, config.bond);

@@ -106,6 +106,13 @@ TEST(Cli, RunWritesTheContract) {
   // Resuming a completed run is an input error, not a crash.
   std::filesystem::remove(dir / "checkpoint.bin");
   EXPECT_EQ(cgdem_cli("run --resume " + dir.string()).status, 2);
+  // A new run into a directory that holds one is refused, and the run is untouched.
+  const std::string before = read_file(dir / "series.csv");
+  const Result again = cgdem_cli("run --set sample.radius=2.5 --out " + dir.string());
+  EXPECT_EQ(again.status, 2);
+  EXPECT_NE(again.err.find("already holds a run"), std::string::npos) << again.err;
+  EXPECT_EQ(read_file(dir / "series.csv"), before);
+  EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
 }
 
 }  // namespace
