@@ -32,9 +32,16 @@ void BM_DamageCorrelation(benchmark::State& state) {
     const auto map = cgdem::analysis::damage_correlation(points, cyl);
     benchmark::DoNotOptimize(map.count.data());
   }
-  const double pairs = 0.5 * static_cast<double>(points.size()) * static_cast<double>(points.size() - 1);
-  state.counters["pairs_per_s"] = benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
+  const double pairs =
+      0.5 * static_cast<double>(points.size()) * static_cast<double>(points.size() - 1);
+  state.counters["pairs_per_s"] =
+      benchmark::Counter(pairs, benchmark::Counter::kIsIterationInvariantRate);
 }
-BENCHMARK(BM_DamageCorrelation)->Arg(10000)->Arg(100000)->Iterations(1)->Unit(benchmark::kSecond)->UseRealTime();
+BENCHMARK(BM_DamageCorrelation)
+    ->Arg(10000)
+    ->Arg(100000)
+    ->Iterations(1)
+    ->Unit(benchmark::kSecond)
+    ->UseRealTime();
 
 }  // namespace

@@ -58,10 +58,11 @@ void add_bench_command(CLI::App& app, int& status) {
     std::sort(rates.begin(), rates.end());
     const double median = rates[rates.size() / 2];
     const auto o = sim.observe();
-    fmt::print("particles: {}\nthreads: {}\npairs_in_list: {}\nintact_bonds: {}\ncontacts: {}\n"
-               "list_builds: {}\nstrain: {:.5f}\nns_per_particle_step: {:.2f}\n",
-               sim.particles().size(), omp_get_max_threads(), sim.pairs().size(), o.intact_bonds,
-               o.contacts, sim.pairs().builds, o.strain, 1e9 / median);
+    fmt::print(
+        "particles: {}\nthreads: {}\npairs_in_list: {}\nintact_bonds: {}\ncontacts: {}\n"
+        "list_builds: {}\nstrain: {:.5f}\nns_per_particle_step: {:.2f}\n",
+        sim.particles().size(), omp_get_max_threads(), sim.pairs().size(), o.intact_bonds,
+        o.contacts, sim.pairs().builds, o.strain, 1e9 / median);
     // Peak resident memory of the whole process (sample preparation included).
     rusage use{};
     getrusage(RUSAGE_SELF, &use);

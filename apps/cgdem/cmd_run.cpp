@@ -18,25 +18,29 @@ namespace {
 
 volatile std::sig_atomic_t g_interrupt = 0;
 
-extern "C" void on_signal(int) { g_interrupt = 1; }
+extern "C" void on_signal(int) {
+  g_interrupt = 1;
+}
 
 void print_progress(const RunProgress& p) {
   const int eta = static_cast<int>(p.eta_seconds);
-  fmt::print(stderr,
-             "\rstrain {:.4f}/{:.3f}  stress {:.4g} ({:.3f} MPa)  breaks {}  {:.3g} particle-steps/s  "
-             "ETA {}:{:02d}   ",
-             p.strain, p.final_strain, p.stress, p.stress_mpa, p.breaks,
-             p.particle_steps_per_second, eta / 60, eta % 60);
+  fmt::print(
+      stderr,
+      "\rstrain {:.4f}/{:.3f}  stress {:.4g} ({:.3f} MPa)  breaks {}  {:.3g} particle-steps/s  "
+      "ETA {}:{:02d}   ",
+      p.strain, p.final_strain, p.stress, p.stress_mpa, p.breaks, p.particle_steps_per_second,
+      eta / 60, eta % 60);
 }
 
 void print_summary(const RunSummary& s, const std::filesystem::path& dir) {
   fmt::print(stderr, "\n");
-  fmt::print("run {}: {} particles, {} steps to strain {:.4f}; peak stress {:.5g} (scaled) at "
-             "strain {:.4f}; {} bonds broken of {}; {:.1f} s, {:.3g} particle-steps/s on {} "
-             "threads -> {}\n",
-             s.status, s.n_particles, s.steps, s.final_strain, s.peak_stress, s.peak_strain,
-             s.broken_bonds, s.n_bonds, s.wall_seconds, s.particle_steps_per_second, s.threads,
-             dir.string());
+  fmt::print(
+      "run {}: {} particles, {} steps to strain {:.4f}; peak stress {:.5g} (scaled) at "
+      "strain {:.4f}; {} bonds broken of {}; {:.1f} s, {:.3g} particle-steps/s on {} "
+      "threads -> {}\n",
+      s.status, s.n_particles, s.steps, s.final_strain, s.peak_stress, s.peak_strain,
+      s.broken_bonds, s.n_bonds, s.wall_seconds, s.particle_steps_per_second, s.threads,
+      dir.string());
   if (s.status == "interrupted") fmt::print("{}\n", s.message);
 }
 
@@ -55,9 +59,11 @@ void add_run_command(CLI::App& app, int& status) {
   add_config_options(cmd, opts->config);
   auto* out = cmd->add_option("--out", opts->out, "Run directory");
   cmd->add_option("--sample", opts->sample, "Use the sample of `cgdem pack --out DIR`");
-  auto* resume = cmd->add_option("--resume", opts->resume, "Continue the run in DIR from its checkpoint");
-  cmd->add_flag("--overwrite", opts->overwrite,
-                "Start again in an --out directory that already holds a run (its files are replaced)");
+  auto* resume =
+      cmd->add_option("--resume", opts->resume, "Continue the run in DIR from its checkpoint");
+  cmd->add_flag(
+      "--overwrite", opts->overwrite,
+      "Start again in an --out directory that already holds a run (its files are replaced)");
   resume->excludes(out);
   cmd->callback([opts, &status] {
     std::signal(SIGINT, on_signal);

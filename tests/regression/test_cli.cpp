@@ -2,7 +2,6 @@
 // key at fault, and outputs that exist and say what they hold.
 
 #include <gtest/gtest.h>
-
 #include <unistd.h>
 
 #include <cstdlib>
@@ -28,7 +27,8 @@ Result cgdem_cli(const std::string& args) {
   const std::string tag = std::to_string(::getpid());
   const auto out = dir / ("cgdem_cli_out_" + tag + ".txt");
   const auto err = dir / ("cgdem_cli_err_" + tag + ".txt");
-  const std::string cmd = std::string(CGDEM_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
+  const std::string cmd =
+      std::string(CGDEM_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
   const int raw = std::system(cmd.c_str());
   return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_file(err), read_file(out)};
 }
@@ -36,9 +36,9 @@ Result cgdem_cli(const std::string& args) {
 TEST(Cli, DefaultsPrintEveryKey) {
   const Result r = cgdem_cli("config --defaults");
   ASSERT_EQ(r.status, 0) << r.err;
-  for (const char* key : {"phi = 0.58", "seed = 1", "radius = \"2.11 mm\"", "height = \"5.91 mm\"",
-                          "bond_cutoff = 0.1", "velocity = \"46.4 mm/s\"", "final_strain = 0.30",
-                          "threads = 0"}) {
+  for (const char* key :
+       {"phi = 0.58", "seed = 1", "radius = \"2.11 mm\"", "height = \"5.91 mm\"",
+        "bond_cutoff = 0.1", "velocity = \"46.4 mm/s\"", "final_strain = 0.30", "threads = 0"}) {
     EXPECT_NE(r.out.find(key), std::string::npos) << key;
   }
 }
@@ -47,7 +47,8 @@ TEST(Cli, BadConfigExitsTwoNamingTheKey) {
   const auto dir = test::scratch("cli_bad");
   std::filesystem::create_directories(dir);
   std::ofstream(dir / "bad.toml") << "[sample]\nphi = 0.5\nradius = \"3 kg\"\n";
-  const Result r = cgdem_cli("pack " + (dir / "bad.toml").string() + " --out " + (dir / "s").string());
+  const Result r =
+      cgdem_cli("pack " + (dir / "bad.toml").string() + " --out " + (dir / "s").string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("sample.radius"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("bad.toml:3"), std::string::npos) << r.err;
@@ -59,8 +60,10 @@ TEST(Cli, BadConfigExitsTwoNamingTheKey) {
 
 TEST(Cli, UnstableTimestepIsRefused) {
   const auto dir = test::scratch("cli_dt");
-  const Result r = cgdem_cli("run --set sample.radius=2 --set sample.height=5 --set loading.clamp_depth=1 "
-                             "--set run.timestep=1.0 --out " + dir.string());
+  const Result r = cgdem_cli(
+      "run --set sample.radius=2 --set sample.height=5 --set loading.clamp_depth=1 "
+      "--set run.timestep=1.0 --out " +
+      dir.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("run.timestep"), std::string::npos) << r.err;
   EXPECT_NE(r.err.find("unstable"), std::string::npos) << r.err;
@@ -68,13 +71,13 @@ TEST(Cli, UnstableTimestepIsRefused) {
 
 TEST(Cli, PackWritesTheContractAndTargetZIsHit) {
   const auto dir = test::scratch("cli_pack");
-  const Result r = cgdem_cli("pack --set sample.radius=4 --set sample.height=8 --target-z 5.5 --out " +
-                             dir.string());
+  const Result r = cgdem_cli(
+      "pack --set sample.radius=4 --set sample.height=8 --target-z 5.5 --out " + dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(read_file(dir / "sample.json"));
-  for (const char* key : {"n_particles", "packing_fraction", "target_packing_fraction", "seed", "n_bonds",
-                          "mean_bonds_per_particle", "std_bonds_per_particle", "bond_cutoff", "radius",
-                          "height", "config"}) {
+  for (const char* key : {"n_particles", "packing_fraction", "target_packing_fraction", "seed",
+                          "n_bonds", "mean_bonds_per_particle", "std_bonds_per_particle",
+                          "bond_cutoff", "radius", "height", "config"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   // --target-z chooses the cutoff from the sorted gaps: within 1/N of the target.
@@ -84,20 +87,22 @@ TEST(Cli, PackWritesTheContractAndTargetZIsHit) {
 
 TEST(Cli, RunWritesTheContract) {
   const auto dir = test::scratch("cli_run");
-  const Result r = cgdem_cli("run --set sample.radius=2.5 --set sample.height=6 --set loading.clamp_depth=1 "
-                             "--set loading.final_strain=0.002 --set loading.velocity=1e-3 --out " +
-                             dir.string());
+  const Result r = cgdem_cli(
+      "run --set sample.radius=2.5 --set sample.height=6 --set loading.clamp_depth=1 "
+      "--set loading.final_strain=0.002 --set loading.velocity=1e-3 --out " +
+      dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   const auto j = nlohmann::json::parse(read_file(dir / "summary.json"));
   for (const char* key : {"n_particles", "packing_fraction", "mean_bonds_per_particle", "steps",
-                          "final_strain", "peak_stress", "peak_stress_mpa", "peak_strain", "broken_bonds",
-                          "wall_seconds", "particle_steps_per_second", "threads"}) {
+                          "final_strain", "peak_stress", "peak_stress_mpa", "peak_strain",
+                          "broken_bonds", "wall_seconds", "particle_steps_per_second", "threads"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   const std::string series = read_file(dir / "series.csv");
-  EXPECT_NE(series.find("step,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,contacts,"
-                        "kinetic_energy"),
-            std::string::npos);
+  EXPECT_NE(
+      series.find("step,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,contacts,"
+                  "kinetic_energy"),
+      std::string::npos);
   EXPECT_NE(series.find("# cgdem"), std::string::npos);
   EXPECT_NE(series.find("seed 1"), std::string::npos);
   EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_0000.npy"));

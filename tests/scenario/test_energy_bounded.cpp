@@ -50,10 +50,12 @@ std::size_t index_of(const Particles& p, std::uint32_t id) {
 
 Bond make_bond(const Config& c, const Particles& p, std::uint32_t i, std::uint32_t j,
                double rest_gap = -1.0) {
-  const double gap = rest_gap >= 0.0 ? rest_gap
-                                     : norm(p.position[i] - p.position[j]) - 0.5 * (p.diameter[i] + p.diameter[j]);
-  return Bond{i, j, gap,
-              bond_length(gap, p.diameter[i], p.diameter[j], c.material.bond_diameter, c.bond.cap_height)};
+  const double gap =
+      rest_gap >= 0.0 ? rest_gap
+                      : norm(p.position[i] - p.position[j]) - 0.5 * (p.diameter[i] + p.diameter[j]);
+  return Bond{
+      i, j, gap,
+      bond_length(gap, p.diameter[i], p.diameter[j], c.material.bond_diameter, c.bond.cap_height)};
 }
 
 Config conservative_config() {
@@ -234,7 +236,9 @@ TEST(EnergyBounded, BondedPairSlidingThroughAContactGainsNoEnergy) {
   ASSERT_EQ(phase, 2);
   EXPECT_TRUE(near(e_close, e0, 1e-3));  // before the contact all is well
   EXPECT_GT(slid, 0.05);
-  EXPECT_GT(s_open, 5.0 * s_close);  // so the bridge was sheared while in contact  // the line of centres turned 0.05 rad in contact: frictionless, no spin, so it slid
+  EXPECT_GT(s_open,
+            5.0 * s_close);  // so the bridge was sheared while in contact  // the line of centres
+                             // turned 0.05 rad in contact: frictionless, no spin, so it slid
   EXPECT_TRUE(near(e_open, e0, 2e-3)) << "gained " << (e_open - e0) / e0 * 100.0 << " %";
 }
 

@@ -25,10 +25,11 @@ TEST(ContactLaw, NormalForceIsTheSpringDashpotOfModelMd) {
   // F_n = -k_n delta_n - zeta v_n.
   EXPECT_TRUE(near(c.normal(-0.01, 0.0), 0.01, kRound));
   EXPECT_TRUE(near(c.normal(-0.01, -0.2), 0.01 + 0.1, kRound));  // approaching: the dashpot resists
-  EXPECT_TRUE(near(c.normal(-0.01, 0.2), 0.01 - 0.1, kRound));   // separating: it may pull (unclipped)
+  EXPECT_TRUE(
+      near(c.normal(-0.01, 0.2), 0.01 - 0.1, kRound));  // separating: it may pull (unclipped)
   const ContactLaw stiff{20.0, 1.0, 0.5, 0.0};
-  EXPECT_TRUE(near(stiff.normal(-0.003, 7.0), 0.06, kRound));     // zeta = 0: no velocity term
-  EXPECT_EQ(c.normal(0.0, 0.0), 0.0);                              // continuous at touching
+  EXPECT_TRUE(near(stiff.normal(-0.003, 7.0), 0.06, kRound));  // zeta = 0: no velocity term
+  EXPECT_EQ(c.normal(0.0, 0.0), 0.0);                          // continuous at touching
 }
 
 TEST(ContactLaw, NormalForceIsMinusTheEnergyDerivative) {
@@ -49,11 +50,12 @@ TEST(ContactLaw, TangentialSpringIsMinusTheEnergyGradientBelowTheCap) {
   const double h = 1e-7;
   Vec3 s = s0;
   const Vec3 f = c.tangential(s, {}, 1.0);  // cap mu |F_n| = 0.5, far above k_t |s| ~ 2e-4
-  EXPECT_EQ(s, s0);                           // below the cap the spring is untouched
+  EXPECT_EQ(s, s0);                         // below the cap the spring is untouched
   const Vec3 e[3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   const double comp[3] = {f.x, f.y, f.z};
   for (int k = 0; k < 3; ++k) {
-    const double fd = -(c.energy(-0.01, s0 + h * e[k]) - c.energy(-0.01, s0 - h * e[k])) / (2.0 * h);
+    const double fd =
+        -(c.energy(-0.01, s0 + h * e[k]) - c.energy(-0.01, s0 - h * e[k])) / (2.0 * h);
     // Quadratic in s: only rounding, ~1e-16 * U(~5e-5) / h(1e-7) ~ 1e-13; |F| ~ 2e-4.
     EXPECT_TRUE(near(comp[k], fd, 1e-7, 1e-12)) << "component " << k;
   }
@@ -154,7 +156,8 @@ TEST(ContactLaw, CapWithoutNormalForceGivesNoFriction) {
 
 TEST(ContactLaw, EnergyClosedForm) {
   const ContactLaw c{2.0, 0.1, 0.5, 0.5};
-  EXPECT_TRUE(near(c.energy(-0.03, {0.01, 0.02, 0.0}), 0.5 * 2.0 * 9e-4 + 0.5 * 0.1 * 5e-4, kRound));
+  EXPECT_TRUE(
+      near(c.energy(-0.03, {0.01, 0.02, 0.0}), 0.5 * 2.0 * 9e-4 + 0.5 * 0.1 * 5e-4, kRound));
 }
 
 }  // namespace

@@ -29,7 +29,9 @@ PairInteraction law(double zeta = 0.5) {
   return p;
 }
 
-Vec3 unit(Vec3 v) { return v * (1.0 / norm(v)); }
+Vec3 unit(Vec3 v) {
+  return v * (1.0 / norm(v));
+}
 
 // Two beads along the direction `n` (from j to i) at surface gap `gap`.
 PairKinematics along(const Vec3& n, double gap, double d_i = 1.0, double d_j = 1.0) {
@@ -122,11 +124,13 @@ TEST(PairInteraction, ForceIsMinusTheGradientOfTheEnergy) {
         PairKinematics kp = k, km = k;
         kp.r_i += h * e[c];
         km.r_i -= h * e[c];
-        const double fd = -(pair_energy(p, kp, 0.04, bonded) - pair_energy(p, km, 0.04, bonded)) / (2.0 * h);
+        const double fd =
+            -(pair_energy(p, kp, 0.04, bonded) - pair_energy(p, km, 0.04, bonded)) / (2.0 * h);
         // Central difference in position: truncation h^2/6 U''' with U''' ~ k_n/r^2 ~ 1
         // (the gap is nonlinear in r_i): ~2e-13; rounding of U (~1e-3 * 1e-16) / h:
         // ~1e-13; all points stay more than h from the kink at delta_n = 0.
-        EXPECT_TRUE(near(f[c], fd, 1e-8, 1e-11)) << "bonded " << bonded << " gap " << gap << " c " << c;
+        EXPECT_TRUE(near(f[c], fd, 1e-8, 1e-11))
+            << "bonded " << bonded << " gap " << gap << " c " << c;
       }
     }
   }
@@ -135,7 +139,8 @@ TEST(PairInteraction, ForceIsMinusTheGradientOfTheEnergy) {
 // A general state: overlapping or bonded apart, with sliding and spins.
 PairKinematics sliding_state(std::mt19937_64& rng, double gap) {
   std::normal_distribution<double> g(0.0, 1.0);
-  PairKinematics k = along(unit({g(rng), g(rng), g(rng)}), gap, 1.0 + 0.02 * g(rng), 1.0 + 0.02 * g(rng));
+  PairKinematics k =
+      along(unit({g(rng), g(rng), g(rng)}), gap, 1.0 + 0.02 * g(rng), 1.0 + 0.02 * g(rng));
   k.v_i = 0.05 * Vec3{g(rng), g(rng), g(rng)};
   k.v_j = 0.05 * Vec3{g(rng), g(rng), g(rng)};
   k.w_i = 0.05 * Vec3{g(rng), g(rng), g(rng)};
@@ -161,9 +166,12 @@ TEST(PairInteraction, ActionEqualsReactionUnderRelabelling) {
     const PairResult r2 = p.evaluate(swapped, s2, gap > 0.0 ? &b2 : nullptr);
     // Same operations on negated inputs, except that n is computed from r_j - r_i
     // and r_i - r_j separately: equal to rounding.
-    for (auto [a, e] : {std::pair{r2.force.x, -r1.force.x}, {r2.force.y, -r1.force.y},
-                        {r2.force.z, -r1.force.z}, {r2.lever.x, r1.lever.x},
-                        {r2.lever.y, r1.lever.y}, {r2.lever.z, r1.lever.z}}) {
+    for (auto [a, e] : {std::pair{r2.force.x, -r1.force.x},
+                        {r2.force.y, -r1.force.y},
+                        {r2.force.z, -r1.force.z},
+                        {r2.lever.x, r1.lever.x},
+                        {r2.lever.y, r1.lever.y},
+                        {r2.lever.z, r1.lever.z}}) {
       EXPECT_TRUE(near(a, e, 1e-10, 1e-15)) << trial;
     }
     EXPECT_TRUE(near(s2.x, -s1.x, 1e-10, 1e-17));
@@ -238,7 +246,7 @@ TEST(PairInteraction, CoulombCapInContact) {
     // The spring stays in the tangent plane.
     EXPECT_TRUE(near(dot(s_c, n), 0.0, 0.0, 1e-14));
   }
-  EXPECT_GT(capped, 250);  // the cap really acted
+  EXPECT_GT(capped, 250);   // the cap really acted
   EXPECT_LT(kept, capped);  // and mostly shortened the spring to the cap
 }
 
@@ -252,7 +260,7 @@ TEST(PairInteraction, TorquesSpinTheBeadsSoAsToReduceTheSlip) {
   Vec3 s_c{};
   const PairResult r = p.evaluate(k, s_c, nullptr);
   EXPECT_LT(r.force.x, 0.0);
-  EXPECT_GT(r.lever.y, 0.0);  // both torques along +y
+  EXPECT_GT(r.lever.y, 0.0);                  // both torques along +y
   const Vec3 dw_i = (0.5 * k.d_i) * r.lever;  // angular accelerations x I
   const Vec3 dw_j = (0.5 * k.d_j) * r.lever;
   const Vec3 n{0, 0, 1};
@@ -266,7 +274,7 @@ TEST(PairInteraction, TorquesSpinTheBeadsSoAsToReduceTheSlip) {
   Vec3 s2{};
   const PairResult rs = p.evaluate(spin, s2, nullptr);
   EXPECT_TRUE(near(s2.x, -0.5e-3 * p.dt, 1e-12));  // the spring advanced by v_t dt
-  EXPECT_GT(rs.force.x, 0.0);                       // and the force resists it
+  EXPECT_GT(rs.force.x, 0.0);                      // and the force resists it
 }
 
 TEST(PairInteraction, BondTangentialSpringAdvancesAndActsApartOnly) {

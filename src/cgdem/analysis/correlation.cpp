@@ -46,9 +46,9 @@ class FoldedAngleBins {
 };
 
 /// 8-point Gauss-Legendre nodes and weights on [-1, 1].
-constexpr std::array<double, 8> kGaussX{-0.9602898564975363, -0.7966664774136267, -0.5255324099163290,
-                                        -0.1834346424956498, 0.1834346424956498,  0.5255324099163290,
-                                        0.7966664774136267,  0.9602898564975363};
+constexpr std::array<double, 8> kGaussX{
+    -0.9602898564975363, -0.7966664774136267, -0.5255324099163290, -0.1834346424956498,
+    0.1834346424956498,  0.5255324099163290,  0.7966664774136267,  0.9602898564975363};
 constexpr std::array<double, 8> kGaussW{0.1012285362903763, 0.2223810344533745, 0.3137066458778873,
                                         0.3626837833783620, 0.3626837833783620, 0.3137066458778873,
                                         0.2223810344533745, 0.1012285362903763};
@@ -56,8 +56,10 @@ constexpr std::array<double, 8> kGaussW{0.1012285362903763, 0.2223810344533745, 
 }  // namespace
 
 std::vector<std::uint64_t> folded_pair_histogram(std::span<const Vec3> points, std::size_t n_delta,
-                                                 std::size_t n_half, double delta_max, int threads) {
-  if (n_delta == 0 || n_half == 0 || !(delta_max > 0)) throw std::invalid_argument("empty correlation map");
+                                                 std::size_t n_half, double delta_max,
+                                                 int threads) {
+  if (n_delta == 0 || n_half == 0 || !(delta_max > 0))
+    throw std::invalid_argument("empty correlation map");
   const std::size_t n = points.size();
   const std::size_t bins = n_delta * n_half;
   std::vector<double> x(n), y(n), z(n);
@@ -113,15 +115,16 @@ std::vector<std::uint64_t> folded_pair_histogram(std::span<const Vec3> points, s
   return total;
 }
 
-std::vector<double> random_pair_reference(const Cylinder& cyl, std::size_t n_delta, std::size_t n_theta,
-                                          double delta_max, double n_pairs) {
+std::vector<double> random_pair_reference(const Cylinder& cyl, std::size_t n_delta,
+                                          std::size_t n_theta, double delta_max, double n_pairs) {
   const double R = cyl.radius, H = cyl.height;
   const double V = cyl.volume();
   auto lens = [R](double rho) {
     if (rho >= 2 * R) return 0.0;
     return 2 * R * R * std::acos(rho / (2 * R)) - 0.5 * rho * std::sqrt(4 * R * R - rho * rho);
   };
-  // f(delta, theta) delta^2 sin(theta), the density per unit delta and theta after the phi integral.
+  // f(delta, theta) delta^2 sin(theta), the density per unit delta and theta after the phi
+  // integral.
   auto integrand = [&](double d, double t) {
     const double s = std::sin(t), c = std::abs(std::cos(t));
     return 2 * std::numbers::pi * lens(d * s) * std::max(0.0, H - d * c) * d * d * s / (V * V);
@@ -177,7 +180,8 @@ CorrelationMap damage_correlation(std::span<const Vec3> points, const Cylinder& 
       m.count[a * m.n_theta + (m.n_theta - 1 - k)] = v;  // and its mirror pi - theta
     }
   }
-  m.reference = random_pair_reference(cyl, m.n_delta, m.n_theta, m.delta_max, static_cast<double>(m.n_pairs));
+  m.reference =
+      random_pair_reference(cyl, m.n_delta, m.n_theta, m.delta_max, static_cast<double>(m.n_pairs));
   m.density.assign(bins, 0.0);
   m.normalised.assign(bins, std::numeric_limits<double>::quiet_NaN());
   const double np = static_cast<double>(m.n_pairs);

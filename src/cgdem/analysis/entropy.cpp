@@ -1,12 +1,12 @@
 #include "cgdem/analysis/entropy.hpp"
 
-#include "cgdem/analysis/compression_frame.hpp"
-
 #include <algorithm>
 #include <cmath>
 #include <limits>
 #include <numbers>
 #include <stdexcept>
+
+#include "cgdem/analysis/compression_frame.hpp"
 
 namespace cgdem::analysis {
 
@@ -63,7 +63,8 @@ std::vector<double> cell_probabilities(const Cylinder& cyl, const EntropyGrid& g
       a /= disk;
       for (int iz = 0; iz < g.nz; ++iz) {
         // The share of the layer's height inside [lo, hi].
-        const double f = std::max(0.0, std::min(hi, (iz + 1) * hz) - std::max(lo, iz * hz)) / (hi - lo);
+        const double f =
+            std::max(0.0, std::min(hi, (iz + 1) * hz) - std::max(lo, iz * hz)) / (hi - lo);
         p[static_cast<std::size_t>(ix + g.nx * (iy + g.ny * iz))] = a * (f < 1e-12 ? 0.0 : f);
       }
     }
@@ -136,7 +137,8 @@ std::vector<EntropyWindow> configuration_entropy(std::span<const Vec3> positions
                                                  const Cylinder& cyl, double strain_end,
                                                  const EntropyOptions& o) {
   if (o.windows < 1) throw std::invalid_argument("entropy needs at least one strain window");
-  if (positions.size() != strains.size()) throw std::invalid_argument("positions and strains differ in size");
+  if (positions.size() != strains.size())
+    throw std::invalid_argument("positions and strains differ in size");
   double top = std::max(strain_end, 0.0);
   for (double e : strains) top = std::max(top, e);
   const std::vector<double> p = cell_probabilities(cyl, o.grid, o.clamp);
@@ -161,7 +163,8 @@ std::vector<EntropyWindow> configuration_entropy(std::span<const Vec3> positions
     x.n_breaks = cells[w].size();
     std::vector<std::size_t> sorted = cells[w];
     std::sort(sorted.begin(), sorted.end());
-    x.occupied_cells = static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
+    x.occupied_cells =
+        static_cast<std::size_t>(std::unique(sorted.begin(), sorted.end()) - sorted.begin());
     x.sum = entropy_sum(cells[w], o.grid.size());
     x.s0 = expected_entropy_sum(p, x.n_breaks);
     x.entropy = x.s0 > 0 ? x.sum / x.s0 : std::numeric_limits<double>::quiet_NaN();

@@ -38,8 +38,8 @@ struct PairResult {
   bool broke = false;
   bool touching = false;
   double gap = 0.0;
-  double break_dr = 0.0;   ///< delta_n - delta_0 at breaking
-  double break_s_b2 = 0.0; ///< |s_b|^2 at breaking
+  double break_dr = 0.0;    ///< delta_n - delta_0 at breaking
+  double break_s_b2 = 0.0;  ///< |s_b|^2 at breaking
 };
 
 /// MODEL.md section 3 and 4 for one pair, advancing its tangential histories
@@ -53,7 +53,8 @@ struct PairInteraction {
   /// Evaluates the pair. `s_c` is the contact spring (zeroed when the contact
   /// opens); `b` is the bond or nullptr. A bond that meets the Griffith rule
   /// breaks before the forces are computed: it carries no force from then on.
-  [[nodiscard]] [[gnu::always_inline]] inline PairResult evaluate(const PairKinematics& k, Vec3& s_c,
+  [[nodiscard]] [[gnu::always_inline]] inline PairResult evaluate(const PairKinematics& k,
+                                                                  Vec3& s_c,
                                                                   BondState* b) const noexcept {
     PairResult out;
     const Vec3 d = k.r_i - k.r_j;
