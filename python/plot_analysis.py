@@ -297,6 +297,15 @@ def correlation_grids(corr):
     return d_edges, t_edges, grid("count"), grid("density"), grid("normalised"), grid("reference")
 
 
+def _delta_theta_axes(ax, title):
+    """Axes of a (delta, theta) correlation map."""
+    ax.set_xlabel("pair distance $\\delta$ ($D$)")
+    ax.set_ylabel("polar angle $\\theta$ (deg)")
+    ax.set_yticks([0, 45, 90, 135, 180])
+    ax.set_title(title, fontsize=10)
+    return ax
+
+
 def plot_correlation_raw(corr, ax=None):
     """Density of break pairs per unit delta and theta."""
     ax = ax or plt.gca()
@@ -305,11 +314,7 @@ def plot_correlation_raw(corr, ax=None):
     norm = colors.LogNorm(pos.min(), pos.max()) if pos.size else None
     m = ax.pcolormesh(d, np.degrees(t), np.where(dens > 0, dens, np.nan), cmap="magma", norm=norm)
     plt.colorbar(m, ax=ax, label="pair density ($D^{-1}$ rad$^{-1}$)")
-    ax.set_xlabel("pair distance $\\delta$ ($D$)")
-    ax.set_ylabel("polar angle $\\theta$ (deg)")
-    ax.set_yticks([0, 45, 90, 135, 180])
-    ax.set_title("break pairs, raw", fontsize=10)
-    return ax
+    return _delta_theta_axes(ax, "break pairs, raw")
 
 
 def plot_correlation_normalised(corr, ax=None, min_reference=5.0):
@@ -328,11 +333,7 @@ def plot_correlation_normalised(corr, ax=None, min_reference=5.0):
         norm = None
     m = ax.pcolormesh(d, np.degrees(t), np.where(g > 0, g, np.nan), cmap="RdBu_r", norm=norm)
     plt.colorbar(m, ax=ax, label="pairs / random pairs")
-    ax.set_xlabel("pair distance $\\delta$ ($D$)")
-    ax.set_ylabel("polar angle $\\theta$ (deg)")
-    ax.set_yticks([0, 45, 90, 135, 180])
-    ax.set_title("break pairs / uniform random points", fontsize=10)
-    return ax
+    return _delta_theta_axes(ax, "break pairs / uniform random points")
 
 
 def plot_signature(angle, summary, ax=None):

@@ -23,29 +23,16 @@
 #include "cgdem/io/config.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/sim/simulation.hpp"
+#include "rig.hpp"
 #include "support.hpp"
 
 namespace cgdem {
 namespace {
 
 using test::near;
-
-// A handful of beads: thread start-up and barriers would cost more than the
-// physics (results do not depend on the thread count; the consistency tier tests that).
-struct OneThread {
-  int saved = omp_get_max_threads();
-  OneThread() { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(saved); }
-};
-
-// The Simulation orders particles spatially: find a particle by its id.
-std::size_t index_of(const Particles& p, std::uint32_t id) {
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (p.id[k] == id) return k;
-  }
-  ADD_FAILURE() << "no particle with id " << id;
-  return 0;
-}
+using test::OneThread;
+using test::index_of;
+using test::make_bond;
 
 Griffith griffith_of(const Config& c) {
   return Griffith{c.material.surface_energy, c.material.bond_diameter,
@@ -55,12 +42,6 @@ Griffith griffith_of(const Config& c) {
 double peel_energy(const Config& c) {
   const double d = c.material.bond_diameter;
   return std::numbers::pi * d * d / 4.0 * c.material.surface_energy;
-}
-
-Bond make_bond(const Config& c, const Particles& p, std::uint32_t i, std::uint32_t j) {
-  const double gap = norm(p.position[i] - p.position[j]) - 0.5 * (p.diameter[i] + p.diameter[j]);
-  return Bond{i, j, gap,
-              bond_length(gap, p.diameter[i], p.diameter[j], c.material.bond_diameter, c.bond.cap_height)};
 }
 
 double gap_of(const Particles& p, std::size_t i, std::size_t j) {

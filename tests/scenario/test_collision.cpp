@@ -12,29 +12,15 @@
 
 #include "cgdem/io/config.hpp"
 #include "cgdem/sim/simulation.hpp"
+#include "rig.hpp"
 #include "support.hpp"
 
 namespace cgdem {
 namespace {
 
 using test::near;
-
-// Two beads: thread start-up and barriers would cost more than the physics (and
-// the results do not depend on the thread count; that is the consistency tier's test).
-struct OneThread {
-  int saved = omp_get_max_threads();
-  OneThread() { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(saved); }
-};
-
-// The Simulation orders particles spatially: find a particle by its id.
-std::size_t index_of(const Particles& p, std::uint32_t id) {
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (p.id[k] == id) return k;
-  }
-  ADD_FAILURE() << "no particle with id " << id;
-  return 0;
-}
+using test::OneThread;
+using test::index_of;
 
 struct Collision {
   double restitution;

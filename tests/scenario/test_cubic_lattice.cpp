@@ -28,20 +28,14 @@
 #include "cgdem/io/config.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/sim/simulation.hpp"
+#include "rig.hpp"
 #include "support.hpp"
 
 namespace cgdem {
 namespace {
 
 using test::near;
-
-// A handful of beads: thread start-up and barriers would cost more than the
-// physics (results do not depend on the thread count; the consistency tier tests that).
-struct OneThread {
-  int saved = omp_get_max_threads();
-  OneThread() { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(saved); }
-};
+using test::OneThread;
 
 TEST(CubicLattice, YoungsModulusIsBondStiffnessOverSpacing) {
   const OneThread one;

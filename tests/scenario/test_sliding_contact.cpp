@@ -21,29 +21,15 @@
 
 #include "cgdem/io/config.hpp"
 #include "cgdem/sim/simulation.hpp"
+#include "rig.hpp"
 #include "support.hpp"
 
 namespace cgdem {
 namespace {
 
 using test::near;
-
-// A handful of beads: thread start-up and barriers would cost more than the
-// physics (results do not depend on the thread count; the consistency tier tests that).
-struct OneThread {
-  int saved = omp_get_max_threads();
-  OneThread() { omp_set_num_threads(1); }
-  ~OneThread() { omp_set_num_threads(saved); }
-};
-
-// The Simulation orders particles spatially: find a particle by its id.
-std::size_t index_of(const Particles& p, std::uint32_t id) {
-  for (std::size_t k = 0; k < p.size(); ++k) {
-    if (p.id[k] == id) return k;
-  }
-  ADD_FAILURE() << "no particle with id " << id;
-  return 0;
-}
+using test::OneThread;
+using test::index_of;
 
 Vec3 unit(Vec3 v) { return v * (1.0 / norm(v)); }
 
