@@ -185,6 +185,21 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
     next.bond.insert(next.bond.end(), ch.bond.begin(), ch.bond.end());
     next.s_c.insert(next.s_c.end(), ch.s_c.begin(), ch.s_c.end());
   }
+  next.bond_on.assign(total, 0.0);
+  next.rest_gap.assign(total, 0.0);
+  next.threshold.assign(total, 0.0);
+  next.sb_x.assign(total, 0.0);
+  next.sb_y.assign(total, 0.0);
+  next.sb_z.assign(total, 0.0);
+  for (std::size_t k = 0; k < total; ++k) {
+    if (next.bond[k] < 0) continue;
+    const Bond& b = bonds[static_cast<std::size_t>(next.bond[k])];
+    next.bond_on[k] = 1.0;  // only intact bonds are listed
+    next.rest_gap[k] = b.rest_gap;
+    next.sb_x[k] = b.s_b.x;
+    next.sb_y[k] = b.s_b.y;
+    next.sb_z[k] = b.s_b.z;
+  }
   next.rev_offset.assign(n + 1, 0);
   for (std::uint32_t j : next.second) ++next.rev_offset[j + 1];
   for (std::size_t k = 0; k < n; ++k) next.rev_offset[k + 1] += next.rev_offset[k];

@@ -23,6 +23,13 @@ struct PairList {
   std::vector<std::uint32_t> second;  ///< j of pair p (j > i)
   std::vector<std::int32_t> bond;     ///< index into Bonds, or -1
   std::vector<Vec3> s_c;              ///< contact tangential history of pair p
+  // The bond of each pair while the list lives, one array per quantity so that
+  // the pair kernel reads them with vector loads. Copied from Bonds when the
+  // list is built; the simulation writes them back (Simulation::bonds()).
+  std::vector<double> bond_on;    ///< 1 while the pair's bond is intact, else 0
+  std::vector<double> rest_gap;   ///< delta_0 of the bond (0 without one)
+  std::vector<double> threshold;  ///< 2 G l / E_p of the bond (set by the simulation)
+  std::vector<double> sb_x, sb_y, sb_z;  ///< s_b of the bond
   std::vector<std::uint32_t> offset;      ///< pairs of i as first: [offset[i], offset[i+1])
   std::vector<std::uint32_t> rev_offset;  ///< pairs of j as second: rev_pair[rev_offset[j] ...]
   std::vector<std::uint32_t> rev_pair;

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/sim/pair_kernel.hpp"
 
 namespace cgdem {
 
@@ -126,12 +127,36 @@ Simulation::Simulation(Sample sample, const Config& c)
 }
 
 void Simulation::rebuild_pairs() {
+  sync_bonds();  // the list being replaced holds the latest bond state
   build_pair_list(list_, p_, bonds_, bond_offset_, list_options_);
+  for (std::size_t k = 0; k < list_.size(); ++k) {
+    if (list_.bond[k] >= 0) list_.threshold[k] = threshold_[static_cast<std::size_t>(list_.bond[k])];
+  }
+  bonds_edited_ = false;
   pair_force_.resize(list_.size());
   pair_lever_.resize(list_.size());
 }
 
+void Simulation::sync_bonds() const noexcept {
+  if (!bonds_stale_) return;
+  for (std::size_t k = 0; k < list_.size(); ++k) {
+    const std::int32_t b = list_.bond[k];
+    if (b < 0) continue;
+    Bond& bd = bonds_[static_cast<std::size_t>(b)];
+    bd.s_b = {list_.sb_x[k], list_.sb_y[k], list_.sb_z[k]};
+    bd.intact = list_.bond_on[k] != 0.0;
+  }
+  bonds_stale_ = false;
+}
+
+Bonds& Simulation::bonds() noexcept {
+  sync_bonds();
+  bonds_edited_ = true;  // the list takes the edits at the next restore() or step()
+  return bonds_;
+}
+
 void Simulation::step() {
+  if (bonds_edited_) rebuild_pairs();
   const double h = 0.5 * dt_;
   const double t1 = static_cast<double>(step_ + 1) * dt_;  // no drift: t = n dt
   const double lift = loading_.displacement(t1);
@@ -200,6 +225,12 @@ void Simulation::prepare_partition(int nthreads) {
       cross_pair_[fill[list_.second[k]]++] = static_cast<std::uint32_t>(k);
     }
   }
+  thread_cross_.assign(nt, {});
+  for (std::size_t tt = 0; tt < nt; ++tt) {
+    for (std::uint32_t k = list_.offset[range_[tt]]; k < list_.offset[range_[tt + 1]]; ++k) {
+      if (list_.second[k] >= range_[tt + 1]) thread_cross_[tt].push_back(k);
+    }
+  }
   partition_threads_ = nthreads;
   partition_build_ = list_.builds;
 }
@@ -213,11 +244,8 @@ void Simulation::compute_forces(bool kick) {
   const std::uint32_t* first = list_.first.data();
   const std::uint32_t* second = list_.second.data();
   const std::uint32_t* off = list_.offset.data();
-  const std::int32_t* bond = list_.bond.data();
-  Vec3* s_c = list_.s_c.data();
   Vec3* pf = pair_force_.data();
   Vec3* pl = pair_lever_.data();
-  const Vec3* x = p_.position.data();
   Vec3* v = p_.velocity.data();
   Vec3* w = p_.omega.data();
   Vec3* f = p_.force.data();
@@ -226,10 +254,21 @@ void Simulation::compute_forces(bool kick) {
   const double* m = p_.mass.data();
   const double* I = p_.inertia.data();
   const Family* fam = p_.family.data();
-  Bond* bonds = bonds_.data();
-  const double* thr = threshold_.data();
   const std::uint32_t* coff = cross_offset_.data();
   const std::uint32_t* cpair = cross_pair_.data();
+  const PairKernelData data{first,
+                            second,
+                            p_.position.data(),
+                            v,
+                            w,
+                            d,
+                            list_.bond_on.data(),
+                            list_.rest_gap.data(),
+                            list_.threshold.data(),
+                            list_.sb_x.data(),
+                            list_.sb_y.data(),
+                            list_.sb_z.data(),
+                            list_.s_c.data()};
   const PairInteraction law = law_;
   const bool platens = loading_.ends == EndRule::platens;
   const double h = 0.5 * dt_;
@@ -238,26 +277,7 @@ void Simulation::compute_forces(bool kick) {
     thread_breaks_.resize(static_cast<std::size_t>(nthreads));
   }
   for (auto& tb : thread_breaks_) tb.clear();
-
-  // One pair: advances its histories, returns its force and lever.
-  auto evaluate = [&](std::size_t k, std::vector<std::uint32_t>& my_breaks) __attribute__((always_inline)) {
-    const std::uint32_t i = first[k];
-    const std::uint32_t j = second[k];
-    const PairKinematics kin{x[i], x[j], v[i], v[j], w[i], w[j], d[i], d[j]};
-    const std::int32_t b = bond[k];
-    if (b >= 0 && bonds[b].intact) {
-      Bond& bd = bonds[b];
-      BondState bs{bd.rest_gap, thr[b], bd.s_b, true};
-      const PairResult r = law.evaluate(kin, s_c[k], &bs);
-      bd.s_b = bs.s_b;
-      if (r.broke) {
-        bd.intact = false;
-        my_breaks.push_back(static_cast<std::uint32_t>(k));
-      }
-      return r;
-    }
-    return law.evaluate(kin, s_c[k], nullptr);
-  };
+  constexpr std::uint32_t kAll = 0xffffffffU;
 
 #pragma omp parallel num_threads(nthreads) reduction(+ : touching)
   {
@@ -265,17 +285,20 @@ void Simulation::compute_forces(bool kick) {
     auto& my_breaks = thread_breaks_[tid];
     const std::uint32_t lo = range_[tid];
     const std::uint32_t hi = range_[tid + 1];
-    // 1. The cross pairs of this thread, into the buffer.
-    for (std::uint32_t k = off[lo]; k < off[hi]; ++k) {
-      if (second[k] < hi) continue;
-      const PairResult r = evaluate(k, my_breaks);
-      touching += r.touching ? 1 : 0;
-      pf[k] = r.force;
-      pl[k] = r.lever;
+    PairBlock blk;
+    // 1. The cross pairs of this thread (second particle owned by a later
+    //    thread), into the buffer, one at a time: they are few.
+    for (std::uint32_t k : thread_cross_[tid]) {
+      evaluate_block(law, data, k, 1, kAll, blk);
+      touching += blk.touch[0] != 0.0 ? 1 : 0;
+      if (blk.broke[0] != 0.0) my_breaks.push_back(k);
+      pf[k] = {blk.fx[0], blk.fy[0], blk.fz[0]};
+      pl[k] = {blk.lx[0], blk.ly[0], blk.lz[0]};
     }
 #pragma omp barrier
     // 2. Own particles start from the cross pairs of earlier threads (they
-    //    come first in pair order), then take the own pairs in order.
+    //    come first in pair order), then take the own pairs in order, a block
+    //    at a time.
     for (std::uint32_t i = lo; i < hi; ++i) {
       Vec3 fi{};
       Vec3 li{};
@@ -286,20 +309,28 @@ void Simulation::compute_forces(bool kick) {
       f[i] = fi;
       t[i] = li;  // the lever sum; scaled by D_i / 2 below
     }
-    for (std::uint32_t k = off[lo]; k < off[hi]; ++k) {
-      const std::uint32_t i = first[k];
-      const std::uint32_t j = second[k];
-      if (j >= hi) {
-        f[i] += pf[k];
-        t[i] += pl[k];
-        continue;
+    const std::uint32_t k_end = off[hi];
+    for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
+      const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
+      evaluate_block(law, data, k0, n_blk, hi, blk);
+      for (std::uint32_t q = 0; q < n_blk; ++q) {
+        const std::uint32_t k = k0 + q;
+        const std::uint32_t i = first[k];
+        const std::uint32_t j = second[k];
+        if (j >= hi) {
+          f[i] += pf[k];
+          t[i] += pl[k];
+          continue;
+        }
+        touching += blk.touch[q] != 0.0 ? 1 : 0;
+        if (blk.broke[q] != 0.0) my_breaks.push_back(k);
+        const Vec3 force{blk.fx[q], blk.fy[q], blk.fz[q]};
+        const Vec3 lever{blk.lx[q], blk.ly[q], blk.lz[q]};
+        f[i] += force;
+        t[i] += lever;
+        f[j] -= force;
+        t[j] += lever;
       }
-      const PairResult r = evaluate(k, my_breaks);
-      touching += r.touching ? 1 : 0;
-      f[i] += r.force;
-      t[i] += r.lever;
-      f[j] -= r.force;
-      t[j] += r.lever;
     }
     // 3. Torques, platens and the second half kick of the own particles.
     for (std::uint32_t i = lo; i < hi; ++i) {
@@ -312,6 +343,7 @@ void Simulation::compute_forces(bool kick) {
     }
   }
   contacts_ = touching;
+  bonds_stale_ = true;
   record_breaks();
 }
 
@@ -325,8 +357,9 @@ void Simulation::record_breaks() {
     const std::uint32_t i = list_.first[k];
     const std::uint32_t j = list_.second[k];
     const Bond& bd = bonds_[list_.bond[k]];
+    const Vec3 s_b{list_.sb_x[k], list_.sb_y[k], list_.sb_z[k]};
     const double gap = norm(x[i] - x[j]) - 0.5 * (d[i] + d[j]);
-    const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(bd.s_b));
+    const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(s_b));
     BreakEvent ev;
     ev.step = step_;
     ev.time = time_;
@@ -370,6 +403,7 @@ double Simulation::stress() const {
 }
 
 std::vector<int> Simulation::bonds_per_particle() const {
+  sync_bonds();
   std::vector<int> z(p_.size(), 0);
   for (const auto& b : bonds_) {
     if (b.intact) {
@@ -400,9 +434,9 @@ Observables Simulation::observe() const {
     const std::uint32_t j = list_.second[k];
     const double gap = norm(p_.position[i] - p_.position[j]) - 0.5 * (p_.diameter[i] + p_.diameter[j]);
     if (gap <= 0.0) o.elastic_energy += law_.contact.energy(gap, list_.s_c[k]);
-    const std::int32_t b = list_.bond[k];
-    if (b >= 0 && bonds_[b].intact) {
-      o.elastic_energy += law_.bond.energy(gap, bonds_[b].rest_gap, bonds_[b].s_b);
+    if (list_.bond_on[k] != 0.0) {
+      const Vec3 s_b{list_.sb_x[k], list_.sb_y[k], list_.sb_z[k]};
+      o.elastic_energy += law_.bond.energy(gap, list_.rest_gap[k], s_b);
     }
   }
   if (loading_.ends == EndRule::platens) {

@@ -62,8 +62,14 @@ class Simulation {
 
   [[nodiscard]] const Particles& particles() const noexcept { return p_; }
   [[nodiscard]] Particles& particles() noexcept { return p_; }
-  [[nodiscard]] const Bonds& bonds() const noexcept { return bonds_; }
-  [[nodiscard]] Bonds& bonds() noexcept { return bonds_; }
+  /// The bonds with their current state (s_b, intact). While running, that
+  /// state lives in the pair list; these write it back first.
+  [[nodiscard]] const Bonds& bonds() const noexcept {
+    sync_bonds();
+    return bonds_;
+  }
+  /// For restoring a checkpoint: edits take effect at restore() or the next step().
+  [[nodiscard]] Bonds& bonds() noexcept;
   [[nodiscard]] const PairList& pairs() const noexcept { return list_; }
   [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
   [[nodiscard]] const Loading& loading() const noexcept { return loading_; }
@@ -87,6 +93,7 @@ class Simulation {
 
  private:
   void rebuild_pairs();
+  void sync_bonds() const noexcept;
   void prepare_partition(int nthreads);
   void compute_forces(bool kick);
   void record_breaks();
@@ -94,7 +101,11 @@ class Simulation {
   [[nodiscard]] double platen_stress() const;
 
   Particles p_;
-  Bonds bonds_;
+  // The persistent bond record; the pair list holds the working copy of s_b
+  // and intact while running (bonds_stale_: the list is newer).
+  mutable Bonds bonds_;
+  mutable bool bonds_stale_ = false;
+  bool bonds_edited_ = false;
   std::vector<std::uint32_t> bond_offset_;
   std::vector<double> threshold_;  // 2 G l / E_p per bond
   Cylinder cylinder_;
@@ -111,6 +122,7 @@ class Simulation {
   std::vector<std::uint32_t> owner_;
   std::vector<std::uint32_t> cross_offset_;  // cross pairs of j as second: cross_pair_[...]
   std::vector<std::uint32_t> cross_pair_;
+  std::vector<std::vector<std::uint32_t>> thread_cross_;  // cross pairs of each thread as first
   int partition_threads_ = 0;
   std::uint64_t partition_build_ = 0;
   std::vector<BreakEvent> breaks_;
