@@ -44,7 +44,10 @@ struct Rig {
   std::vector<double> d;
   std::vector<std::uint32_t> first, second;
   std::vector<double> on, rest_gap, threshold, sbx, sby, sbz;
-  std::vector<Vec3> s_c;
+  std::vector<Vec3> spin;  // (D/2) w, as the engine keeps it
+  std::vector<double> contact_distance;  // (D_i + D_j) / 2 per pair
+  std::vector<Vec3> s_c;  // reference side
+  std::vector<double> scx, scy, scz;  // kernel side (kept equal to s_c on input)
 
   explicit Rig(std::uint32_t seed, std::size_t n_pairs) {
     std::mt19937_64 rng(seed);
@@ -71,6 +74,9 @@ struct Rig {
       }
       first.push_back(i);
       second.push_back(i + 1);
+      contact_distance.push_back(0.5 * (di + dj));
+      spin.push_back((0.5 * di) * w[i]);
+      spin.push_back((0.5 * dj) * w[i + 1]);
       const bool bonded = k % 3 != 0;
       on.push_back(bonded ? 1.0 : 0.0);
       rest_gap.push_back(bonded ? 0.04 * (1.0 + u(rng)) : 0.0);
@@ -82,13 +88,16 @@ struct Rig {
       sby.push_back(sb.y);
       sbz.push_back(sb.z);
       s_c.push_back(k % 4 == 0 ? Vec3{} : vec(0.05));
+      scx.push_back(s_c.back().x);
+      scy.push_back(s_c.back().y);
+      scz.push_back(s_c.back().z);
     }
   }
 
   PairKernelData data() {
-    return {first.data(),    second.data(),    x.data(),    v.data(),    w.data(),
-            d.data(),        on.data(),        rest_gap.data(), threshold.data(), sbx.data(),
-            sby.data(),      sbz.data(),       s_c.data()};
+    return {first.data(),    second.data(),    x.data(),    v.data(),    spin.data(),
+            contact_distance.data(), on.data(), rest_gap.data(), threshold.data(), sbx.data(),
+            sby.data(),      sbz.data(),       scx.data(),      scy.data(),      scz.data()};
   }
 };
 
@@ -126,7 +135,7 @@ TEST_P(KernelVsReference, SameBitsForEveryPairAndBlockLength) {
         EXPECT_TRUE(same_bits(r.lever, {blk.lx[k], blk.ly[k], blk.lz[k]}));
         EXPECT_EQ(r.touching, blk.touch[k] != 0.0);
         EXPECT_EQ(r.broke, blk.broke[k] != 0.0);
-        EXPECT_TRUE(same_bits(ref.s_c[k], ker.s_c[k]));
+        EXPECT_TRUE(same_bits(ref.s_c[k], {ker.scx[k], ker.scy[k], ker.scz[k]}));
         EXPECT_TRUE(same_bits({ref.sbx[k], ref.sby[k], ref.sbz[k]}, {ker.sbx[k], ker.sby[k], ker.sbz[k]}));
         EXPECT_EQ(ref.on[k], ker.on[k]);
         touching += r.touching ? 1 : 0;
@@ -156,11 +165,11 @@ TEST(PairKernel, SkipsPairsAtOrAboveTheLimit) {
     if (k < 20) {
       const PairResult r = reference(p, ref, k);
       EXPECT_TRUE(same_bits(r.force, {blk.fx[k], blk.fy[k], blk.fz[k]})) << k;
-      EXPECT_TRUE(same_bits(ref.s_c[k], rig.s_c[k])) << k;
+      EXPECT_TRUE(same_bits(ref.s_c[k], {rig.scx[k], rig.scy[k], rig.scz[k]})) << k;
     } else {
       EXPECT_EQ(blk.touch[k], 0.0) << k;
       EXPECT_EQ(blk.broke[k], 0.0) << k;
-      EXPECT_TRUE(same_bits(before.s_c[k], rig.s_c[k])) << k;
+      EXPECT_TRUE(same_bits(before.s_c[k], {rig.scx[k], rig.scy[k], rig.scz[k]})) << k;
       EXPECT_TRUE(same_bits({before.sbx[k], before.sby[k], before.sbz[k]},
                             {rig.sbx[k], rig.sby[k], rig.sbz[k]}))
           << k;
@@ -182,8 +191,9 @@ TEST(PairKernel, BlockOffsetIsHonoured) {
     EXPECT_TRUE(same_bits(r.force, {blk.fx[q], blk.fy[q], blk.fz[q]})) << q;
     EXPECT_TRUE(same_bits(r.lever, {blk.lx[q], blk.ly[q], blk.lz[q]})) << q;
   }
-  EXPECT_TRUE(same_bits(whole.s_c[k0 - 1], ref.s_c[k0 - 1]));  // neighbours untouched
-  EXPECT_TRUE(same_bits(whole.s_c[k0 + 17], ref.s_c[k0 + 17]));
+  for (std::size_t k : {k0 - 1, k0 + 17}) {  // neighbours untouched
+    EXPECT_TRUE(same_bits(ref.s_c[k], {whole.scx[k], whole.scy[k], whole.scz[k]})) << k;
+  }
 }
 
 }  // namespace

@@ -220,8 +220,8 @@ TEST(PairList, ContactHistorySurvivesARebuild) {
   // Tag each pair's history with its identity.
   std::vector<std::pair<std::pair<std::uint32_t, std::uint32_t>, Vec3>> tagged;
   for (std::size_t k = 0; k < l.size(); ++k) {
-    l.s_c[k] = {1.0 * l.first[k], 1e-3 * l.second[k], 0.5};
-    tagged.push_back({{l.first[k], l.second[k]}, l.s_c[k]});
+    l.set_s_c(k, {1.0 * l.first[k], 1e-3 * l.second[k], 0.5});
+    tagged.push_back({{l.first[k], l.second[k]}, l.s_c(k)});
   }
   // Move every bead by up to 0.3 (some pairs leave the list, others join), and
   // break a few bonds, then rebuild.
@@ -240,10 +240,10 @@ TEST(PairList, ContactHistorySurvivesARebuild) {
     const auto it = std::lower_bound(tagged.begin(), tagged.end(), key,
                                      [](const auto& a, const auto& b) { return a.first < b; });
     if (it != tagged.end() && it->first == key) {
-      EXPECT_EQ(l.s_c[k], it->second) << key.first << "," << key.second;  // carried over bit for bit
+      EXPECT_EQ(l.s_c(k), it->second) << key.first << "," << key.second;  // carried over bit for bit
       ++kept;
     } else {
-      EXPECT_EQ(l.s_c[k], Vec3{});  // a new pair starts without history
+      EXPECT_EQ(l.s_c(k), Vec3{});  // a new pair starts without history
       ++fresh;
     }
   }

@@ -153,7 +153,7 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
         }
         if (jc == j) ++kc;
         while (ko < ko_end && old.second[ko] < j) ++ko;
-        const Vec3 s = (ko < ko_end && old.second[ko] == j) ? old.s_c[ko] : Vec3{};
+        const Vec3 s = (ko < ko_end && old.second[ko] == j) ? old.s_c(ko) : Vec3{};
         ch.second.push_back(j);
         ch.bond.push_back(bond_index);
         ch.s_c.push_back(s);
@@ -173,7 +173,6 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
   next.first.reserve(total);
   next.second.reserve(total);
   next.bond.reserve(total);
-  next.s_c.reserve(total);
   std::size_t i = 0;
   for (const auto& ch : chunks) {
     for (std::uint32_t c : ch.count) {
@@ -183,7 +182,15 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
     }
     next.second.insert(next.second.end(), ch.second.begin(), ch.second.end());
     next.bond.insert(next.bond.end(), ch.bond.begin(), ch.bond.end());
-    next.s_c.insert(next.s_c.end(), ch.s_c.begin(), ch.s_c.end());
+    for (const Vec3& sc : ch.s_c) {
+      next.sc_x.push_back(sc.x);
+      next.sc_y.push_back(sc.y);
+      next.sc_z.push_back(sc.z);
+    }
+  }
+  next.contact_distance.resize(total);
+  for (std::size_t k = 0; k < total; ++k) {
+    next.contact_distance[k] = 0.5 * (p.diameter[next.first[k]] + p.diameter[next.second[k]]);
   }
   next.bond_on.assign(total, 0.0);
   next.rest_gap.assign(total, 0.0);

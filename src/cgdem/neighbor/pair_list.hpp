@@ -22,10 +22,11 @@ struct PairList {
   std::vector<std::uint32_t> first;   ///< i of pair p
   std::vector<std::uint32_t> second;  ///< j of pair p (j > i)
   std::vector<std::int32_t> bond;     ///< index into Bonds, or -1
-  std::vector<Vec3> s_c;              ///< contact tangential history of pair p
+  std::vector<double> sc_x, sc_y, sc_z;  ///< contact tangential history s_c of pair p
   // The bond of each pair while the list lives, one array per quantity so that
   // the pair kernel reads them with vector loads. Copied from Bonds when the
   // list is built; the simulation writes them back (Simulation::bonds()).
+  std::vector<double> contact_distance;  ///< (D_i + D_j) / 2
   std::vector<double> bond_on;    ///< 1 while the pair's bond is intact, else 0
   std::vector<double> rest_gap;   ///< delta_0 of the bond (0 without one)
   std::vector<double> threshold;  ///< 2 G l / E_p of the bond (set by the simulation)
@@ -38,6 +39,13 @@ struct PairList {
   std::uint64_t builds = 0;
 
   [[nodiscard]] std::size_t size() const noexcept { return first.size(); }
+  [[nodiscard]] Vec3 s_c(std::size_t k) const noexcept { return {sc_x[k], sc_y[k], sc_z[k]}; }
+  void set_s_c(std::size_t k, const Vec3& s) noexcept {
+    sc_x[k] = s.x;
+    sc_y[k] = s.y;
+    sc_z[k] = s.z;
+  }
+  [[nodiscard]] Vec3 s_b(std::size_t k) const noexcept { return {sb_x[k], sb_y[k], sb_z[k]}; }
 };
 
 /// Options of the list: which pairs are left out (both particles in the same

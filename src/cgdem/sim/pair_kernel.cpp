@@ -2,8 +2,6 @@
 
 #include <cmath>
 
-#include "cgdem/law/griffith.hpp"
-#include "cgdem/law/tangent_plane.hpp"
 
 namespace cgdem {
 
@@ -12,16 +10,21 @@ namespace cgdem {
 // reference does. Where the reference branches, both sides are computed and
 // one is selected. Conditions combine with & rather than && (no branch,
 // which the vectoriser needs).
-void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
-               std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept {
+namespace {
+
+// One instance per value of bond.shear_in_contact: a run-time bool in the
+// loop would stop the vectoriser.
+template <bool kShearInContact>
+void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
+                std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept {
   const std::uint32_t* __restrict first = p.first + k0;
   const std::uint32_t* __restrict second = p.second + k0;
   // Vec3 arrays as flat arrays of doubles (x, y, z of particle i at 3i, 3i+1,
   // 3i+2), which the vectoriser gathers.
   const double* __restrict x = &p.x->x;
   const double* __restrict v = &p.v->x;
-  const double* __restrict w = &p.w->x;
-  const double* __restrict d = p.d;
+  const double* __restrict u = &p.u->x;
+  const double* __restrict reach = p.contact_distance + k0;
   double* __restrict on = p.bond_on + k0;
   const double* __restrict delta0 = p.rest_gap + k0;
   const double* __restrict thr = p.threshold + k0;
@@ -32,6 +35,13 @@ void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t 
   const double kn_b = law.bond.k_n;
   const double kt_b = law.bond.k_t;
   const double zeta_b = law.bond.zeta;
+  const double kn_c = law.contact.k_n;
+  const double kt_c = law.contact.k_t;
+  const double mu = law.contact.mu;
+  const double zeta_c = law.contact.zeta;
+  double* __restrict scx = p.sc_x + k0;
+  double* __restrict scy = p.sc_y + k0;
+  double* __restrict scz = p.sc_z + k0;
   constexpr double kTwelfth = 1.0 / 12.0;  // as in Griffith::breaks
   double* __restrict ofx = out.fx;
   double* __restrict ofy = out.fy;
@@ -39,16 +49,16 @@ void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t 
   double* __restrict olx = out.lx;
   double* __restrict oly = out.ly;
   double* __restrict olz = out.lz;
+  double* __restrict otouch = out.touch;
+  double* __restrict obroke = out.broke;
+  double* __restrict oslip = out.slip;
   double* __restrict onx = out.nx;
   double* __restrict ony = out.ny;
   double* __restrict onz = out.nz;
+  double* __restrict ofn = out.fn;
   double* __restrict ovtx = out.vtx;
   double* __restrict ovty = out.vty;
   double* __restrict ovtz = out.vtz;
-  double* __restrict ovn = out.vn;
-  double* __restrict ogap = out.gap;
-  double* __restrict otouch = out.touch;
-  double* __restrict obroke = out.broke;
 
 #pragma omp simd
   for (std::size_t q = 0; q < m; ++q) {
@@ -60,7 +70,7 @@ void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t 
     const double dy = x[3 * i + 1] - x[3 * j + 1];
     const double dz = x[3 * i + 2] - x[3 * j + 2];
     const double r2 = dx * dx + dy * dy + dz * dz;
-    const double sum_r = 0.5 * (d[i] + d[j]);
+    const double sum_r = reach[q];
     const bool had_bond = on[q] != 0.0;
     const bool far = !had_bond & (r2 > sum_r * sum_r);
     const double r = std::sqrt(r2);
@@ -69,12 +79,11 @@ void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t 
     const double ny = dy * inv_r;
     const double nz = dz * inv_r;
     const double gap = r - sum_r;
-    // Relative velocity of the contact point: v_i - v_j + n x (D_i/2 w_i + D_j/2 w_j).
-    const double hi = 0.5 * d[i];
-    const double hj = 0.5 * d[j];
-    const double ax = w[3 * i + 0] * hi + w[3 * j + 0] * hj;
-    const double ay = w[3 * i + 1] * hi + w[3 * j + 1] * hj;
-    const double az = w[3 * i + 2] * hi + w[3 * j + 2] * hj;
+    // Relative velocity of the contact point: v_i - v_j + n x (D_i/2 w_i + D_j/2 w_j)
+    // (u = D/2 w per particle, the same products computed once a step).
+    const double ax = u[3 * i + 0] + u[3 * j + 0];
+    const double ay = u[3 * i + 1] + u[3 * j + 1];
+    const double az = u[3 * i + 2] + u[3 * j + 2];
     const double vx = (v[3 * i + 0] - v[3 * j + 0]) + (ny * az - nz * ay);
     const double vy = (v[3 * i + 1] - v[3 * j + 1]) + (nz * ax - nx * az);
     const double vz = (v[3 * i + 2] - v[3 * j + 2]) + (nx * ay - ny * ax);
@@ -112,11 +121,58 @@ void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t 
     sbz[q] = update ? s1z : s0z;
     on[q] = active ? (bonded ? 1.0 : 0.0) : on[q];
 
+    // Touching: the glass contact (spring-dashpot, Coulomb cap with the slip
+    // rule of ContactLaw::tangential) plus the bond's share.
+    const bool touching = !far & (gap <= 0.0);
+    const double c0x = scx[q];
+    const double c0y = scy[q];
+    const double c0z = scz[q];
+    const double cold2 = c0x * c0x + c0y * c0y + c0z * c0z;
+    const double csn = c0x * nx + c0y * ny + c0z * nz;
+    const double ctx = c0x - nx * csn;
+    const double cty = c0y - ny * csn;
+    const double ctz = c0z - nz * csn;
+    const double cnew2 = cold2 - csn * csn;
+    const double cscale = std::sqrt(cold2 / cnew2);
+    const bool ckeep = cold2 == 0.0;
+    const bool cflat = !(cnew2 > 0.0);
+    const double c1x = (ckeep ? c0x : (cflat ? 0.0 : ctx * cscale)) + vtx * dt;
+    const double c1y = (ckeep ? c0y : (cflat ? 0.0 : cty * cscale)) + vty * dt;
+    const double c1z = (ckeep ? c0z : (cflat ? 0.0 : ctz * cscale)) + vtz * dt;
+    const double cfn = ((-kn_c) * gap - zeta_c * vn) + (bonded ? kn_b * delta0[q] : 0.0);
+    const double trial_x = c1x * (-kt_c) - vtx * zeta_c;
+    const double trial_y = c1y * (-kt_c) - vty * zeta_c;
+    const double trial_z = c1z * (-kt_c) - vtz * zeta_c;
+    const double cap = mu * std::abs(cfn);
+    const double f2 = trial_x * trial_x + trial_y * trial_y + trial_z * trial_z;
+    // A lane at the Coulomb cap is finished by slip_fixup (rare: its square
+    // roots and divisions would cost every lane here).
+    const bool slip = touching & (f2 > cap * cap);
+    const double cfx = trial_x;
+    const double cfy = trial_y;
+    const double cfz = trial_z;
+    const double c2x = c1x;
+    const double c2y = c1y;
+    const double c2z = c1z;
+    const bool bond_shear = kShearInContact && bonded;
+    const double tcx = bond_shear ? cfx - s1x * kt_b : cfx;
+    const double tcy = bond_shear ? cfy - s1y * kt_b : cfy;
+    const double tcz = bond_shear ? cfz - s1z * kt_b : cfz;
+    // s_c is forgotten when the contact opens.
+    scx[q] = active ? (touching ? c2x : 0.0) : c0x;
+    scy[q] = active ? (touching ? c2y : 0.0) : c0y;
+    scz[q] = active ? (touching ? c2z : 0.0) : c0z;
+
     // Apart: the bond's springs (and tangential dashpot) alone.
-    const double fn = bonded ? (-kn_b) * (gap - delta0[q]) : 0.0;
-    const double ftx = bonded ? s1x * (-kt_b) - vtx * zeta_b : 0.0;
-    const double fty = bonded ? s1y * (-kt_b) - vty * zeta_b : 0.0;
-    const double ftz = bonded ? s1z * (-kt_b) - vtz * zeta_b : 0.0;
+    const double afn = bonded ? (-kn_b) * (gap - delta0[q]) : 0.0;
+    const double atx = bonded ? s1x * (-kt_b) - vtx * zeta_b : 0.0;
+    const double aty = bonded ? s1y * (-kt_b) - vty * zeta_b : 0.0;
+    const double atz = bonded ? s1z * (-kt_b) - vtz * zeta_b : 0.0;
+
+    const double fn = touching ? cfn : afn;
+    const double ftx = touching ? tcx : atx;
+    const double fty = touching ? tcy : aty;
+    const double ftz = touching ? tcz : atz;
     const double mnx = -nx;
     const double mny = -ny;
     const double mnz = -nz;
@@ -126,40 +182,38 @@ void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t 
     olx[q] = far ? 0.0 : mny * ftz - mnz * fty;
     oly[q] = far ? 0.0 : mnz * ftx - mnx * ftz;
     olz[q] = far ? 0.0 : mnx * fty - mny * ftx;
+    otouch[q] = active & touching ? 1.0 : 0.0;
+    oslip[q] = active & slip ? 1.0 : 0.0;
     onx[q] = nx;
     ony[q] = ny;
     onz[q] = nz;
+    ofn[q] = cfn;
     ovtx[q] = vtx;
     ovty[q] = vty;
     ovtz[q] = vtz;
-    ovn[q] = vn;
-    ogap[q] = gap;
-    otouch[q] = active & !far & (gap <= 0.0) ? 1.0 : 0.0;
     obroke[q] = update & breaks ? 1.0 : 0.0;
   }
 }
 
-void contact_pass(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
-                  std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept {
+// The lanes at the Coulomb cap, with ContactLaw::tangential itself: the
+// trial force from the spring the loop left (rotated and advanced, not yet
+// slipped), the cap and the slip rule, then the forces as in the loop.
+void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
+                std::size_t m, PairBlock& out) noexcept {
   for (std::size_t q = 0; q < m; ++q) {
+    if (out.slip[q] == 0.0) continue;
     const std::size_t k = k0 + q;
-    if (p.second[k] >= j_limit) continue;
-    Vec3& s_c = p.s_c[k];
-    if (out.touch[q] == 0.0) {
-      if (s_c != Vec3{}) s_c = Vec3{};  // s_c is forgotten when the contact opens
-      continue;
-    }
     const Vec3 n{out.nx[q], out.ny[q], out.nz[q]};
     const Vec3 v_t{out.vtx[q], out.vty[q], out.vtz[q]};
-    const bool bonded = p.bond_on[k] != 0.0;
-    const double f_n = law.contact.normal(out.gap[q], out.vn[q]) +
-                       (bonded ? law.bond.normal_in_contact(p.rest_gap[k]) : 0.0);
-    rotate_to_tangent_plane(s_c, n);
-    s_c += v_t * law.dt;
+    const double f_n = out.fn[q];
+    Vec3 s_c{p.sc_x[k], p.sc_y[k], p.sc_z[k]};
     Vec3 f_t = law.contact.tangential(s_c, v_t, f_n);
-    if (bonded && law.bond_shear_in_contact) {
+    if (law.bond_shear_in_contact && p.bond_on[k] != 0.0) {
       f_t -= law.bond.k_t * Vec3{p.sb_x[k], p.sb_y[k], p.sb_z[k]};
     }
+    p.sc_x[k] = s_c.x;
+    p.sc_y[k] = s_c.y;
+    p.sc_z[k] = s_c.z;
     const Vec3 force = f_n * n + f_t;
     const Vec3 lever = cross(-n, f_t);
     out.fx[q] = force.x;
@@ -169,6 +223,18 @@ void contact_pass(const PairInteraction& law, const PairKernelData& p, std::size
     out.ly[q] = lever.y;
     out.lz[q] = lever.z;
   }
+}
+
+}  // namespace
+
+void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
+                    std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept {
+  if (law.bond_shear_in_contact) {
+    block_loop<true>(law, p, k0, m, j_limit, out);
+  } else {
+    block_loop<false>(law, p, k0, m, j_limit, out);
+  }
+  slip_fixup(law, p, k0, m, out);
 }
 
 }  // namespace cgdem

@@ -1,15 +1,12 @@
 #pragma once
 /// \file pair_kernel.hpp
 /// The pair interaction of law/pair_interaction.hpp evaluated a block of
-/// listed pairs at a time, in two passes:
-///
-///  1. `bond_pass`, one SIMD loop over the block: geometry, relative velocity,
-///     the bond (tangent-plane rotation of s_b, its increment, the Griffith
-///     rule) and the force of every pair that is apart. Every lane takes the
-///     same path (the branches of the reference become selects), so the
-///     compiler vectorises it; the particle data are gathered by index.
-///  2. `contact_pass`, scalar: the glass contact of the few touching pairs,
-///     with the functions of law/contact_law.hpp themselves.
+/// listed pairs at a time, in one SIMD loop: geometry, relative velocity, the
+/// bond (tangent-plane rotation of s_b, its increment, the Griffith rule), the
+/// glass contact (tangent-plane rotation of s_c, the Coulomb cap and slip
+/// rule) and the forces. Every lane takes every path (the branches of the
+/// reference become selects), so the compiler vectorises the loop; particle
+/// data are gathered by index, per-pair data read with vector loads.
 ///
 /// Each lane performs the reference's operations in the reference's order,
 /// and IEEE arithmetic gives the same bits in a vector lane as in a scalar
@@ -32,46 +29,38 @@ struct PairKernelData {
   const std::uint32_t* second = nullptr;
   const Vec3* x = nullptr;
   const Vec3* v = nullptr;
-  const Vec3* w = nullptr;
-  const double* d = nullptr;
+  const Vec3* u = nullptr;                 ///< (D_i / 2) w_i per particle
+  const double* contact_distance = nullptr;  ///< (D_i + D_j) / 2 per pair
   double* bond_on = nullptr;
   const double* rest_gap = nullptr;
   const double* threshold = nullptr;
   double* sb_x = nullptr;
   double* sb_y = nullptr;
   double* sb_z = nullptr;
-  Vec3* s_c = nullptr;
+  double* sc_x = nullptr;
+  double* sc_y = nullptr;
+  double* sc_z = nullptr;
 };
 
-/// The results of up to `kSize` consecutive pairs (force on i, torque lever,
-/// flags), and what the contact pass needs from the bond pass.
+/// The results of up to `kSize` consecutive pairs: force on i (on j it is
+/// minus that), torque lever (torque on i is (D_i/2) lever, on j (D_j/2) lever), flags.
 struct PairBlock {
   static constexpr std::size_t kSize = 64;
   alignas(64) double fx[kSize], fy[kSize], fz[kSize];
   alignas(64) double lx[kSize], ly[kSize], lz[kSize];
-  alignas(64) double nx[kSize], ny[kSize], nz[kSize];
-  alignas(64) double vtx[kSize], vty[kSize], vtz[kSize];
-  alignas(64) double vn[kSize], gap[kSize];
-  alignas(64) double touch[kSize];  ///< 1: overlapping (contact pass needed)
+  alignas(64) double touch[kSize];  ///< 1: overlapping
   alignas(64) double broke[kSize];  ///< 1: the bond broke in this evaluation
+  // For the lanes at the Coulomb cap, finished after the SIMD loop.
+  alignas(64) double slip[kSize];
+  alignas(64) double nx[kSize], ny[kSize], nz[kSize], fn[kSize];
+  alignas(64) double vtx[kSize], vty[kSize], vtz[kSize];
 };
 
-/// Pass 1 for the pairs [k0, k0 + m), m <= PairBlock::kSize. A pair whose
+/// The pairs [k0, k0 + m), m <= PairBlock::kSize, evaluated as
+/// PairInteraction::evaluate would, advancing their histories. A pair whose
 /// second particle is at or above `j_limit` is skipped: its state is left as
 /// it is and its flags are 0 (its force is computed elsewhere).
-void bond_pass(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
-               std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept;
-
-/// Pass 2: the contact forces of the touching pairs of the block, and s_c
-/// forgotten for the others (pairs at or above `j_limit` untouched).
-void contact_pass(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
-                  std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept;
-
-/// Both passes: the pairs [k0, k0 + m) evaluated as PairInteraction::evaluate would.
-inline void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
-                           std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept {
-  bond_pass(law, p, k0, m, j_limit, out);
-  contact_pass(law, p, k0, m, j_limit, out);
-}
+void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
+                    std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept;
 
 }  // namespace cgdem

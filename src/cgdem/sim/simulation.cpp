@@ -121,6 +121,8 @@ Simulation::Simulation(Sample sample, const Config& c)
   bond_offset_ = bond_offsets(bonds_, p_.size());
   if (loading_.ends == EndRule::platens) platen_top_.assign(p_.size(), 0.0);
   thread_breaks_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  spin_.resize(p_.size());
+  update_spin();
   rebuild_pairs();
   compute_forces(false);
   breaks_.clear();  // nothing can break at rest; keep the log clean if it did
@@ -135,6 +137,10 @@ void Simulation::rebuild_pairs() {
   bonds_edited_ = false;
   pair_force_.resize(list_.size());
   pair_lever_.resize(list_.size());
+}
+
+void Simulation::update_spin() {
+  for (std::size_t i = 0; i < p_.size(); ++i) spin_[i] = (0.5 * p_.diameter[i]) * p_.omega[i];
 }
 
 void Simulation::sync_bonds() const noexcept {
@@ -171,7 +177,10 @@ void Simulation::step() {
   const double* m = p_.mass.data();
   const double* I = p_.inertia.data();
   const Family* fam = p_.family.data();
+  const double* d = p_.diameter.data();
+  Vec3* u = spin_.data();
   // First half kick and drift; clamped layers follow their prescribed motion.
+  // u = (D/2) w, the lever-arm velocity the pair kernel uses.
 #pragma omp parallel for schedule(static)
   for (std::size_t i = 0; i < n; ++i) {
     switch (fam[i]) {
@@ -179,16 +188,19 @@ void Simulation::step() {
         v[i] += (h / m[i]) * f[i];
         w[i] += (h / I[i]) * t[i];
         x[i] += dt_ * v[i];
+        u[i] = (0.5 * d[i]) * w[i];
         break;
       case Family::bottom:
         x[i] = {x0[i].x, x0[i].y, x0[i].z + lift};
         v[i] = {0.0, 0.0, v_load};
         w[i] = {};
+        u[i] = (0.5 * d[i]) * w[i];
         break;
       case Family::top:
         x[i] = x0[i];
         v[i] = {};
         w[i] = {};
+        u[i] = (0.5 * d[i]) * w[i];
         break;
     }
   }
@@ -260,15 +272,17 @@ void Simulation::compute_forces(bool kick) {
                             second,
                             p_.position.data(),
                             v,
-                            w,
-                            d,
+                            spin_.data(),
+                            list_.contact_distance.data(),
                             list_.bond_on.data(),
                             list_.rest_gap.data(),
                             list_.threshold.data(),
                             list_.sb_x.data(),
                             list_.sb_y.data(),
                             list_.sb_z.data(),
-                            list_.s_c.data()};
+                            list_.sc_x.data(),
+                            list_.sc_y.data(),
+                            list_.sc_z.data()};
   const PairInteraction law = law_;
   const bool platens = loading_.ends == EndRule::platens;
   const double h = 0.5 * dt_;
@@ -309,7 +323,14 @@ void Simulation::compute_forces(bool kick) {
       f[i] = fi;
       t[i] = li;  // the lever sum; scaled by D_i / 2 below
     }
+    // The pairs of one first particle i are consecutive, and every pair in
+    // which i is second comes before them: f[i] is complete up to the start
+    // of its run, which is summed in registers (the same additions in the
+    // same order) and stored once.
     const std::uint32_t k_end = off[hi];
+    std::uint32_t run_i = lo;
+    Vec3 fi = lo < hi ? f[lo] : Vec3{};
+    Vec3 ti = lo < hi ? t[lo] : Vec3{};
     for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
       const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
       evaluate_block(law, data, k0, n_blk, hi, blk);
@@ -317,20 +338,31 @@ void Simulation::compute_forces(bool kick) {
         const std::uint32_t k = k0 + q;
         const std::uint32_t i = first[k];
         const std::uint32_t j = second[k];
+        if (i != run_i) {
+          f[run_i] = fi;
+          t[run_i] = ti;
+          run_i = i;
+          fi = f[i];
+          ti = t[i];
+        }
         if (j >= hi) {
-          f[i] += pf[k];
-          t[i] += pl[k];
+          fi += pf[k];
+          ti += pl[k];
           continue;
         }
         touching += blk.touch[q] != 0.0 ? 1 : 0;
         if (blk.broke[q] != 0.0) my_breaks.push_back(k);
         const Vec3 force{blk.fx[q], blk.fy[q], blk.fz[q]};
         const Vec3 lever{blk.lx[q], blk.ly[q], blk.lz[q]};
-        f[i] += force;
-        t[i] += lever;
+        fi += force;
+        ti += lever;
         f[j] -= force;
         t[j] += lever;
       }
+    }
+    if (lo < hi) {
+      f[run_i] = fi;
+      t[run_i] = ti;
     }
     // 3. Torques, platens and the second half kick of the own particles.
     for (std::uint32_t i = lo; i < hi; ++i) {
@@ -357,7 +389,7 @@ void Simulation::record_breaks() {
     const std::uint32_t i = list_.first[k];
     const std::uint32_t j = list_.second[k];
     const Bond& bd = bonds_[list_.bond[k]];
-    const Vec3 s_b{list_.sb_x[k], list_.sb_y[k], list_.sb_z[k]};
+    const Vec3 s_b = list_.s_b(k);
     const double gap = norm(x[i] - x[j]) - 0.5 * (d[i] + d[j]);
     const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(s_b));
     BreakEvent ev;
@@ -433,9 +465,9 @@ Observables Simulation::observe() const {
     const std::uint32_t i = list_.first[k];
     const std::uint32_t j = list_.second[k];
     const double gap = norm(p_.position[i] - p_.position[j]) - 0.5 * (p_.diameter[i] + p_.diameter[j]);
-    if (gap <= 0.0) o.elastic_energy += law_.contact.energy(gap, list_.s_c[k]);
+    if (gap <= 0.0) o.elastic_energy += law_.contact.energy(gap, list_.s_c(k));
     if (list_.bond_on[k] != 0.0) {
-      const Vec3 s_b{list_.sb_x[k], list_.sb_y[k], list_.sb_z[k]};
+      const Vec3 s_b = list_.s_b(k);
       o.elastic_energy += law_.bond.energy(gap, list_.rest_gap[k], s_b);
     }
   }
@@ -484,7 +516,7 @@ void Simulation::restore(std::uint64_t step, double time, const std::vector<Cont
   for (const auto& h : history) {
     for (std::uint32_t k = list_.offset[h.i]; k < list_.offset[h.i + 1]; ++k) {
       if (list_.second[k] == h.j) {
-        list_.s_c[k] = h.s_c;
+        list_.set_s_c(k, h.s_c);
         break;
       }
     }
@@ -495,7 +527,7 @@ void Simulation::restore(std::uint64_t step, double time, const std::vector<Cont
 std::vector<Simulation::ContactHistory> Simulation::contact_history() const {
   std::vector<ContactHistory> out;
   for (std::size_t k = 0; k < list_.size(); ++k) {
-    if (list_.s_c[k] != Vec3{}) out.push_back({list_.first[k], list_.second[k], list_.s_c[k]});
+    if (list_.s_c(k) != Vec3{}) out.push_back({list_.first[k], list_.second[k], list_.s_c(k)});
   }
   return out;
 }

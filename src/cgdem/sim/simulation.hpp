@@ -94,6 +94,7 @@ class Simulation {
  private:
   void rebuild_pairs();
   void sync_bonds() const noexcept;
+  void update_spin();
   void prepare_partition(int nthreads);
   void compute_forces(bool kick);
   void record_breaks();
@@ -114,6 +115,7 @@ class Simulation {
   PairInteraction law_;
   PairListOptions list_options_;
   PairList list_;
+  std::vector<Vec3> spin_;  // (D_i / 2) w_i, set with w_i
   std::vector<Vec3> pair_force_;
   std::vector<Vec3> pair_lever_;
   std::vector<std::vector<std::uint32_t>> thread_breaks_;
