@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <chrono>
 #include <ctime>
+#include <string>
 #include <vector>
 
 #include "cgdem/io/config.hpp"
@@ -63,6 +64,10 @@ void add_bench_command(CLI::App& app, int& status) {
         "list_builds: {}\nstrain: {:.5f}\nns_per_particle_step: {:.2f}\n",
         sim.particles().size(), omp_get_max_threads(), sim.pairs().size(), o.intact_bonds,
         o.contacts, sim.pairs().builds, o.strain, 1e9 / median);
+    // How the force loop is shared out (balanced by the threads' measured speeds).
+    std::string shares;
+    for (double x : sim.thread_shares()) shares += fmt::format(" {:.3f}", x);
+    fmt::print("thread_shares:{}\n", shares.empty() ? " 1.000" : shares);
     // Peak resident memory of the whole process (sample preparation included).
     rusage use{};
     getrusage(RUSAGE_SELF, &use);

@@ -1,4 +1,5 @@
-// Consistency of the engine: 1 thread vs 2 threads, and a run interrupted and
+// Consistency of the engine: 1 thread vs 2 threads (and any split of the work
+// over any number of threads), and a run interrupted and
 // resumed from its checkpoint vs an uninterrupted run, must give the same
 // series.csv and breaks.csv byte for byte (ARCHITECTURE.md: every sum has a
 // fixed order). Also: the same seed gives the same sample files.
@@ -6,7 +7,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cstring>
+
 #include "cgdem/io/sample_io.hpp"
+#include "cgdem/sim/simulation.hpp"
 #include "small_run.hpp"
 
 namespace cgdem {
@@ -29,6 +33,53 @@ TEST(Consistency, OneAndTwoThreadsAreBitIdentical) {
   EXPECT_EQ(read_file(a.dir / "snapshots" / "snap_0001.npy"),
             read_file(b.dir / "snapshots" / "snap_0001.npy"));
   omp_set_num_threads(2);
+}
+
+// The state after `steps` steps of the small sample on `threads` threads with
+// the work split `shares` (empty: balanced by the threads' measured speeds).
+struct EngineState {
+  std::vector<Vec3> x, v, w, f;
+  Bonds bonds;
+  std::size_t intact = 0;
+};
+EngineState run_steps(int threads, const std::vector<double>& shares, int steps) {
+  omp_set_num_threads(threads);
+  const Config config = test::small_config({"loading.velocity=2e-3"});  // breaks early
+  Simulation sim(prepare_sample(config), config);
+  if (!shares.empty()) sim.set_thread_shares(shares);
+  for (int k = 0; k < steps; ++k) sim.step();
+  omp_set_num_threads(2);
+  const Particles& p = sim.particles();
+  return {p.position, p.velocity, p.omega, p.force, sim.bonds(), sim.intact_bonds()};
+}
+
+bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+TEST(Consistency, AnySplitOfTheWorkGivesTheSameBits) {
+  // The threads own ranges of particles; a pair across two ranges is advanced
+  // by one thread and mirrored by the other. However the work is split, and
+  // whether it is rebalanced while running, the state is the same to the bit.
+  constexpr int kSteps = 6000;
+  const EngineState one = run_steps(1, {}, kSteps);
+  ASSERT_LT(one.intact, one.bonds.size());  // bonds broke: the comparison covers breaking
+  const std::vector<std::pair<int, std::vector<double>>> cases = {
+      {2, {}}, {2, {0.9, 0.1}}, {2, {0.15, 0.85}}, {3, {0.5, 0.3, 0.2}}, {4, {}}};
+  for (const auto& [threads, shares] : cases) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads, " << shares.size() << " shares");
+    const EngineState other = run_steps(threads, shares, kSteps);
+    EXPECT_TRUE(same_bits(one.x, other.x));
+    EXPECT_TRUE(same_bits(one.v, other.v));
+    EXPECT_TRUE(same_bits(one.w, other.w));
+    EXPECT_TRUE(same_bits(one.f, other.f));
+    ASSERT_EQ(one.bonds.size(), other.bonds.size());
+    EXPECT_EQ(one.intact, other.intact);
+    for (std::size_t b = 0; b < one.bonds.size(); ++b) {
+      ASSERT_EQ(one.bonds[b].intact, other.bonds[b].intact) << b;
+      ASSERT_EQ(std::memcmp(&one.bonds[b].s_b, &other.bonds[b].s_b, sizeof(Vec3)), 0) << b;
+    }
+  }
 }
 
 TEST(Consistency, ResumeEqualsUninterrupted) {

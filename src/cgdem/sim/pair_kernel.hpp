@@ -18,7 +18,10 @@
 #include <cstdint>
 
 #include "cgdem/core/vec3.hpp"
+#include <vector>
+
 #include "cgdem/law/pair_interaction.hpp"
+#include "cgdem/neighbor/pair_list.hpp"
 
 namespace cgdem {
 
@@ -62,5 +65,23 @@ struct PairBlock {
 /// it is and its flags are 0 (its force is computed elsewhere).
 void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
                     std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept;
+
+/// A compact copy of some listed pairs (the cross pairs of the threads), in the
+/// layout the kernel reads, so that pairs scattered over the list are still
+/// evaluated in full blocks. The constant data are copied by `select`, the
+/// histories by `load` before and `store` after each evaluation.
+struct PairSubset {
+  std::vector<std::uint32_t> pair;  ///< index in the list of each entry, ascending
+  std::vector<std::uint32_t> first, second;
+  std::vector<double> contact_distance, rest_gap, threshold;
+  std::vector<double> bond_on, sb_x, sb_y, sb_z, sc_x, sc_y, sc_z;
+
+  [[nodiscard]] std::size_t size() const noexcept { return pair.size(); }
+  void select(const PairList& list, std::vector<std::uint32_t> pairs);
+  void load(const PairList& list, std::size_t a, std::size_t b) noexcept;
+  void store(PairList& list, std::size_t a, std::size_t b) const noexcept;
+  /// The subset as kernel data; `x`, `v`, `u` are the particle arrays.
+  [[nodiscard]] PairKernelData data(const Vec3* x, const Vec3* v, const Vec3* u) noexcept;
+};
 
 }  // namespace cgdem

@@ -135,8 +135,6 @@ void Simulation::rebuild_pairs() {
     if (list_.bond[k] >= 0) list_.threshold[k] = threshold_[static_cast<std::size_t>(list_.bond[k])];
   }
   bonds_edited_ = false;
-  pair_force_.resize(list_.size());
-  pair_lever_.resize(list_.size());
 }
 
 void Simulation::update_spin() {
@@ -167,7 +165,6 @@ void Simulation::step() {
   const double t1 = static_cast<double>(step_ + 1) * dt_;  // no drift: t = n dt
   const double lift = loading_.displacement(t1);
   const double v_load = loading_.velocity;
-  const std::size_t n = p_.size();
   Vec3* x = p_.position.data();
   Vec3* v = p_.velocity.data();
   Vec3* w = p_.omega.data();
@@ -180,71 +177,131 @@ void Simulation::step() {
   const double* d = p_.diameter.data();
   Vec3* u = spin_.data();
   // First half kick and drift; clamped layers follow their prescribed motion.
-  // u = (D/2) w, the lever-arm velocity the pair kernel uses.
-#pragma omp parallel for schedule(static)
-  for (std::size_t i = 0; i < n; ++i) {
-    switch (fam[i]) {
-      case Family::free:
-        v[i] += (h / m[i]) * f[i];
-        w[i] += (h / I[i]) * t[i];
-        x[i] += dt_ * v[i];
-        u[i] = (0.5 * d[i]) * w[i];
-        break;
-      case Family::bottom:
-        x[i] = {x0[i].x, x0[i].y, x0[i].z + lift};
-        v[i] = {0.0, 0.0, v_load};
-        w[i] = {};
-        u[i] = (0.5 * d[i]) * w[i];
-        break;
-      case Family::top:
-        x[i] = x0[i];
-        v[i] = {};
-        w[i] = {};
-        u[i] = (0.5 * d[i]) * w[i];
-        break;
+  // u = (D/2) w, the lever-arm velocity the pair kernel uses. Each thread
+  // moves the particles whose forces it sums (the same split as
+  // compute_forces), so a particle's data stay in one core's cache.
+  const int nthreads = omp_get_max_threads();
+  if (partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_) {
+    prepare_partition(nthreads);
+  }
+  const Vec3* ref = list_.reference.data();
+  double moved2 = 0.0;
+#pragma omp parallel num_threads(nthreads) reduction(max : moved2)
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    for (std::size_t i = range_[tid]; i < range_[tid + 1]; ++i) {
+      switch (fam[i]) {
+        case Family::free:
+          v[i] += (h / m[i]) * f[i];
+          w[i] += (h / I[i]) * t[i];
+          x[i] += dt_ * v[i];
+          break;
+        case Family::bottom:
+          x[i] = {x0[i].x, x0[i].y, x0[i].z + lift};
+          v[i] = {0.0, 0.0, v_load};
+          w[i] = {};
+          break;
+        case Family::top:
+          x[i] = x0[i];
+          v[i] = {};
+          w[i] = {};
+          break;
+      }
+      u[i] = (0.5 * d[i]) * w[i];
+      moved2 = std::max(moved2, norm2(x[i] - ref[i]));
     }
   }
   time_ = t1;
   ++step_;
   const double half_skin = 0.5 * list_.skin;
-  if (max_displacement2(list_, p_) > half_skin * half_skin) rebuild_pairs();
+  if (moved2 > half_skin * half_skin) rebuild_pairs();
   compute_forces(true);
 }
 
 void Simulation::prepare_partition(int nthreads) {
   // Thread t owns the particles [range_[t], range_[t+1]) and the pairs whose
   // first particle it owns. A pair whose second particle belongs to a later
-  // thread is a cross pair; its force is computed first and kept in a buffer.
+  // thread is a cross pair: its owner advances it and applies its force to
+  // the first particle; the thread of the second particle evaluates a private
+  // copy of it (a ghost, whose histories evolve through the same arithmetic,
+  // so the two never differ) and applies the force to the second particle.
+  // No thread waits for another before the forces are summed.
   const std::size_t n = p_.size();
   const auto nt = static_cast<std::size_t>(nthreads);
   range_.resize(nt + 1);
-  for (std::size_t t = 0; t <= nt; ++t) range_[t] = static_cast<std::uint32_t>(n * t / nt);
-  owner_.resize(n);
+  // Split by work, not by particles: a particle costs its pairs as first
+  // (the pair kernel) plus about half a pair (sums, torque, kick). Thread t
+  // gets the share share_[t] of the work: equal at first, then what keeps
+  // the threads equally busy on cores of unequal speed (rebalance()). Any
+  // split gives the same result bit for bit.
+  if (share_.size() != nt) share_.assign(nt, 1.0 / static_cast<double>(nt));
+  const std::uint32_t* off = list_.offset.data();
+  auto work_to = [off](std::size_t i) { return static_cast<double>(off[i]) + 0.5 * static_cast<double>(i); };
+  const double total = work_to(n);
+  range_[0] = 0;
+  std::size_t cut = 0;
+  double cumulative = 0.0;
+  for (std::size_t t = 1; t < nt; ++t) {
+    cumulative += share_[t - 1];
+    while (cut < n && work_to(cut + 1) < total * cumulative) ++cut;
+    range_[t] = static_cast<std::uint32_t>(std::max<std::size_t>(cut, range_[t - 1]));
+  }
+  range_[nt] = static_cast<std::uint32_t>(n);
+  work_.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) work_[t] = work_to(range_[t + 1]) - work_to(range_[t]);
+  busy_.assign(nt, 0.0);
+  busy_steps_ = 0;
+  std::vector<std::uint32_t> owner(n);
   for (std::size_t t = 0; t < nt; ++t) {
-    for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i) owner_[i] = static_cast<std::uint32_t>(t);
+    for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i) owner[i] = static_cast<std::uint32_t>(t);
   }
-  cross_offset_.assign(n + 1, 0);
-  cross_pair_.clear();
-  const std::size_t np = list_.size();
-  for (std::size_t k = 0; k < np; ++k) {
-    if (owner_[list_.second[k]] != owner_[list_.first[k]]) ++cross_offset_[list_.second[k] + 1];
+  std::vector<std::vector<std::uint32_t>> ghosts(nt);
+  for (std::uint32_t k = 0; k < list_.size(); ++k) {  // ascending pair order
+    const std::uint32_t t = owner[list_.second[k]];
+    if (t != owner[list_.first[k]]) ghosts[t].push_back(k);
   }
-  for (std::size_t i = 0; i < n; ++i) cross_offset_[i + 1] += cross_offset_[i];
-  cross_pair_.resize(cross_offset_[n]);
-  std::vector<std::uint32_t> fill(cross_offset_.begin(), cross_offset_.end() - 1);
-  for (std::size_t k = 0; k < np; ++k) {  // ascending pair order within each particle
-    if (owner_[list_.second[k]] != owner_[list_.first[k]]) {
-      cross_pair_[fill[list_.second[k]]++] = static_cast<std::uint32_t>(k);
-    }
-  }
-  thread_cross_.assign(nt, {});
-  for (std::size_t tt = 0; tt < nt; ++tt) {
-    for (std::uint32_t k = list_.offset[range_[tt]]; k < list_.offset[range_[tt + 1]]; ++k) {
-      if (list_.second[k] >= range_[tt + 1]) thread_cross_[tt].push_back(k);
-    }
+  ghost_.resize(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    ghost_[t].select(list_, std::move(ghosts[t]));
+    ghost_[t].load(list_, 0, ghost_[t].size());
   }
   partition_threads_ = nthreads;
   partition_build_ = list_.builds;
+  partition_stale_ = false;
+}
+
+void Simulation::rebalance() {
+  // Every thread's speed (work per busy second) over the last steps; the new
+  // shares make the threads equally busy, moved halfway there so that noise
+  // does not make them swing. A change of less than 1 % keeps the split.
+  const std::size_t nt = busy_.size();
+  std::vector<double> speed(nt);
+  double sum = 0.0;
+  for (std::size_t t = 0; t < nt; ++t) {
+    if (!(busy_[t] > 0.0) || !(work_[t] > 0.0)) return;
+    speed[t] = work_[t] / busy_[t];
+    sum += speed[t];
+  }
+  double change = 0.0;
+  std::vector<double> next(nt);
+  for (std::size_t t = 0; t < nt; ++t) {
+    next[t] = 0.5 * share_[t] + 0.5 * speed[t] / sum;
+    change = std::max(change, std::abs(next[t] - share_[t]));
+  }
+  busy_.assign(nt, 0.0);
+  busy_steps_ = 0;
+  if (change < 0.01) return;
+  share_ = next;
+  partition_stale_ = true;
+}
+
+void Simulation::set_thread_shares(std::vector<double> shares) {
+  double sum = 0.0;
+  for (double s : shares) sum += s;
+  for (double& s : shares) s /= sum;
+  share_ = std::move(shares);
+  auto_balance_ = false;
+  partition_stale_ = true;
 }
 
 void Simulation::compute_forces(bool kick) {
@@ -252,27 +309,27 @@ void Simulation::compute_forces(bool kick) {
   // serial loop over the pairs gives), whatever the number of threads: the
   // result is bit-identical for 1, 2, ... threads.
   const int nthreads = omp_get_max_threads();
-  if (partition_threads_ != nthreads || partition_build_ != list_.builds) prepare_partition(nthreads);
+  if (partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_) {
+    prepare_partition(nthreads);
+  }
   const std::uint32_t* first = list_.first.data();
   const std::uint32_t* second = list_.second.data();
   const std::uint32_t* off = list_.offset.data();
-  Vec3* pf = pair_force_.data();
-  Vec3* pl = pair_lever_.data();
+  const Vec3* x = p_.position.data();
   Vec3* v = p_.velocity.data();
   Vec3* w = p_.omega.data();
   Vec3* f = p_.force.data();
   Vec3* t = p_.torque.data();
+  const Vec3* u = spin_.data();
   const double* d = p_.diameter.data();
   const double* m = p_.mass.data();
   const double* I = p_.inertia.data();
   const Family* fam = p_.family.data();
-  const std::uint32_t* coff = cross_offset_.data();
-  const std::uint32_t* cpair = cross_pair_.data();
   const PairKernelData data{first,
                             second,
-                            p_.position.data(),
+                            x,
                             v,
-                            spin_.data(),
+                            u,
                             list_.contact_distance.data(),
                             list_.bond_on.data(),
                             list_.rest_gap.data(),
@@ -300,40 +357,37 @@ void Simulation::compute_forces(bool kick) {
     const std::uint32_t lo = range_[tid];
     const std::uint32_t hi = range_[tid + 1];
     PairBlock blk;
-    // 1. The cross pairs of this thread (second particle owned by a later
-    //    thread), into the buffer, one at a time: they are few.
-    for (std::uint32_t k : thread_cross_[tid]) {
-      evaluate_block(law, data, k, 1, kAll, blk);
-      touching += blk.touch[0] != 0.0 ? 1 : 0;
-      if (blk.broke[0] != 0.0) my_breaks.push_back(k);
-      pf[k] = {blk.fx[0], blk.fy[0], blk.fz[0]};
-      pl[k] = {blk.lx[0], blk.ly[0], blk.lz[0]};
-    }
-#pragma omp barrier
-    // 2. Own particles start from the cross pairs of earlier threads (they
-    //    come first in pair order), then take the own pairs in order, a block
-    //    at a time.
+    const double busy_from = omp_get_wtime();
+    // 1. Own particles start from the ghosts, the cross pairs of earlier
+    //    threads (they come first in pair order), applied to the second
+    //    particle only; their breaks and contacts are counted by their owner.
     for (std::uint32_t i = lo; i < hi; ++i) {
-      Vec3 fi{};
-      Vec3 li{};
-      for (std::uint32_t c = coff[i]; c < coff[i + 1]; ++c) {
-        fi -= pf[cpair[c]];
-        li += pl[cpair[c]];
-      }
-      f[i] = fi;
-      t[i] = li;  // the lever sum; scaled by D_i / 2 below
+      f[i] = {};
+      t[i] = {};  // the lever sum; scaled by D_i / 2 below
     }
-    // The pairs of one first particle i are consecutive, and every pair in
-    // which i is second comes before them: f[i] is complete up to the start
-    // of its run, which is summed in registers (the same additions in the
-    // same order) and stored once.
+    PairSubset& ghost = ghost_[tid];
+    const PairKernelData ghost_data = ghost.data(x, v, u);
+    for (std::size_t e0 = 0; e0 < ghost.size(); e0 += PairBlock::kSize) {
+      const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
+      evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
+      for (std::size_t q = 0; q < n_blk; ++q) {
+        const std::uint32_t j = ghost.second[e0 + q];
+        f[j] -= Vec3{blk.fx[q], blk.fy[q], blk.fz[q]};
+        t[j] += Vec3{blk.lx[q], blk.ly[q], blk.lz[q]};
+      }
+    }
+    // 2. The own pairs in order, a block at a time. The pairs of one first
+    //    particle i are consecutive, and every pair in which i is second
+    //    comes before them: f[i] is complete up to the start of its run,
+    //    which is summed in registers (the same additions in the same order)
+    //    and stored once. A cross pair's force goes to i only.
     const std::uint32_t k_end = off[hi];
     std::uint32_t run_i = lo;
     Vec3 fi = lo < hi ? f[lo] : Vec3{};
     Vec3 ti = lo < hi ? t[lo] : Vec3{};
     for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
       const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
-      evaluate_block(law, data, k0, n_blk, hi, blk);
+      evaluate_block(law, data, k0, n_blk, kAll, blk);
       for (std::uint32_t q = 0; q < n_blk; ++q) {
         const std::uint32_t k = k0 + q;
         const std::uint32_t i = first[k];
@@ -345,25 +399,25 @@ void Simulation::compute_forces(bool kick) {
           fi = f[i];
           ti = t[i];
         }
-        if (j >= hi) {
-          fi += pf[k];
-          ti += pl[k];
-          continue;
-        }
         touching += blk.touch[q] != 0.0 ? 1 : 0;
         if (blk.broke[q] != 0.0) my_breaks.push_back(k);
         const Vec3 force{blk.fx[q], blk.fy[q], blk.fz[q]};
         const Vec3 lever{blk.lx[q], blk.ly[q], blk.lz[q]};
         fi += force;
         ti += lever;
-        f[j] -= force;
-        t[j] += lever;
+        if (j < hi) {
+          f[j] -= force;
+          t[j] += lever;
+        }
       }
     }
     if (lo < hi) {
       f[run_i] = fi;
       t[run_i] = ti;
     }
+    busy_[tid] += omp_get_wtime() - busy_from;
+    // Every thread has read the velocities and positions it needs.
+#pragma omp barrier
     // 3. Torques, platens and the second half kick of the own particles.
     for (std::uint32_t i = lo; i < hi; ++i) {
       t[i] = (0.5 * d[i]) * t[i];
@@ -377,6 +431,8 @@ void Simulation::compute_forces(bool kick) {
   contacts_ = touching;
   bonds_stale_ = true;
   record_breaks();
+  constexpr int kBalanceSteps = 100;
+  if (nthreads > 1 && auto_balance_ && ++busy_steps_ >= kBalanceSteps) rebalance();
 }
 
 void Simulation::record_breaks() {

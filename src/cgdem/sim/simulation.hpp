@@ -13,6 +13,7 @@
 #include "cgdem/law/pair_interaction.hpp"
 #include "cgdem/neighbor/pair_list.hpp"
 #include "cgdem/sim/break_event.hpp"
+#include "cgdem/sim/pair_kernel.hpp"
 #include "cgdem/state/sample.hpp"
 
 namespace cgdem {
@@ -78,6 +79,13 @@ class Simulation {
   [[nodiscard]] std::uint64_t step_count() const noexcept { return step_; }
   [[nodiscard]] double strain() const noexcept { return loading_.strain(time_); }
   [[nodiscard]] std::size_t intact_bonds() const noexcept { return intact_; }
+  /// Fixes the share of the work of each thread (normalised; one per thread)
+  /// instead of balancing them by their measured speed. The result does not
+  /// depend on the split; tests use this to show it.
+  void set_thread_shares(std::vector<double> shares);
+  /// The current share of the work of each thread.
+  [[nodiscard]] const std::vector<double>& thread_shares() const noexcept { return share_; }
+
   /// Intact bonds of each particle.
   [[nodiscard]] std::vector<int> bonds_per_particle() const;
 
@@ -96,6 +104,7 @@ class Simulation {
   void sync_bonds() const noexcept;
   void update_spin();
   void prepare_partition(int nthreads);
+  void rebalance();
   void compute_forces(bool kick);
   void record_breaks();
   void platen_forces(std::size_t i, Vec3& f);
@@ -116,17 +125,18 @@ class Simulation {
   PairListOptions list_options_;
   PairList list_;
   std::vector<Vec3> spin_;  // (D_i / 2) w_i, set with w_i
-  std::vector<Vec3> pair_force_;
-  std::vector<Vec3> pair_lever_;
   std::vector<std::vector<std::uint32_t>> thread_breaks_;
   // The split of particles and pairs over threads (see compute_forces).
   std::vector<std::uint32_t> range_;
-  std::vector<std::uint32_t> owner_;
-  std::vector<std::uint32_t> cross_offset_;  // cross pairs of j as second: cross_pair_[...]
-  std::vector<std::uint32_t> cross_pair_;
-  std::vector<std::vector<std::uint32_t>> thread_cross_;  // cross pairs of each thread as first
+  std::vector<PairSubset> ghost_;  // per thread: private copies of the cross pairs of earlier threads
   int partition_threads_ = 0;
   std::uint64_t partition_build_ = 0;
+  bool partition_stale_ = false;
+  std::vector<double> share_;  // share of the work of each thread
+  std::vector<double> work_;   // work of each thread's range (pairs + particles / 2)
+  std::vector<double> busy_;   // seconds each thread spent on forces since the last rebalance
+  int busy_steps_ = 0;
+  bool auto_balance_ = true;
   std::vector<BreakEvent> breaks_;
   std::vector<std::uint32_t> top_;  // indices of the top layer
   std::vector<double> platen_top_;  // force of each particle on the top platen (platens only)
