@@ -1,6 +1,8 @@
 // Benchmarks of the engine's pair kernel (sim/pair_kernel.hpp), the SIMD
 // block loop that Simulation::compute_forces runs, in ns per pair-step:
-//  - BM_KernelBondStep: every pair bonded and apart (the bulk of a sample);
+//  - BM_KernelBondStep/N: N pairs, every one bonded and apart (the bulk of a
+//    sample); 35,000 pairs (a default sample) fit in the last-level cache,
+//    350,000 do not, and show what memory bandwidth costs;
 //  - BM_KernelContactStep: every pair touching, bonded, sliding at the cap;
 //  - BM_KernelDefaultSample: the listed pairs of the default sample (phi =
 //    0.58) as they are after 200 steps of compression, with its mix of bonds
@@ -86,10 +88,10 @@ void run_kernel(benchmark::State& state, const PairInteraction& law, const PairK
 }
 
 void BM_KernelBondStep(benchmark::State& state) {
-  Pairs p(35000, 0.03, false);
+  Pairs p(static_cast<std::size_t>(state.range(0)), 0.03, false);
   run_kernel(state, law(), p.data(), p.first.size());
 }
-BENCHMARK(BM_KernelBondStep)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_KernelBondStep)->Arg(35000)->Arg(350000)->Unit(benchmark::kMicrosecond);
 
 void BM_KernelContactStep(benchmark::State& state) {
   Pairs p(35000, -0.01, true);
