@@ -3,45 +3,79 @@
 # the same session, interleaved round by round (this machine is shared and its
 # speed drifts: a round holds one run of each), and prints the medians over the
 # rounds of particle-steps/s and the ratios.
-# Usage: bench/compare_peers.sh [ROUNDS] [PEERS...]  (default 3 rounds; lammps-1rank
-#        lammps-2rank liggghts-1rank). Needs the peers installed (../shared/peers/setup.sh).
+#
+# The two cores of this machine need not run at the same speed (one of them
+# may share its physical core with another tenant), so every one-core run is
+# made on each core in turn (taskset), and the ratios are given per core.
+#
+# Usage: bench/compare_peers.sh [ROUNDS] [PEERS...]  (default 3 rounds; lammps
+#        liggghts). Needs the peers installed (../shared/peers/setup.sh).
 set -euo pipefail
 cd "$(dirname "$0")/.."
 rounds=${1:-3}
 shift || true
-peer_cfgs=("$@")
-[ ${#peer_cfgs[@]} -eq 0 ] && peer_cfgs=(lammps-1rank lammps-2rank liggghts-1rank)
-peers=$(mktemp -d)/peers
-cp -r ../shared/peers "$peers"
-chmod -R u+w "$peers"
-( cd "$peers" && ./bench.py pack >/dev/null )
-sample=$(mktemp -d)/sample
+peers=("$@")
+[ ${#peers[@]} -eq 0 ] && peers=(lammps liggghts)
+work=$(mktemp -d)
+cp -r ../shared/peers "$work/peers"
+chmod -R u+w "$work/peers"
+( cd "$work/peers" && ./bench.py pack >/dev/null )
+sample=$work/sample
 ./build/cgdem pack --out "$sample" >/dev/null 2>&1
-log=$(mktemp)
+log=$work/log
+peer_rate() {  # config, then the command prefix (taskset or nothing)
+  local cfg=$1
+  shift
+  ( cd "$work/peers" && "$@" ./bench.py "$cfg" --repeat 1 >/dev/null 2>&1 ) || true
+  /usr/bin/python3 -c "import json; d=json.load(open('$work/peers/results/$cfg.json')); print(d['median']['particle_steps_per_s'])" 2>/dev/null || true
+}
+cgdem_rate() {  # threads, then the command prefix
+  local t=$1
+  shift
+  "$@" ./build/cgdem bench --sample "$sample" --threads "$t" --steps 2000 --repeat 1 |
+    awk '/^particle_steps_per_second/ {print $2}'
+}
 for r in $(seq "$rounds"); do
-  for t in 1 2; do
-    v=$(./build/cgdem bench --sample "$sample" --threads "$t" --steps 2000 --repeat 1 | awk '/^particle_steps_per_second/ {print $2}')
-    echo "cgdem-$t $v" >> "$log"
+  for c in 0 1; do
+    echo "cgdem-1@core$c $(cgdem_rate 1 taskset -c $c)" >> "$log"
   done
-  for cfg in "${peer_cfgs[@]}"; do
-    ( cd "$peers" && ./bench.py "$cfg" --repeat 1 >/dev/null 2>&1 ) || true
-    v=$(/usr/bin/python3 -c "import json; d=json.load(open('$peers/results/$cfg.json')); print(d['median']['particle_steps_per_s'])" 2>/dev/null || echo "")
-    [ -n "$v" ] && echo "$cfg $v" >> "$log"
+  echo "cgdem-2 $(cgdem_rate 2 env)" >> "$log"
+  for p in "${peers[@]}"; do
+    for c in 0 1; do
+      v=$(peer_rate "$p-1rank" taskset -c $c)
+      [ -n "$v" ] && echo "$p-1@core$c $v" >> "$log"
+    done
+    if [ "$p" = lammps ]; then
+      v=$(peer_rate "$p-2rank" env)
+      [ -n "$v" ] && echo "$p-2 $v" >> "$log"
+    fi
   done
 done
 /usr/bin/python3 - "$log" <<'PY'
 import statistics, sys
 runs = {}
 for line in open(sys.argv[1]):
-    k, v = line.split()
-    runs.setdefault(k, []).append(float(v))
+    k, *v = line.split()
+    if v:
+        runs.setdefault(k, []).append(float(v[0]))
 med = {k: statistics.median(v) for k, v in runs.items()}
-print(f"{'config':16s} {'median':>12s}  runs")
+print(f"{'config':18s} {'median':>12s}  runs")
 for k, v in runs.items():
-    print(f"{k:16s} {med[k]:12.4g}  " + " ".join(f"{x:.3g}" for x in v))
-print(f"cgdem 2 threads / 1 thread: {med['cgdem-2'] / med['cgdem-1']:.2f}")
-peers1 = {k: m for k, m in med.items() if k.endswith('1rank')}
-if peers1:
-    best = max(peers1, key=peers1.get)
-    print(f"cgdem 1 thread / fastest 1-core peer ({best}): {med['cgdem-1'] / peers1[best]:.2f}")
+    print(f"{k:18s} {med[k]:12.4g}  " + " ".join(f"{x:.3g}" for x in v))
+for c in (0, 1):
+    mine = med.get(f"cgdem-1@core{c}")
+    peer = {k: m for k, m in med.items() if k.endswith(f"-1@core{c}") and not k.startswith("cgdem")}
+    if mine and peer:
+        best = max(peer, key=peer.get)
+        print(f"core {c}: cgdem 1 thread / fastest peer on one core ({best}): {mine / peer[best]:.2f}")
+one = [med[k] for k in ("cgdem-1@core0", "cgdem-1@core1") if k in med]
+if one and "cgdem-2" in med:
+    print(f"cgdem 2 threads / 1 thread: {med['cgdem-2'] / statistics.mean(one):.2f} (mean of the cores), "
+          f"{med['cgdem-2'] / max(one):.2f} (faster core); "
+          f"2 threads / sum of the two cores alone: {med['cgdem-2'] / sum(one):.2f}")
+if "lammps-2" in med:
+    l1 = [med[k] for k in ("lammps-1@core0", "lammps-1@core1") if k in med]
+    if l1:
+        print(f"lammps 2 ranks / 1 rank: {med['lammps-2'] / statistics.mean(l1):.2f} (mean of the cores)")
+    print(f"cgdem 2 threads / lammps 2 ranks: {med['cgdem-2'] / med['lammps-2']:.2f}")
 PY
