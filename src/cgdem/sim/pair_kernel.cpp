@@ -125,10 +125,15 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const bool breaks = dr * dr + s2 * kTwelfth >= thr[q];
     const bool bonded = had_bond & !breaks;
     const bool update = active & had_bond;
-    sbx[q] = update ? s1x : s0x;
-    sby[q] = update ? s1y : s0y;
-    sbz[q] = update ? s1z : s0z;
-    on[q] = active ? (bonded ? 1.0 : 0.0) : on[q];
+    // Stores only where a value changes (masked stores): a cache line that
+    // is not written is not written back, which matters once the pairs no
+    // longer fit in cache.
+    if (update) {
+      sbx[q] = s1x;
+      sby[q] = s1y;
+      sbz[q] = s1z;
+    }
+    if (update & breaks) on[q] = 0.0;
 
     // Touching: the glass contact (spring-dashpot, Coulomb cap with the slip
     // rule of ContactLaw::tangential) plus the bond's share.
@@ -168,9 +173,12 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double tcy = bond_shear ? cfy - s1y * kt_b : cfy;
     const double tcz = bond_shear ? cfz - s1z * kt_b : cfz;
     // s_c is forgotten when the contact opens.
-    scx[q] = active ? (touching ? c2x : 0.0) : c0x;
-    scy[q] = active ? (touching ? c2y : 0.0) : c0y;
-    scz[q] = active ? (touching ? c2z : 0.0) : c0z;
+    const bool had_spring = (c0x != 0.0) | (c0y != 0.0) | (c0z != 0.0);
+    if (active & (touching | had_spring)) {
+      scx[q] = touching ? c2x : 0.0;
+      scy[q] = touching ? c2y : 0.0;
+      scz[q] = touching ? c2z : 0.0;
+    }
 
     // Apart: the bond's springs (and tangential dashpot) alone.
     const double afn = bonded ? (-kn_b) * (gap - delta0[q]) : 0.0;
