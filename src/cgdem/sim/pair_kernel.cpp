@@ -12,6 +12,27 @@ namespace cgdem {
 // which the vectoriser needs).
 namespace {
 
+struct Lane3 {
+  double x, y, z;
+};
+
+// rotate_to_tangent_plane (law/tangent_plane.hpp) without its branches: s
+// with its component along the unit normal n removed and rescaled to its
+// former length; unchanged when zero, zero when it was along n.
+[[gnu::always_inline]] inline Lane3 tangent_rotated(Lane3 s, double nx, double ny, double nz) noexcept {
+  const double old2 = s.x * s.x + s.y * s.y + s.z * s.z;
+  const double sn = s.x * nx + s.y * ny + s.z * nz;
+  const double tx = s.x - nx * sn;
+  const double ty = s.y - ny * sn;
+  const double tz = s.z - nz * sn;
+  const double new2 = old2 - sn * sn;
+  const double scale = std::sqrt(old2 / new2);
+  const bool keep = old2 == 0.0;
+  const bool flat = !(new2 > 0.0);
+  return {keep ? s.x : (flat ? 0.0 : tx * scale), keep ? s.y : (flat ? 0.0 : ty * scale),
+          keep ? s.z : (flat ? 0.0 : tz * scale)};
+}
+
 // One instance per value of bond.shear_in_contact: a run-time bool in the
 // loop would stop the vectoriser.
 template <bool kShearInContact>
@@ -105,21 +126,10 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double s0x = sbx[q];
     const double s0y = sby[q];
     const double s0z = sbz[q];
-    const double old2 = s0x * s0x + s0y * s0y + s0z * s0z;
-    const double sn = s0x * nx + s0y * ny + s0z * nz;
-    const double tx = s0x - nx * sn;
-    const double ty = s0y - ny * sn;
-    const double tz = s0z - nz * sn;
-    const double new2 = old2 - sn * sn;
-    const double scale = std::sqrt(old2 / new2);
-    const bool keep = old2 == 0.0;
-    const bool flat = !(new2 > 0.0);
-    const double rx = keep ? s0x : (flat ? 0.0 : tx * scale);
-    const double ry = keep ? s0y : (flat ? 0.0 : ty * scale);
-    const double rz = keep ? s0z : (flat ? 0.0 : tz * scale);
-    const double s1x = rx + vtx * dt;
-    const double s1y = ry + vty * dt;
-    const double s1z = rz + vtz * dt;
+    const Lane3 sb_r = tangent_rotated({s0x, s0y, s0z}, nx, ny, nz);
+    const double s1x = sb_r.x + vtx * dt;
+    const double s1y = sb_r.y + vty * dt;
+    const double s1z = sb_r.z + vtz * dt;
     const double dr = gap - delta0[q];
     const double s2 = s1x * s1x + s1y * s1y + s1z * s1z;
     const bool breaks = dr * dr + s2 * kTwelfth >= thr[q];
@@ -141,18 +151,10 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double c0x = scx[q];
     const double c0y = scy[q];
     const double c0z = scz[q];
-    const double cold2 = c0x * c0x + c0y * c0y + c0z * c0z;
-    const double csn = c0x * nx + c0y * ny + c0z * nz;
-    const double ctx = c0x - nx * csn;
-    const double cty = c0y - ny * csn;
-    const double ctz = c0z - nz * csn;
-    const double cnew2 = cold2 - csn * csn;
-    const double cscale = std::sqrt(cold2 / cnew2);
-    const bool ckeep = cold2 == 0.0;
-    const bool cflat = !(cnew2 > 0.0);
-    const double c1x = (ckeep ? c0x : (cflat ? 0.0 : ctx * cscale)) + vtx * dt;
-    const double c1y = (ckeep ? c0y : (cflat ? 0.0 : cty * cscale)) + vty * dt;
-    const double c1z = (ckeep ? c0z : (cflat ? 0.0 : ctz * cscale)) + vtz * dt;
+    const Lane3 sc_r = tangent_rotated({c0x, c0y, c0z}, nx, ny, nz);
+    const double c1x = sc_r.x + vtx * dt;
+    const double c1y = sc_r.y + vty * dt;
+    const double c1z = sc_r.z + vtz * dt;
     const double cfn = ((-kn_c) * gap - zeta_c * vn) + (bonded ? kn_b * delta0[q] : 0.0);
     const double trial_x = c1x * (-kt_c) - vtx * zeta_c;
     const double trial_y = c1y * (-kt_c) - vty * zeta_c;
