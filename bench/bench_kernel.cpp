@@ -67,9 +67,9 @@ struct Pairs {
     }
   }
   PairKernelData data() {
-    return {first.data(), second.data(), x.data(),    v.data(),    w.data(),
+    return {first.data(), second.data(), x.data(),        v.data(),         w.data(),
             reach.data(), on.data(),     rest_gap.data(), threshold.data(), sbx.data(),
-            sby.data(),   sbz.data(),    scx.data(),  scy.data(),  scz.data()};
+            sby.data(),   sbz.data(),    scx.data(),      scy.data(),       scz.data()};
   }
 };
 
@@ -83,8 +83,9 @@ void run_kernel(benchmark::State& state, const PairInteraction& law, const PairK
     }
   }
   // Seconds per pair-step (printed with its SI prefix: "n" is ns).
-  state.counters["per_pair"] = benchmark::Counter(
-      static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate | benchmark::Counter::kInvert);
+  state.counters["per_pair"] =
+      benchmark::Counter(static_cast<double>(n), benchmark::Counter::kIsIterationInvariantRate |
+                                                     benchmark::Counter::kInvert);
 }
 
 void BM_KernelBondStep(benchmark::State& state) {
@@ -110,17 +111,18 @@ void BM_KernelDefaultSample(benchmark::State& state) {
   PairList list = sim.pairs();
   std::vector<Vec3> x = sim.particles().position;
   std::vector<Vec3> still(x.size());
-  const PairKernelData data{list.first.data(), list.second.data(), x.data(),
-                            still.data(),      still.data(),       list.contact_distance.data(),
+  const PairKernelData data{list.first.data(),   list.second.data(),   x.data(),
+                            still.data(),        still.data(),         list.contact_distance.data(),
                             list.bond_on.data(), list.rest_gap.data(), list.threshold.data(),
-                            list.sb_x.data(),  list.sb_y.data(),   list.sb_z.data(),
-                            list.sc_x.data(),  list.sc_y.data(),   list.sc_z.data()};
+                            list.sb_x.data(),    list.sb_y.data(),     list.sb_z.data(),
+                            list.sc_x.data(),    list.sc_y.data(),     list.sc_z.data()};
   PairInteraction p = law();
   run_kernel(state, p, data, list.size());
   std::size_t touching = 0;
   for (std::size_t k = 0; k < list.size(); ++k) {
     const Vec3 r = x[list.first[k]] - x[list.second[k]];
-    const double sum = 0.5 * (sim.particles().diameter[list.first[k]] + sim.particles().diameter[list.second[k]]);
+    const double sum =
+        0.5 * (sim.particles().diameter[list.first[k]] + sim.particles().diameter[list.second[k]]);
     touching += norm2(r) <= sum * sum ? 1 : 0;
   }
   state.counters["pairs"] = static_cast<double>(list.size());

@@ -18,7 +18,9 @@
 namespace cgdem {
 namespace {
 
-std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
+std::uint64_t bits(double x) {
+  return std::bit_cast<std::uint64_t>(x);
+}
 
 ::testing::AssertionResult same_bits(const Vec3& a, const Vec3& b) {
   if (bits(a.x) == bits(b.x) && bits(a.y) == bits(b.y) && bits(a.z) == bits(b.z)) {
@@ -44,10 +46,10 @@ struct Rig {
   std::vector<double> d;
   std::vector<std::uint32_t> first, second;
   std::vector<double> on, rest_gap, threshold, sbx, sby, sbz;
-  std::vector<Vec3> spin;  // (D/2) w, as the engine keeps it
+  std::vector<Vec3> spin;                // (D/2) w, as the engine keeps it
   std::vector<double> contact_distance;  // (D_i + D_j) / 2 per pair
-  std::vector<Vec3> s_c;  // reference side
-  std::vector<double> scx, scy, scz;  // kernel side (kept equal to s_c on input)
+  std::vector<Vec3> s_c;                 // reference side
+  std::vector<double> scx, scy, scz;     // kernel side (kept equal to s_c on input)
 
   explicit Rig(std::uint32_t seed, std::size_t n_pairs) {
     std::mt19937_64 rng(seed);
@@ -95,9 +97,11 @@ struct Rig {
   }
 
   PairKernelData data() {
-    return {first.data(),    second.data(),    x.data(),    v.data(),    spin.data(),
-            contact_distance.data(), on.data(), rest_gap.data(), threshold.data(), sbx.data(),
-            sby.data(),      sbz.data(),       scx.data(),      scy.data(),      scz.data()};
+    return {first.data(), second.data(),   x.data(),
+            v.data(),     spin.data(),     contact_distance.data(),
+            on.data(),    rest_gap.data(), threshold.data(),
+            sbx.data(),   sby.data(),      sbz.data(),
+            scx.data(),   scy.data(),      scz.data()};
   }
 };
 
@@ -105,7 +109,8 @@ struct Rig {
 PairResult reference(const PairInteraction& p, Rig& rig, std::size_t k) {
   const std::uint32_t i = rig.first[k];
   const std::uint32_t j = rig.second[k];
-  const PairKinematics kin{rig.x[i], rig.x[j], rig.v[i], rig.v[j], rig.w[i], rig.w[j], rig.d[i], rig.d[j]};
+  const PairKinematics kin{rig.x[i], rig.x[j], rig.v[i], rig.v[j],
+                           rig.w[i], rig.w[j], rig.d[i], rig.d[j]};
   if (rig.on[k] == 0.0) return p.evaluate(kin, rig.s_c[k], nullptr);
   BondState b{rig.rest_gap[k], rig.threshold[k], {rig.sbx[k], rig.sby[k], rig.sbz[k]}, true};
   const PairResult r = p.evaluate(kin, rig.s_c[k], &b);
@@ -136,7 +141,8 @@ TEST_P(KernelVsReference, SameBitsForEveryPairAndBlockLength) {
         EXPECT_EQ(r.touching, blk.touch[k] != 0.0);
         EXPECT_EQ(r.broke, blk.broke[k] != 0.0);
         EXPECT_TRUE(same_bits(ref.s_c[k], {ker.scx[k], ker.scy[k], ker.scz[k]}));
-        EXPECT_TRUE(same_bits({ref.sbx[k], ref.sby[k], ref.sbz[k]}, {ker.sbx[k], ker.sby[k], ker.sbz[k]}));
+        EXPECT_TRUE(
+            same_bits({ref.sbx[k], ref.sby[k], ref.sbz[k]}, {ker.sbx[k], ker.sby[k], ker.sbz[k]}));
         EXPECT_EQ(ref.on[k], ker.on[k]);
         touching += r.touching ? 1 : 0;
         broke += r.broke ? 1 : 0;

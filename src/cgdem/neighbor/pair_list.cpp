@@ -32,9 +32,9 @@ struct CellGrid {
   Vec3 lo;
   double inv_size = 1.0;
   int nx = 1, ny = 1, nz = 1;
-  std::vector<std::uint32_t> start;    // cell c holds ids[start[c] .. start[c+1])
+  std::vector<std::uint32_t> start;  // cell c holds ids[start[c] .. start[c+1])
   std::vector<std::uint32_t> ids;
-  std::vector<std::int32_t> cell_of;   // per particle
+  std::vector<std::int32_t> cell_of;  // per particle
 
   [[nodiscard]] int index(int cx, int cy, int cz) const { return (cz * ny + cy) * nx + cx; }
 
@@ -142,8 +142,10 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
       };
       while (kb < kb_end && skip_bond(kb)) ++kb;
       while (kc < cand.size() || kb < kb_end) {
-        const std::uint32_t jc = kc < cand.size() ? cand[kc] : std::numeric_limits<std::uint32_t>::max();
-        const std::uint32_t jb = kb < kb_end ? bonds[kb].j : std::numeric_limits<std::uint32_t>::max();
+        const std::uint32_t jc =
+            kc < cand.size() ? cand[kc] : std::numeric_limits<std::uint32_t>::max();
+        const std::uint32_t jb =
+            kb < kb_end ? bonds[kb].j : std::numeric_limits<std::uint32_t>::max();
         const std::uint32_t j = std::min(jc, jb);
         std::int32_t bond_index = -1;
         if (jb == j) {
@@ -231,7 +233,8 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(const Par
     }
   }
   for (const auto& b : bonds) {
-    if (b.intact && !(opt.skip_clamped_pairs && both_clamped(p, b.i, b.j))) out.emplace_back(b.i, b.j);
+    if (b.intact && !(opt.skip_clamped_pairs && both_clamped(p, b.i, b.j)))
+      out.emplace_back(b.i, b.j);
   }
   std::sort(out.begin(), out.end());
   out.erase(std::unique(out.begin(), out.end()), out.end());

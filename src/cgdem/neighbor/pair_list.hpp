@@ -19,22 +19,22 @@ namespace cgdem {
 /// forces of each particle in a fixed order (so that results do not depend on
 /// the number of threads).
 struct PairList {
-  std::vector<std::uint32_t> first;   ///< i of pair p
-  std::vector<std::uint32_t> second;  ///< j of pair p (j > i)
-  std::vector<std::int32_t> bond;     ///< index into Bonds, or -1
+  std::vector<std::uint32_t> first;      ///< i of pair p
+  std::vector<std::uint32_t> second;     ///< j of pair p (j > i)
+  std::vector<std::int32_t> bond;        ///< index into Bonds, or -1
   std::vector<double> sc_x, sc_y, sc_z;  ///< contact tangential history s_c of pair p
   // The bond of each pair while the list lives, one array per quantity so that
   // the pair kernel reads them with vector loads. Copied from Bonds when the
   // list is built; the simulation writes them back (Simulation::bonds()).
-  std::vector<double> contact_distance;  ///< (D_i + D_j) / 2
-  std::vector<double> bond_on;    ///< 1 while the pair's bond is intact, else 0
-  std::vector<double> rest_gap;   ///< delta_0 of the bond (0 without one)
-  std::vector<double> threshold;  ///< 2 G l / E_p of the bond (set by the simulation)
-  std::vector<double> sb_x, sb_y, sb_z;  ///< s_b of the bond
+  std::vector<double> contact_distance;   ///< (D_i + D_j) / 2
+  std::vector<double> bond_on;            ///< 1 while the pair's bond is intact, else 0
+  std::vector<double> rest_gap;           ///< delta_0 of the bond (0 without one)
+  std::vector<double> threshold;          ///< 2 G l / E_p of the bond (set by the simulation)
+  std::vector<double> sb_x, sb_y, sb_z;   ///< s_b of the bond
   std::vector<std::uint32_t> offset;      ///< pairs of i as first: [offset[i], offset[i+1])
   std::vector<std::uint32_t> rev_offset;  ///< pairs of j as second: rev_pair[rev_offset[j] ...]
   std::vector<std::uint32_t> rev_pair;
-  std::vector<Vec3> reference;        ///< positions at the last build
+  std::vector<Vec3> reference;  ///< positions at the last build
   double skin = 0.1;
   std::uint64_t builds = 0;
 

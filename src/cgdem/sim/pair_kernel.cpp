@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-
 namespace cgdem {
 
 // Every expression below is the one PairInteraction::evaluate (and the laws it
@@ -19,7 +18,8 @@ struct Lane3 {
 // rotate_to_tangent_plane (law/tangent_plane.hpp) without its branches: s
 // with its component along the unit normal n removed and rescaled to its
 // former length; unchanged when zero, zero when it was along n.
-[[gnu::always_inline]] inline Lane3 tangent_rotated(Lane3 s, double nx, double ny, double nz) noexcept {
+[[gnu::always_inline]] inline Lane3 tangent_rotated(Lane3 s, double nx, double ny,
+                                                    double nz) noexcept {
   const double old2 = s.x * s.x + s.y * s.y + s.z * s.z;
   const double sn = s.x * nx + s.y * ny + s.z * nz;
   const double tx = s.x - nx * sn;
@@ -36,8 +36,8 @@ struct Lane3 {
 // One instance per value of bond.shear_in_contact: a run-time bool in the
 // loop would stop the vectoriser.
 template <bool kShearInContact>
-void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
-                std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept {
+void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t k0, std::size_t m,
+                std::uint32_t j_limit, PairBlock& out) noexcept {
   const std::uint32_t* __restrict first = p.first + k0;
   const std::uint32_t* __restrict second = p.second + k0;
   // Vec3 arrays as flat arrays of doubles (x, y, z of particle i at 3i, 3i+1,
@@ -217,8 +217,8 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
 // The lanes at the Coulomb cap, with ContactLaw::tangential itself: the
 // trial force from the spring the loop left (rotated and advanced, not yet
 // slipped), the cap and the slip rule, then the forces as in the loop.
-void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
-                std::size_t m, PairBlock& out) noexcept {
+void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t k0, std::size_t m,
+                PairBlock& out) noexcept {
   for (std::size_t q = 0; q < m; ++q) {
     if (out.slip[q] == 0.0) continue;
     const std::size_t k = k0 + q;
@@ -302,9 +302,21 @@ void PairSubset::store(PairList& list, std::size_t a, std::size_t b) const noexc
 }
 
 PairKernelData PairSubset::data(const Vec3* x, const Vec3* v, const Vec3* u) noexcept {
-  return {first.data(),   second.data(), x,           v,           u,           contact_distance.data(),
-          bond_on.data(), rest_gap.data(), threshold.data(), sb_x.data(), sb_y.data(), sb_z.data(),
-          sc_x.data(),    sc_y.data(),   sc_z.data()};
+  return {first.data(),
+          second.data(),
+          x,
+          v,
+          u,
+          contact_distance.data(),
+          bond_on.data(),
+          rest_gap.data(),
+          threshold.data(),
+          sb_x.data(),
+          sb_y.data(),
+          sb_z.data(),
+          sc_x.data(),
+          sc_y.data(),
+          sc_z.data()};
 }
 
 }  // namespace cgdem

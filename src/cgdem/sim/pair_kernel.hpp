@@ -16,10 +16,9 @@
 
 #include <cstddef>
 #include <cstdint>
-
-#include "cgdem/core/vec3.hpp"
 #include <vector>
 
+#include "cgdem/core/vec3.hpp"
 #include "cgdem/law/pair_interaction.hpp"
 #include "cgdem/neighbor/pair_list.hpp"
 
@@ -32,7 +31,7 @@ struct PairKernelData {
   const std::uint32_t* second = nullptr;
   const Vec3* x = nullptr;
   const Vec3* v = nullptr;
-  const Vec3* u = nullptr;                 ///< (D_i / 2) w_i per particle
+  const Vec3* u = nullptr;                   ///< (D_i / 2) w_i per particle
   const double* contact_distance = nullptr;  ///< (D_i + D_j) / 2 per pair
   double* bond_on = nullptr;
   const double* rest_gap = nullptr;

@@ -21,7 +21,8 @@ void sort_spatially(Particles& p, Bonds& bonds) {
   const std::size_t n = p.size();
   if (n == 0) return;
   Vec3 lo = p.position[0];
-  for (const auto& r : p.position) lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
+  for (const auto& r : p.position)
+    lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
   auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
     v &= 0x1fffff;
     v = (v | v << 32) & 0x1f00000000ffffULL;
@@ -34,7 +35,8 @@ void sort_spatially(Particles& p, Bonds& bonds) {
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 c = p.position[i] - lo;
-    key[i] = spread(static_cast<std::uint64_t>(c.x)) | spread(static_cast<std::uint64_t>(c.y)) << 1 |
+    key[i] = spread(static_cast<std::uint64_t>(c.x)) |
+             spread(static_cast<std::uint64_t>(c.y)) << 1 |
              spread(static_cast<std::uint64_t>(c.z)) << 2;
   }
   std::vector<std::uint32_t> order(n);
@@ -63,7 +65,8 @@ double choose_timestep(const Config& c) {
 }
 
 void check_timestep(double dt, const Config& c, double min_mass) {
-  const double k_max = std::max(c.material.glass_normal_stiffness, c.material.bond_normal_stiffness);
+  const double k_max =
+      std::max(c.material.glass_normal_stiffness, c.material.bond_normal_stiffness);
   const double omega_max = std::sqrt(12.0 * k_max / min_mass);
   if (dt >= 2.0 / omega_max) {
     throw ConfigError(fmt::format(
@@ -73,16 +76,15 @@ void check_timestep(double dt, const Config& c, double min_mass) {
         std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness) / 50.0));
   }
   if (c.material.damping > 0.0 && dt >= min_mass / c.material.damping) {
-    throw ConfigError(fmt::format(
-        "run.timestep: dt = {} is unstable for the damping zeta = {} (needs dt < m_min / zeta = {})",
-        dt, c.material.damping, min_mass / c.material.damping));
+    throw ConfigError(
+        fmt::format("run.timestep: dt = {} is unstable for the damping zeta = {} (needs dt < m_min "
+                    "/ zeta = {})",
+                    dt, c.material.damping, min_mass / c.material.damping));
   }
 }
 
 Simulation::Simulation(Sample sample, const Config& c)
-    : p_(std::move(sample.particles)),
-      bonds_(std::move(sample.bonds)),
-      cylinder_(sample.cylinder) {
+    : p_(std::move(sample.particles)), bonds_(std::move(sample.bonds)), cylinder_(sample.cylinder) {
   const auto& m = c.material;
   loading_.ends = c.loading.ends;
   loading_.velocity = c.loading.velocity;
@@ -94,8 +96,8 @@ Simulation::Simulation(Sample sample, const Config& c)
   double min_mass = 1e300;
   for (double mass : p_.mass) min_mass = std::min(min_mass, mass);
   if (p_.size() > 0) check_timestep(dt_, c, min_mass);
-  law_.contact = ContactLaw{m.glass_normal_stiffness, m.glass_tangential_stiffness, m.friction,
-                            m.damping};
+  law_.contact =
+      ContactLaw{m.glass_normal_stiffness, m.glass_tangential_stiffness, m.friction, m.damping};
   law_.bond = BondLaw{m.bond_normal_stiffness, m.bond_tangential_stiffness, m.damping};
   law_.dt = dt_;
   law_.bond_shear_in_contact = c.bond.shear_in_contact;
@@ -132,7 +134,8 @@ void Simulation::rebuild_pairs() {
   sync_bonds();  // the list being replaced holds the latest bond state
   build_pair_list(list_, p_, bonds_, bond_offset_, list_options_);
   for (std::size_t k = 0; k < list_.size(); ++k) {
-    if (list_.bond[k] >= 0) list_.threshold[k] = threshold_[static_cast<std::size_t>(list_.bond[k])];
+    if (list_.bond[k] >= 0)
+      list_.threshold[k] = threshold_[static_cast<std::size_t>(list_.bond[k])];
   }
   bonds_edited_ = false;
 }
@@ -236,7 +239,9 @@ void Simulation::prepare_partition(int nthreads) {
   // split gives the same result bit for bit.
   if (share_.size() != nt) share_.assign(nt, 1.0 / static_cast<double>(nt));
   const std::uint32_t* off = list_.offset.data();
-  auto work_to = [off](std::size_t i) { return static_cast<double>(off[i]) + 0.5 * static_cast<double>(i); };
+  auto work_to = [off](std::size_t i) {
+    return static_cast<double>(off[i]) + 0.5 * static_cast<double>(i);
+  };
   const double total = work_to(n);
   range_[0] = 0;
   std::size_t cut = 0;
@@ -253,7 +258,8 @@ void Simulation::prepare_partition(int nthreads) {
   busy_steps_ = 0;
   std::vector<std::uint32_t> owner(n);
   for (std::size_t t = 0; t < nt; ++t) {
-    for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i) owner[i] = static_cast<std::uint32_t>(t);
+    for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i)
+      owner[i] = static_cast<std::uint32_t>(t);
   }
   std::vector<std::vector<std::uint32_t>> ghosts(nt);
   for (std::uint32_t k = 0; k < list_.size(); ++k) {  // ascending pair order
@@ -514,13 +520,14 @@ Observables Simulation::observe() const {
   o.contacts = contacts_;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (p_.family[i] != Family::free) continue;
-    o.kinetic_energy += 0.5 * p_.mass[i] * norm2(p_.velocity[i]) +
-                        0.5 * p_.inertia[i] * norm2(p_.omega[i]);
+    o.kinetic_energy +=
+        0.5 * p_.mass[i] * norm2(p_.velocity[i]) + 0.5 * p_.inertia[i] * norm2(p_.omega[i]);
   }
   for (std::size_t k = 0; k < list_.size(); ++k) {
     const std::uint32_t i = list_.first[k];
     const std::uint32_t j = list_.second[k];
-    const double gap = norm(p_.position[i] - p_.position[j]) - 0.5 * (p_.diameter[i] + p_.diameter[j]);
+    const double gap =
+        norm(p_.position[i] - p_.position[j]) - 0.5 * (p_.diameter[i] + p_.diameter[j]);
     if (gap <= 0.0) o.elastic_energy += law_.contact.energy(gap, list_.s_c(k));
     if (list_.bond_on[k] != 0.0) {
       const Vec3 s_b = list_.s_b(k);
@@ -563,7 +570,8 @@ void Simulation::check_health() const {
   }
 }
 
-void Simulation::restore(std::uint64_t step, double time, const std::vector<ContactHistory>& history) {
+void Simulation::restore(std::uint64_t step, double time,
+                         const std::vector<ContactHistory>& history) {
   step_ = step;
   time_ = time;
   intact_ = 0;

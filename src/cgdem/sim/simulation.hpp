@@ -23,7 +23,7 @@ struct Observables {
   std::uint64_t step = 0;
   double time = 0.0;
   double strain = 0.0;
-  double stress = 0.0;          ///< F_wall / (pi R^2), positive in compression
+  double stress = 0.0;  ///< F_wall / (pi R^2), positive in compression
   std::size_t intact_bonds = 0;
   std::size_t broken_bonds = 0;
   double mean_z = 0.0;          ///< intact bonds per particle, 2 n_b / N
@@ -128,7 +128,8 @@ class Simulation {
   std::vector<std::vector<std::uint32_t>> thread_breaks_;
   // The split of particles and pairs over threads (see compute_forces).
   std::vector<std::uint32_t> range_;
-  std::vector<PairSubset> ghost_;  // per thread: private copies of the cross pairs of earlier threads
+  std::vector<PairSubset>
+      ghost_;  // per thread: private copies of the cross pairs of earlier threads
   int partition_threads_ = 0;
   std::uint64_t partition_build_ = 0;
   bool partition_stale_ = false;
