@@ -1,6 +1,6 @@
 // The pair list with a skin (neighbor/pair_list.hpp): the cell list finds the
 // same pairs as an O(N^2) search, bonded pairs are in the list whatever their
-// gap, the bond index and the CSR/reverse index are consistent, the list does
+// gap, the bond index and the CSR index are consistent, the list does
 // not depend on the number of threads, and the contact history s_c survives a
 // rebuild.
 
@@ -113,16 +113,6 @@ void expect_consistent(const PairList& l, const Particles& p, const Bonds& bonds
       EXPECT_EQ(bonded.count({l.first[k], l.second[k]}), 0u) << l.first[k] << "," << l.second[k];
     }
   }
-  // Reverse index: every pair appears once under its second particle.
-  ASSERT_EQ(l.rev_offset.size(), n + 1);
-  std::vector<int> seen(l.size(), 0);
-  for (std::size_t j = 0; j < n; ++j) {
-    for (std::uint32_t k = l.rev_offset[j]; k < l.rev_offset[j + 1]; ++k) {
-      EXPECT_EQ(l.second[l.rev_pair[k]], j);
-      ++seen[l.rev_pair[k]];
-    }
-  }
-  for (int s : seen) EXPECT_EQ(s, 1);
 }
 
 TEST(PairList, CellListEqualsBruteForceWithFarBonds) {
@@ -207,7 +197,8 @@ TEST(PairList, SameListForOneAndTwoThreads) {
   EXPECT_EQ(l1.first, l2.first);
   EXPECT_EQ(l1.second, l2.second);
   EXPECT_EQ(l1.bond, l2.bond);
-  EXPECT_EQ(l1.rev_pair, l2.rev_pair);
+  EXPECT_EQ(l1.contact_distance, l2.contact_distance);
+  EXPECT_EQ(l1.rest_gap, l2.rest_gap);
 }
 
 TEST(PairList, ContactHistorySurvivesARebuild) {

@@ -209,14 +209,6 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
     next.sb_y[k] = b.s_b.y;
     next.sb_z[k] = b.s_b.z;
   }
-  next.rev_offset.assign(n + 1, 0);
-  for (std::uint32_t j : next.second) ++next.rev_offset[j + 1];
-  for (std::size_t k = 0; k < n; ++k) next.rev_offset[k + 1] += next.rev_offset[k];
-  next.rev_pair.resize(total);
-  std::vector<std::uint32_t> fill(next.rev_offset.begin(), next.rev_offset.end() - 1);
-  for (std::size_t pidx = 0; pidx < total; ++pidx) {
-    next.rev_pair[fill[next.second[pidx]]++] = static_cast<std::uint32_t>(pidx);
-  }
   next.reference = p.position;
   list = std::move(next);
 }

@@ -15,9 +15,9 @@
 
 namespace cgdem {
 
-/// Half pair list in CSR form, with the reverse index needed to gather the
-/// forces of each particle in a fixed order (so that results do not depend on
-/// the number of threads).
+/// Half pair list in CSR form (pairs of i as first are [offset[i], offset[i+1])),
+/// one array per per-pair quantity, so that the pair kernel reads them with
+/// vector loads.
 struct PairList {
   std::vector<std::uint32_t> first;      ///< i of pair p
   std::vector<std::uint32_t> second;     ///< j of pair p (j > i)
@@ -32,8 +32,6 @@ struct PairList {
   std::vector<double> threshold;          ///< 2 G l / E_p of the bond (set by the simulation)
   std::vector<double> sb_x, sb_y, sb_z;   ///< s_b of the bond
   std::vector<std::uint32_t> offset;      ///< pairs of i as first: [offset[i], offset[i+1])
-  std::vector<std::uint32_t> rev_offset;  ///< pairs of j as second: rev_pair[rev_offset[j] ...]
-  std::vector<std::uint32_t> rev_pair;
   std::vector<Vec3> reference;  ///< positions at the last build
   double skin = 0.1;
   std::uint64_t builds = 0;
