@@ -8,6 +8,7 @@
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
+#include <utility>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/append_log.hpp"
@@ -114,7 +115,7 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
   double vol = 0.0;
   for (double dd : sim.particles().diameter) vol += std::numbers::pi / 6.0 * dd * dd * dd;
   s.packing_fraction = vol / sim.cylinder().volume();
-  s.n_bonds = sim.bonds().size();
+  s.n_bonds = std::as_const(sim).bonds().size();  // const: no edit, no rebuild
   s.mean_bonds_per_particle = n > 0 ? 2.0 * static_cast<double>(s.n_bonds) / n : 0.0;
   s.threads = omp_get_max_threads();
   s.dt = sim.dt();
