@@ -15,11 +15,15 @@ struct Lane3 {
   double x, y, z;
 };
 
-// rotate_to_tangent_plane (law/tangent_plane.hpp) without its branches: s
-// with its component along the unit normal n removed and rescaled to its
-// former length; unchanged when zero, zero when it was along n.
-[[gnu::always_inline]] inline Lane3 tangent_rotated(Lane3 s, double nx, double ny,
-                                                    double nz) noexcept {
+// A tangential spring advanced by one step: rotate_to_tangent_plane
+// (law/tangent_plane.hpp) without its branches (s with its component along
+// the unit normal n removed and rescaled to its former length; unchanged when
+// zero, zero when it was along n), then s += v_t dt.
+// (The normal and v_t come as numbers, not as Lane3: a named struct in the
+// loop body would be kept in memory per lane, which stops the vectoriser.)
+[[gnu::always_inline]] inline Lane3 spring_advanced(Lane3 s, double nx, double ny, double nz,
+                                                    double vtx, double vty, double vtz,
+                                                    double dt) noexcept {
   const double old2 = s.x * s.x + s.y * s.y + s.z * s.z;
   const double sn = s.x * nx + s.y * ny + s.z * nz;
   const double tx = s.x - nx * sn;
@@ -29,8 +33,9 @@ struct Lane3 {
   const double scale = std::sqrt(old2 / new2);
   const bool keep = old2 == 0.0;
   const bool flat = !(new2 > 0.0);
-  return {keep ? s.x : (flat ? 0.0 : tx * scale), keep ? s.y : (flat ? 0.0 : ty * scale),
-          keep ? s.z : (flat ? 0.0 : tz * scale)};
+  return {(keep ? s.x : (flat ? 0.0 : tx * scale)) + vtx * dt,
+          (keep ? s.y : (flat ? 0.0 : ty * scale)) + vty * dt,
+          (keep ? s.z : (flat ? 0.0 : tz * scale)) + vtz * dt};
 }
 
 // One instance per value of bond.shear_in_contact: a run-time bool in the
@@ -123,15 +128,9 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double vtz = vz - nz * vn;
 
     // The bond: s_b kept in the tangent plane at its length, advanced by v_t dt.
-    const double s0x = sbx[q];
-    const double s0y = sby[q];
-    const double s0z = sbz[q];
-    const Lane3 sb_r = tangent_rotated({s0x, s0y, s0z}, nx, ny, nz);
-    const double s1x = sb_r.x + vtx * dt;
-    const double s1y = sb_r.y + vty * dt;
-    const double s1z = sb_r.z + vtz * dt;
+    const Lane3 s1 = spring_advanced({sbx[q], sby[q], sbz[q]}, nx, ny, nz, vtx, vty, vtz, dt);
     const double dr = gap - delta0[q];
-    const double s2 = s1x * s1x + s1y * s1y + s1z * s1z;
+    const double s2 = s1.x * s1.x + s1.y * s1.y + s1.z * s1.z;
     const bool breaks = dr * dr + s2 * kTwelfth >= thr[q];
     const bool bonded = had_bond & !breaks;
     const bool update = active & had_bond;
@@ -139,9 +138,9 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     // is not written is not written back, which matters once the pairs no
     // longer fit in cache.
     if (update) {
-      sbx[q] = s1x;
-      sby[q] = s1y;
-      sbz[q] = s1z;
+      sbx[q] = s1.x;
+      sby[q] = s1.y;
+      sbz[q] = s1.z;
     }
     if (update & breaks) on[q] = 0.0;
 
@@ -151,14 +150,11 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double c0x = scx[q];
     const double c0y = scy[q];
     const double c0z = scz[q];
-    const Lane3 sc_r = tangent_rotated({c0x, c0y, c0z}, nx, ny, nz);
-    const double c1x = sc_r.x + vtx * dt;
-    const double c1y = sc_r.y + vty * dt;
-    const double c1z = sc_r.z + vtz * dt;
+    const Lane3 c1 = spring_advanced({c0x, c0y, c0z}, nx, ny, nz, vtx, vty, vtz, dt);
     const double cfn = ((-kn_c) * gap - zeta_c * vn) + (bonded ? kn_b * delta0[q] : 0.0);
-    const double trial_x = c1x * (-kt_c) - vtx * zeta_c;
-    const double trial_y = c1y * (-kt_c) - vty * zeta_c;
-    const double trial_z = c1z * (-kt_c) - vtz * zeta_c;
+    const double trial_x = c1.x * (-kt_c) - vtx * zeta_c;
+    const double trial_y = c1.y * (-kt_c) - vty * zeta_c;
+    const double trial_z = c1.z * (-kt_c) - vtz * zeta_c;
     const double cap = mu * std::abs(cfn);
     const double f2 = trial_x * trial_x + trial_y * trial_y + trial_z * trial_z;
     // A lane at the Coulomb cap is finished by slip_fixup (rare: its square
@@ -167,13 +163,13 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double cfx = trial_x;
     const double cfy = trial_y;
     const double cfz = trial_z;
-    const double c2x = c1x;
-    const double c2y = c1y;
-    const double c2z = c1z;
+    const double c2x = c1.x;
+    const double c2y = c1.y;
+    const double c2z = c1.z;
     const bool bond_shear = kShearInContact && bonded;
-    const double tcx = bond_shear ? cfx - s1x * kt_b : cfx;
-    const double tcy = bond_shear ? cfy - s1y * kt_b : cfy;
-    const double tcz = bond_shear ? cfz - s1z * kt_b : cfz;
+    const double tcx = bond_shear ? cfx - s1.x * kt_b : cfx;
+    const double tcy = bond_shear ? cfy - s1.y * kt_b : cfy;
+    const double tcz = bond_shear ? cfz - s1.z * kt_b : cfz;
     // s_c is forgotten when the contact opens.
     const bool had_spring = (c0x != 0.0) | (c0y != 0.0) | (c0z != 0.0);
     if (active & (touching | had_spring)) {
@@ -184,9 +180,9 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
 
     // Apart: the bond's springs (and tangential dashpot) alone.
     const double afn = bonded ? (-kn_b) * (gap - delta0[q]) : 0.0;
-    const double atx = bonded ? s1x * (-kt_b) - vtx * zeta_b : 0.0;
-    const double aty = bonded ? s1y * (-kt_b) - vty * zeta_b : 0.0;
-    const double atz = bonded ? s1z * (-kt_b) - vtz * zeta_b : 0.0;
+    const double atx = bonded ? s1.x * (-kt_b) - vtx * zeta_b : 0.0;
+    const double aty = bonded ? s1.y * (-kt_b) - vty * zeta_b : 0.0;
+    const double atz = bonded ? s1.z * (-kt_b) - vtz * zeta_b : 0.0;
 
     const double fn = touching ? cfn : afn;
     const double ftx = touching ? tcx : atx;
@@ -254,6 +250,24 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
     block_loop<false>(law, p, k0, m, j_limit, out);
   }
   slip_fixup(law, p, k0, m, out);
+}
+
+PairKernelData kernel_data(PairList& list, const Vec3* x, const Vec3* v, const Vec3* u) noexcept {
+  return {list.first.data(),
+          list.second.data(),
+          x,
+          v,
+          u,
+          list.contact_distance.data(),
+          list.bond_on.data(),
+          list.rest_gap.data(),
+          list.threshold.data(),
+          list.sb_x.data(),
+          list.sb_y.data(),
+          list.sb_z.data(),
+          list.sc_x.data(),
+          list.sc_y.data(),
+          list.sc_z.data()};
 }
 
 void PairSubset::select(const PairList& list, std::vector<std::uint32_t> pairs) {
