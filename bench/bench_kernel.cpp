@@ -111,11 +111,7 @@ void BM_KernelDefaultSample(benchmark::State& state) {
   PairList list = sim.pairs();
   std::vector<Vec3> x = sim.particles().position;
   std::vector<Vec3> still(x.size());
-  const PairKernelData data{list.first.data(),   list.second.data(),   x.data(),
-                            still.data(),        still.data(),         list.contact_distance.data(),
-                            list.bond_on.data(), list.rest_gap.data(), list.threshold.data(),
-                            list.sb_x.data(),    list.sb_y.data(),     list.sb_z.data(),
-                            list.sc_x.data(),    list.sc_y.data(),     list.sc_z.data()};
+  const PairKernelData data = kernel_data(list, x.data(), still.data(), still.data());
   PairInteraction p = law();
   run_kernel(state, p, data, list.size());
   std::size_t touching = 0;

@@ -44,6 +44,11 @@ struct PairKernelData {
   double* sc_z = nullptr;
 };
 
+/// The kernel's view of a whole pair list, reading the particle arrays `x`,
+/// `v` and `u` = (D/2) w.
+[[nodiscard]] PairKernelData kernel_data(PairList& list, const Vec3* x, const Vec3* v,
+                                         const Vec3* u) noexcept;
+
 /// The results of up to `kSize` consecutive pairs: force on i (on j it is
 /// minus that), torque lever (torque on i is (D_i/2) lever, on j (D_j/2) lever), flags.
 struct PairBlock {

@@ -184,9 +184,7 @@ void Simulation::step() {
   // moves the particles whose forces it sums (the same split as
   // compute_forces), so a particle's data stay in one core's cache.
   const int nthreads = omp_get_max_threads();
-  if (partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_) {
-    prepare_partition(nthreads);
-  }
+  ensure_partition(nthreads);
   const Vec3* ref = list_.reference.data();
   double moved2 = 0.0;
 #pragma omp parallel num_threads(nthreads) reduction(max : moved2)
@@ -219,6 +217,12 @@ void Simulation::step() {
   const double half_skin = 0.5 * list_.skin;
   if (moved2 > half_skin * half_skin) rebuild_pairs();
   compute_forces(true);
+}
+
+void Simulation::ensure_partition(int nthreads) {
+  if (partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_) {
+    prepare_partition(nthreads);
+  }
 }
 
 void Simulation::prepare_partition(int nthreads) {
@@ -315,9 +319,7 @@ void Simulation::compute_forces(bool kick) {
   // serial loop over the pairs gives), whatever the number of threads: the
   // result is bit-identical for 1, 2, ... threads.
   const int nthreads = omp_get_max_threads();
-  if (partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_) {
-    prepare_partition(nthreads);
-  }
+  ensure_partition(nthreads);
   const std::uint32_t* first = list_.first.data();
   const std::uint32_t* second = list_.second.data();
   const std::uint32_t* off = list_.offset.data();
@@ -331,21 +333,7 @@ void Simulation::compute_forces(bool kick) {
   const double* m = p_.mass.data();
   const double* I = p_.inertia.data();
   const Family* fam = p_.family.data();
-  const PairKernelData data{first,
-                            second,
-                            x,
-                            v,
-                            u,
-                            list_.contact_distance.data(),
-                            list_.bond_on.data(),
-                            list_.rest_gap.data(),
-                            list_.threshold.data(),
-                            list_.sb_x.data(),
-                            list_.sb_y.data(),
-                            list_.sb_z.data(),
-                            list_.sc_x.data(),
-                            list_.sc_y.data(),
-                            list_.sc_z.data()};
+  const PairKernelData data = kernel_data(list_, x, v, u);
   const PairInteraction law = law_;
   const bool platens = loading_.ends == EndRule::platens;
   const double h = 0.5 * dt_;

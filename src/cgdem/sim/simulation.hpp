@@ -103,6 +103,7 @@ class Simulation {
   void rebuild_pairs();
   void sync_bonds() const noexcept;
   void update_spin();
+  void ensure_partition(int nthreads);  // the split, if the threads or the list changed
   void prepare_partition(int nthreads);
   void rebalance();
   void compute_forces(bool kick);
