@@ -270,9 +270,8 @@ PairKernelData kernel_data(PairList& list, const Vec3* x, const Vec3* v, const V
           list.sc_z.data()};
 }
 
-void PairSubset::select(const PairList& list, std::vector<std::uint32_t> pairs) {
-  pair = std::move(pairs);
-  const std::size_t n = pair.size();
+void PairSubset::select(const PairList& list, const std::vector<std::uint32_t>& pairs) {
+  const std::size_t n = pairs.size();
   first.resize(n);
   second.resize(n);
   contact_distance.resize(n);
@@ -280,18 +279,12 @@ void PairSubset::select(const PairList& list, std::vector<std::uint32_t> pairs) 
   threshold.resize(n);
   for (auto* a : {&bond_on, &sb_x, &sb_y, &sb_z, &sc_x, &sc_y, &sc_z}) a->resize(n);
   for (std::size_t e = 0; e < n; ++e) {
-    const std::uint32_t k = pair[e];
+    const std::uint32_t k = pairs[e];
     first[e] = list.first[k];
     second[e] = list.second[k];
     contact_distance[e] = list.contact_distance[k];
     rest_gap[e] = list.rest_gap[k];
     threshold[e] = list.threshold[k];
-  }
-}
-
-void PairSubset::load(const PairList& list, std::size_t a, std::size_t b) noexcept {
-  for (std::size_t e = a; e < b; ++e) {
-    const std::uint32_t k = pair[e];
     bond_on[e] = list.bond_on[k];
     sb_x[e] = list.sb_x[k];
     sb_y[e] = list.sb_y[k];
@@ -299,19 +292,6 @@ void PairSubset::load(const PairList& list, std::size_t a, std::size_t b) noexce
     sc_x[e] = list.sc_x[k];
     sc_y[e] = list.sc_y[k];
     sc_z[e] = list.sc_z[k];
-  }
-}
-
-void PairSubset::store(PairList& list, std::size_t a, std::size_t b) const noexcept {
-  for (std::size_t e = a; e < b; ++e) {
-    const std::uint32_t k = pair[e];
-    list.bond_on[k] = bond_on[e];
-    list.sb_x[k] = sb_x[e];
-    list.sb_y[k] = sb_y[e];
-    list.sb_z[k] = sb_z[e];
-    list.sc_x[k] = sc_x[e];
-    list.sc_y[k] = sc_y[e];
-    list.sc_z[k] = sc_z[e];
   }
 }
 

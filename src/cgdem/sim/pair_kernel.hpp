@@ -70,20 +70,19 @@ struct PairBlock {
 void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
                     std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept;
 
-/// A compact copy of some listed pairs (the cross pairs of the threads), in the
-/// layout the kernel reads, so that pairs scattered over the list are still
-/// evaluated in full blocks. The constant data are copied by `select`, the
-/// histories by `load` before and `store` after each evaluation.
+/// A compact copy of some listed pairs (a thread's ghosts: the cross pairs of
+/// earlier threads), in the layout the kernel reads, so that pairs scattered
+/// over the list are evaluated in full blocks. `select` copies the pairs'
+/// constants and their current histories; from then on the copy evolves on
+/// its own, through the same arithmetic as the original.
 struct PairSubset {
-  std::vector<std::uint32_t> pair;  ///< index in the list of each entry, ascending
   std::vector<std::uint32_t> first, second;
   std::vector<double> contact_distance, rest_gap, threshold;
   std::vector<double> bond_on, sb_x, sb_y, sb_z, sc_x, sc_y, sc_z;
 
-  [[nodiscard]] std::size_t size() const noexcept { return pair.size(); }
-  void select(const PairList& list, std::vector<std::uint32_t> pairs);
-  void load(const PairList& list, std::size_t a, std::size_t b) noexcept;
-  void store(PairList& list, std::size_t a, std::size_t b) const noexcept;
+  [[nodiscard]] std::size_t size() const noexcept { return first.size(); }
+  /// Copies the listed pairs `pairs` (indices into `list`, ascending).
+  void select(const PairList& list, const std::vector<std::uint32_t>& pairs);
   /// The subset as kernel data; `x`, `v`, `u` are the particle arrays.
   [[nodiscard]] PairKernelData data(const Vec3* x, const Vec3* v, const Vec3* u) noexcept;
 };

@@ -271,10 +271,7 @@ void Simulation::prepare_partition(int nthreads) {
     if (t != owner[list_.first[k]]) ghosts[t].push_back(k);
   }
   ghost_.resize(nt);
-  for (std::size_t t = 0; t < nt; ++t) {
-    ghost_[t].select(list_, std::move(ghosts[t]));
-    ghost_[t].load(list_, 0, ghost_[t].size());
-  }
+  for (std::size_t t = 0; t < nt; ++t) ghost_[t].select(list_, ghosts[t]);
   partition_threads_ = nthreads;
   partition_build_ = list_.builds;
   partition_stale_ = false;
