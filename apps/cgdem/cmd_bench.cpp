@@ -32,7 +32,7 @@ void add_bench_command(CLI::App& app, int& status) {
       "bench", "Particle-steps per second of the compression test (default sample, phi = 0.58)");
   add_config_options(cmd, opts->config);
   cmd->add_option("--threads", opts->threads, "Threads (0: all cores)");
-  cmd->add_option("--steps", opts->steps, "Timed steps per repeat");
+  cmd->add_option("--steps", opts->steps, "Timed steps per repeat")->check(CLI::PositiveNumber);
   cmd->add_option("--warmup", opts->warmup, "Untimed steps first");
   cmd->add_option("--repeat", opts->repeat, "Timed repeats (the median is reported)");
   cmd->add_option("--sample", opts->sample, "Use this sample directory instead of packing one");
@@ -43,12 +43,12 @@ void add_bench_command(CLI::App& app, int& status) {
                               ? prepare_sample(config)
                               : read_sample(opts->sample, config.material, config.bond);
     Simulation sim(sample, config);
-    for (int k = 0; k < opts->warmup; ++k) sim.step();
+    sim.advance(static_cast<std::uint64_t>(std::max(0, opts->warmup)));
     std::vector<double> rates;
     for (int r = 0; r < std::max(1, opts->repeat); ++r) {
       const auto t0 = std::chrono::steady_clock::now();
       const std::clock_t c0 = std::clock();
-      for (int k = 0; k < opts->steps; ++k) sim.step();
+      sim.advance(static_cast<std::uint64_t>(opts->steps));
       const double s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
       rates.push_back(static_cast<double>(sim.particles().size()) * opts->steps / s);

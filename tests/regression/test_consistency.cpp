@@ -7,7 +7,9 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <cstring>
+#include <string>
 
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/sim/simulation.hpp"
@@ -36,25 +38,62 @@ TEST(Consistency, OneAndTwoThreadsAreBitIdentical) {
 }
 
 // The state after `steps` steps of the small sample on `threads` threads with
-// the work split `shares` (empty: balanced by the threads' measured speeds).
+// the work split `shares` (empty: balanced by the threads' measured speeds),
+// advanced `chunk` steps per call (advance(); 1: step()).
 struct EngineState {
   std::vector<Vec3> x, v, w, f;
   Bonds bonds;
   std::size_t intact = 0;
+  std::vector<BreakEvent> breaks;
 };
-EngineState run_steps(int threads, const std::vector<double>& shares, int steps) {
+EngineState run_steps(int threads, const std::vector<double>& shares, int steps, int chunk = 1,
+                      const std::string& ends = "clamped") {
   omp_set_num_threads(threads);
-  const Config config = test::small_config({"loading.velocity=2e-3"});  // breaks early
+  // Fast loading: bonds break early.
+  const Config config =
+      test::small_config({"loading.velocity=2e-3", "loading.ends=\"" + ends + "\""});
   Simulation sim(prepare_sample(config), config);
   if (!shares.empty()) sim.set_thread_shares(shares);
-  for (int k = 0; k < steps; ++k) sim.step();
+  std::vector<BreakEvent> breaks;
+  for (int k = 0; k < steps; k += chunk) {
+    if (chunk == 1) {
+      sim.step();
+    } else {
+      sim.advance(static_cast<std::uint64_t>(std::min(chunk, steps - k)));
+    }
+    for (const auto& e : sim.take_breaks()) breaks.push_back(e);
+  }
   omp_set_num_threads(2);
   const Particles& p = sim.particles();
-  return {p.position, p.velocity, p.omega, p.force, sim.bonds(), sim.intact_bonds()};
+  return {p.position, p.velocity, p.omega, p.force, sim.bonds(), sim.intact_bonds(), breaks};
 }
 
 bool same_bits(const std::vector<Vec3>& a, const std::vector<Vec3>& b) {
   return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(Vec3)) == 0;
+}
+
+void expect_same_state(const EngineState& one, const EngineState& other) {
+  EXPECT_TRUE(same_bits(one.x, other.x));
+  EXPECT_TRUE(same_bits(one.v, other.v));
+  EXPECT_TRUE(same_bits(one.w, other.w));
+  EXPECT_TRUE(same_bits(one.f, other.f));
+  ASSERT_EQ(one.bonds.size(), other.bonds.size());
+  EXPECT_EQ(one.intact, other.intact);
+  for (std::size_t b = 0; b < one.bonds.size(); ++b) {
+    ASSERT_EQ(one.bonds[b].intact, other.bonds[b].intact) << b;
+    ASSERT_EQ(std::memcmp(&one.bonds[b].s_b, &other.bonds[b].s_b, sizeof(Vec3)), 0) << b;
+  }
+  ASSERT_EQ(one.breaks.size(), other.breaks.size());
+  for (std::size_t e = 0; e < one.breaks.size(); ++e) {
+    const BreakEvent& a = one.breaks[e];
+    const BreakEvent& b = other.breaks[e];
+    ASSERT_EQ(a.step, b.step) << e;
+    ASSERT_EQ(a.id_i, b.id_i) << e;
+    ASSERT_EQ(a.id_j, b.id_j) << e;
+    ASSERT_EQ(std::memcmp(&a.midpoint, &b.midpoint, sizeof(Vec3)), 0) << e;
+    ASSERT_EQ(a.normal_energy, b.normal_energy) << e;
+    ASSERT_EQ(a.tangential_energy, b.tangential_energy) << e;
+  }
 }
 
 TEST(Consistency, AnySplitOfTheWorkGivesTheSameBits) {
@@ -64,20 +103,28 @@ TEST(Consistency, AnySplitOfTheWorkGivesTheSameBits) {
   constexpr int kSteps = 6000;
   const EngineState one = run_steps(1, {}, kSteps);
   ASSERT_LT(one.intact, one.bonds.size());  // bonds broke: the comparison covers breaking
+  ASSERT_FALSE(one.breaks.empty());
   const std::vector<std::pair<int, std::vector<double>>> cases = {
       {2, {}}, {2, {0.9, 0.1}}, {2, {0.15, 0.85}}, {3, {0.5, 0.3, 0.2}}, {4, {}}};
   for (const auto& [threads, shares] : cases) {
     SCOPED_TRACE(::testing::Message() << threads << " threads, " << shares.size() << " shares");
-    const EngineState other = run_steps(threads, shares, kSteps);
-    EXPECT_TRUE(same_bits(one.x, other.x));
-    EXPECT_TRUE(same_bits(one.v, other.v));
-    EXPECT_TRUE(same_bits(one.w, other.w));
-    EXPECT_TRUE(same_bits(one.f, other.f));
-    ASSERT_EQ(one.bonds.size(), other.bonds.size());
-    EXPECT_EQ(one.intact, other.intact);
-    for (std::size_t b = 0; b < one.bonds.size(); ++b) {
-      ASSERT_EQ(one.bonds[b].intact, other.bonds[b].intact) << b;
-      ASSERT_EQ(std::memcmp(&one.bonds[b].s_b, &other.bonds[b].s_b, sizeof(Vec3)), 0) << b;
+    expect_same_state(one, run_steps(threads, shares, kSteps, 1000));
+  }
+}
+
+TEST(Consistency, AdvanceEqualsSingleSteps) {
+  // advance(n) kicks and moves each particle for the next step inside the
+  // force loop; the state and the breaks must be those of n calls of step(),
+  // on one thread and on several, with clamped layers and with platens.
+  constexpr int kSteps = 4000;
+  for (const std::string ends : {"clamped", "platens"}) {
+    const EngineState steps = run_steps(1, {}, kSteps, 1, ends);
+    ASSERT_FALSE(steps.breaks.empty()) << ends;
+    for (const auto& [threads, chunk] :
+         std::vector<std::pair<int, int>>{{1, kSteps}, {1, 333}, {2, kSteps}, {2, 97}, {3, 1000}}) {
+      SCOPED_TRACE(::testing::Message()
+                   << ends << ", " << threads << " threads, chunks of " << chunk);
+      expect_same_state(steps, run_steps(threads, {}, kSteps, chunk, ends));
     }
   }
 }

@@ -48,20 +48,21 @@ std::string commented(const std::string& text) {
 std::string file_preamble(const Config& c, std::string_view what) {
   const UnitSystem& u = c.units;
   return fmt::format(
-      "# cgdem {} {}; seed {}\n"
-      "# units: scaled (D = {} m, m = {} kg, k = {} N/m): time in {:.6g} s, stress in {:.6g} MPa, "
-      "energy in {:.6g} J; columns ending in _mpa or _s are SI\n",
-      kVersion, what, c.sample.seed, u.length_m, u.mass_kg, u.stiffness_n_per_m,
-      u.unit(Dimension::time), u.unit(Dimension::stress) / 1e6, u.unit(Dimension::energy)) +
+             "# cgdem {} {}; seed {}\n"
+             "# units: scaled (D = {} m, m = {} kg, k = {} N/m): time in {:.6g} s, stress in "
+             "{:.6g} MPa, "
+             "energy in {:.6g} J; columns ending in _mpa or _s are SI\n",
+             kVersion, what, c.sample.seed, u.length_m, u.mass_kg, u.stiffness_n_per_m,
+             u.unit(Dimension::time), u.unit(Dimension::stress) / 1e6, u.unit(Dimension::energy)) +
          commented(resolved_toml(c));
 }
 
 std::string series_row(const Observables& o, const Config& c) {
-  return fmt::format("{},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n",
-                     o.step, o.time, o.strain, o.stress,
-                     c.units.to_si(o.stress, Dimension::stress) / 1e6, o.intact_bonds,
-                     o.broken_bonds, o.mean_z, o.contacts, o.kinetic_energy, o.elastic_energy,
-                     c.units.to_si(o.time, Dimension::time));
+  return fmt::format(
+      "{},{:.10g},{:.10g},{:.10g},{:.10g},{},{},{:.10g},{},{:.10g},{:.10g},{:.10g}\n", o.step,
+      o.time, o.strain, o.stress, c.units.to_si(o.stress, Dimension::stress) / 1e6, o.intact_bonds,
+      o.broken_bonds, o.mean_z, o.contacts, o.kinetic_energy, o.elastic_energy,
+      c.units.to_si(o.time, Dimension::time));
 }
 
 std::string break_row(const BreakEvent& e) {
@@ -143,7 +144,8 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     DriverState now = d;
     now.series_bytes = series.length();
     now.breaks_bytes = breaks.length();
-    now.wall_seconds = d.wall_seconds + std::chrono::duration<double>(Clock::now() - t_start).count();
+    now.wall_seconds =
+        d.wall_seconds + std::chrono::duration<double>(Clock::now() - t_start).count();
     write_checkpoint(opt.dir / "checkpoint.bin", sim, now);
   };
   auto snapshot_due = [&] {
@@ -151,15 +153,17 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
            sim.step_count() >= step_at_strain(sim, snaps[d.next_snapshot]);
   };
   auto write_snapshot = [&] {
-    const Snapshot snap = make_snapshot(sim.particles(), sim.bonds_per_particle(), sim.step_count(), sim.strain());
+    const Snapshot snap =
+        make_snapshot(sim.particles(), sim.bonds_per_particle(), sim.step_count(), sim.strain());
     const std::string stem = fmt::format("snap_{:04d}", d.next_snapshot);
     write_snapshot_npy(snap_dir / (stem + ".npy"), snap);
     if (c.output.vtk) write_snapshot_vtu(snap_dir / (stem + ".vtu"), snap);
     // index.csv is rewritten whole, from the snapshots written so far.
     std::string index = "index,step,strain,file\n";
     for (std::uint64_t k = 0; k <= d.next_snapshot; ++k) {
-      index += fmt::format("{},{},{:.10g},snap_{:04d}.npy\n", k,
-                           step_at_strain(sim, snaps[k]), sim.loading().strain(static_cast<double>(step_at_strain(sim, snaps[k])) * sim.dt()), k);
+      index += fmt::format(
+          "{},{},{:.10g},snap_{:04d}.npy\n", k, step_at_strain(sim, snaps[k]),
+          sim.loading().strain(static_cast<double>(step_at_strain(sim, snaps[k])) * sim.dt()), k);
     }
     write_file_atomic(snap_dir / "index.csv", index);
     ++d.next_snapshot;
@@ -191,7 +195,24 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
                                                  "`cgdem run --resume {}`",
                                                  sim.step_count(), opt.dir.string()));
       }
-      sim.step();
+      // Advance to the next step at which something is written or checked
+      // (advance() is faster over many steps than step() one at a time); the
+      // interrupt flag is polled at least every kPollWork particle-steps.
+      constexpr double kPollWork = 1e7;
+      const std::uint64_t at = sim.step_count();
+      std::uint64_t stop =
+          std::min(final_step,
+                   step_at_strain(sim, static_cast<double>(d.next_row) * c.output.series_interval));
+      if (d.next_snapshot < snaps.size() && snaps[d.next_snapshot] <= c.loading.final_strain) {
+        stop = std::min(stop, step_at_strain(sim, snaps[d.next_snapshot]));
+      }
+      if (c.output.checkpoint_interval > 0.0) {
+        stop = std::min(stop, step_at_strain(sim, static_cast<double>(d.next_checkpoint) *
+                                                      c.output.checkpoint_interval));
+      }
+      if (opt.stop_after_steps > 0) stop = std::min(stop, start_step + opt.stop_after_steps);
+      stop = std::min(stop, at + static_cast<std::uint64_t>(std::max(1.0, kPollWork / n)));
+      sim.advance(std::max(stop, at + 1) - at);
       for (const auto& e : sim.take_breaks()) {
         breaks.append(break_row(e));
         ++d.n_breaks;
@@ -223,7 +244,8 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
           p.stress_mpa = c.units.to_si(o.stress, Dimension::stress) / 1e6;
           p.breaks = d.n_breaks;
           p.particle_steps_per_second = el > 0 ? n * done / el : 0.0;
-          p.eta_seconds = done > 0 ? el * static_cast<double>(final_step - sim.step_count()) / done : 0.0;
+          p.eta_seconds =
+              done > 0 ? el * static_cast<double>(final_step - sim.step_count()) / done : 0.0;
           opt.progress(p);
         }
       }

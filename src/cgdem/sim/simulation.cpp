@@ -126,7 +126,8 @@ Simulation::Simulation(Sample sample, const Config& c)
   spin_.resize(p_.size());
   update_spin();
   rebuild_pairs();
-  compute_forces(false);
+  compute_forces();
+  finish_step(kTorques);
   breaks_.clear();  // nothing can break at rest; keep the log clean if it did
 }
 
@@ -163,26 +164,51 @@ Bonds& Simulation::bonds() noexcept {
 }
 
 void Simulation::step() {
+  advance(1);
+}
+
+void Simulation::advance(std::uint64_t n) {
+  if (n == 0) return;
   if (bonds_edited_) rebuild_pairs();
+  double moved2 = finish_step(kNextStep);  // the first half kick and drift only
+  const double half_skin = 0.5 * list_.skin;
+  for (std::uint64_t s = 0; s < n; ++s) {
+    time_ = static_cast<double>(step_ + 1) * dt_;
+    ++step_;
+    if (moved2 > half_skin * half_skin) rebuild_pairs();
+    compute_forces();
+    moved2 = finish_step(kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0));
+  }
+}
+
+double Simulation::finish_step(unsigned what) {
+  // Per particle, in this order: the torque from the lever sum and the
+  // platens (kTorques), the second half kick (kSecondKick), the first half
+  // kick and drift of the next step with the clamped layers following their
+  // prescribed motion, and u = (D/2) w, the lever-arm velocity the pair
+  // kernel uses (kNextStep). Each thread does the particles whose forces it
+  // sums (the same split as compute_forces), so a particle's data stay in
+  // one core's cache. The operations of each particle are those of separate
+  // passes, in the same order.
+  const bool torques = (what & kTorques) != 0;
+  const bool kick = (what & kSecondKick) != 0;
+  const bool next = (what & kNextStep) != 0;
   const double h = 0.5 * dt_;
-  const double t1 = static_cast<double>(step_ + 1) * dt_;  // no drift: t = n dt
+  const double t1 = static_cast<double>(step_ + 1) * dt_;  // the next step: t = n dt
   const double lift = loading_.displacement(t1);
   const double v_load = loading_.velocity;
+  const bool platens = loading_.ends == EndRule::platens;
   Vec3* x = p_.position.data();
   Vec3* v = p_.velocity.data();
   Vec3* w = p_.omega.data();
-  const Vec3* f = p_.force.data();
-  const Vec3* t = p_.torque.data();
+  Vec3* f = p_.force.data();
+  Vec3* t = p_.torque.data();
   const Vec3* x0 = p_.position0.data();
   const double* m = p_.mass.data();
   const double* I = p_.inertia.data();
   const Family* fam = p_.family.data();
   const double* d = p_.diameter.data();
   Vec3* u = spin_.data();
-  // First half kick and drift; clamped layers follow their prescribed motion.
-  // u = (D/2) w, the lever-arm velocity the pair kernel uses. Each thread
-  // moves the particles whose forces it sums (the same split as
-  // compute_forces), so a particle's data stay in one core's cache.
   const int nthreads = omp_get_max_threads();
   ensure_partition(nthreads);
   const Vec3* ref = list_.reference.data();
@@ -191,6 +217,17 @@ void Simulation::step() {
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
     for (std::size_t i = range_[tid]; i < range_[tid + 1]; ++i) {
+      if (torques) {
+        t[i] = (0.5 * d[i]) * t[i];
+        if (platens) platen_forces(i, f[i]);
+      }
+      if (kick) {
+        if (fam[i] == Family::free) {
+          v[i] += (h / m[i]) * f[i];
+          w[i] += (h / I[i]) * t[i];
+        }
+      }
+      if (!next) continue;
       switch (fam[i]) {
         case Family::free:
           v[i] += (h / m[i]) * f[i];
@@ -212,11 +249,7 @@ void Simulation::step() {
       moved2 = std::max(moved2, norm2(x[i] - ref[i]));
     }
   }
-  time_ = t1;
-  ++step_;
-  const double half_skin = 0.5 * list_.skin;
-  if (moved2 > half_skin * half_skin) rebuild_pairs();
-  compute_forces(true);
+  return moved2;
 }
 
 void Simulation::ensure_partition(int nthreads) {
@@ -311,7 +344,7 @@ void Simulation::set_thread_shares(std::vector<double> shares) {
   partition_stale_ = true;
 }
 
-void Simulation::compute_forces(bool kick) {
+void Simulation::compute_forces() {
   // Every particle sums its pair forces in ascending pair order (the order a
   // serial loop over the pairs gives), whatever the number of threads: the
   // result is bit-identical for 1, 2, ... threads.
@@ -322,18 +355,11 @@ void Simulation::compute_forces(bool kick) {
   const std::uint32_t* off = list_.offset.data();
   const Vec3* x = p_.position.data();
   Vec3* v = p_.velocity.data();
-  Vec3* w = p_.omega.data();
   Vec3* f = p_.force.data();
   Vec3* t = p_.torque.data();
   const Vec3* u = spin_.data();
-  const double* d = p_.diameter.data();
-  const double* m = p_.mass.data();
-  const double* I = p_.inertia.data();
-  const Family* fam = p_.family.data();
   const PairKernelData data = kernel_data(list_, x, v, u);
   const PairInteraction law = law_;
-  const bool platens = loading_.ends == EndRule::platens;
-  const double h = 0.5 * dt_;
   std::size_t touching = 0;
   if (thread_breaks_.size() < static_cast<std::size_t>(nthreads)) {
     thread_breaks_.resize(static_cast<std::size_t>(nthreads));
@@ -407,17 +433,6 @@ void Simulation::compute_forces(bool kick) {
       t[run_i] = ti;
     }
     busy_[tid] += omp_get_wtime() - busy_from;
-    // Every thread has read the velocities and positions it needs.
-#pragma omp barrier
-    // 3. Torques, platens and the second half kick of the own particles.
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      t[i] = (0.5 * d[i]) * t[i];
-      if (platens) platen_forces(i, f[i]);
-      if (kick && fam[i] == Family::free) {
-        v[i] += (h / m[i]) * f[i];
-        w[i] += (h / I[i]) * t[i];
-      }
-    }
   }
   contacts_ = touching;
   bonds_stale_ = true;

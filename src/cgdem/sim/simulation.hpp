@@ -49,6 +49,12 @@ class Simulation {
   /// Advances one step of dt.
   void step();
 
+  /// Advances n steps; the state after is that of n calls of step(), bit for
+  /// bit. Between two steps of one call, the end of one step (torques,
+  /// platens, second half kick) and the start of the next (first half kick,
+  /// drift) are one pass over the particles instead of two.
+  void advance(std::uint64_t n);
+
   /// Observables of the current state (stress, counts, energies).
   [[nodiscard]] Observables observe() const;
 
@@ -106,7 +112,15 @@ class Simulation {
   void ensure_partition(int nthreads);  // the split, if the threads or the list changed
   void prepare_partition(int nthreads);
   void rebalance();
-  void compute_forces(bool kick);
+  void compute_forces();
+  // The passes over the particles around compute_forces, any of them in one
+  // loop: kTorques (torques, platens), kSecondKick (second half kick),
+  // kNextStep (first half kick and drift of the next step). Returns the
+  // largest squared move since the list was built (kNextStep), else 0.
+  static constexpr unsigned kTorques = 1;
+  static constexpr unsigned kSecondKick = 2;
+  static constexpr unsigned kNextStep = 4;
+  double finish_step(unsigned what);
   void record_breaks();
   void platen_forces(std::size_t i, Vec3& f);
   [[nodiscard]] double platen_stress() const;
