@@ -47,11 +47,12 @@ struct EngineState {
   std::vector<BreakEvent> breaks;
 };
 EngineState run_steps(int threads, const std::vector<double>& shares, int steps, int chunk = 1,
-                      const std::string& ends = "clamped") {
+                      const std::string& ends = "clamped", const std::string& order = "morton") {
   omp_set_num_threads(threads);
   // Fast loading: bonds break early.
   const Config config =
-      test::small_config({"loading.velocity=2e-3", "loading.ends=\"" + ends + "\""});
+      test::small_config({"loading.velocity=2e-3", "loading.ends=\"" + ends + "\"",
+                          "run.particle_order=\"" + order + "\""});
   Simulation sim(prepare_sample(config), config);
   if (!shares.empty()) sim.set_thread_shares(shares);
   std::vector<BreakEvent> breaks;
@@ -109,6 +110,22 @@ TEST(Consistency, AnySplitOfTheWorkGivesTheSameBits) {
   for (const auto& [threads, shares] : cases) {
     SCOPED_TRACE(::testing::Message() << threads << " threads, " << shares.size() << " shares");
     expect_same_state(one, run_steps(threads, shares, kSteps, 1000));
+  }
+}
+
+TEST(Consistency, SlabOrderIsAlsoThreadIndependent) {
+  // run.particle_order = "slabs" gives other round-off than the Morton order
+  // (Regression.SlabOrderMatchesTheReference bounds the difference), but is
+  // just as deterministic: any split of the work gives the same bits.
+  constexpr int kSteps = 4000;
+  const EngineState one = run_steps(1, {}, kSteps, kSteps, "clamped", "slabs");
+  ASSERT_FALSE(one.breaks.empty());
+  const EngineState morton = run_steps(1, {}, kSteps, kSteps, "clamped", "morton");
+  EXPECT_FALSE(same_bits(one.f, morton.f));  // the orders differ: this test is not the one above
+  for (const auto& [threads, shares] :
+       std::vector<std::pair<int, std::vector<double>>>{{2, {}}, {2, {0.3, 0.7}}, {3, {}}}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads, " << shares.size() << " shares");
+    expect_same_state(one, run_steps(threads, shares, kSteps, 500, "clamped", "slabs"));
   }
 }
 

@@ -49,9 +49,11 @@ Curve read_series(const std::filesystem::path& path) {
   return c;
 }
 
-TEST(Regression, SmallSamplePastPeak) {
+// Runs the small sample with `extra` settings and, unless regenerating,
+// compares it with the stored reference.
+void check_against_reference(const std::vector<std::string>& extra, bool may_regenerate) {
   const auto ref_path = std::filesystem::path(CGDEM_SOURCE_DIR) / "tests/regression/data/small_reference.json";
-  const Config config = test::small_config();
+  const Config config = test::small_config(extra);
   RunOptions opt;
   opt.dir = test::scratch("regression");
   const RunSummary s = run_compression(config, prepare_sample(config), opt);
@@ -60,7 +62,7 @@ TEST(Regression, SmallSamplePastPeak) {
   std::vector<double> elastic;  // stress at each row before the first break
   for (std::size_t k = 0; k < c.strain.size() && c.broken[k] == 0; ++k) elastic.push_back(c.stress[k]);
 
-  if (std::getenv("CGDEM_REGENERATE")) {
+  if (may_regenerate && std::getenv("CGDEM_REGENERATE")) {
     nlohmann::ordered_json j;
     j["about"] = "small sample of tests/regression/small_run.hpp; see test_regression.cpp";
     j["tolerance"] = {{"elastic_stress_rel", 1e-6}, {"peak_stress_rel", 0.02},
@@ -94,6 +96,15 @@ TEST(Regression, SmallSamplePastPeak) {
                          tol["broken_bonds_rel"].get<double>()));
   // Past the peak: the test must actually cover failure.
   EXPECT_LT(c.stress.back(), s.peak_stress);
+}
+
+TEST(Regression, SmallSamplePastPeak) { check_against_reference({}, true); }
+
+// The slab order sums the same forces in another order: a difference of
+// round-off, like that of another compiler, so it must meet the same
+// tolerances against the reference (which is of the Morton order).
+TEST(Regression, SlabOrderMatchesTheReference) {
+  check_against_reference({"run.particle_order=\"slabs\""}, false);
 }
 
 }  // namespace

@@ -25,6 +25,9 @@ std::string_view option_name(CapHeightRule r) {
 }
 std::string_view option_name(SelectRule r) { return r == SelectRule::centre ? "centre" : "entire"; }
 std::string_view option_name(EndRule r) { return r == EndRule::clamped ? "clamped" : "platens"; }
+std::string_view option_name(ParticleOrder r) {
+  return r == ParticleOrder::morton ? "morton" : "slabs";
+}
 
 namespace {
 
@@ -252,6 +255,15 @@ const std::vector<KeySpec>& schema() {
       {"run.skin", Kind::number, Dimension::length, "0.1",
        "Pair-list skin: the list is rebuilt when a particle has moved more than skin/2.",
        {0, 2, true, "must lie in (0, 2]"}, {}, CGDEM_NUMBER(run.skin)},
+      {"run.particle_order", Kind::choice, Dimension::dimensionless, "\"morton\"",
+       "Order of the particles (and of the force sums): \"morton\" (the reference) or "
+       "\"slabs\" (faster on two threads and for large samples; the same physics with other "
+       "round-off, see README).",
+       {}, {"morton", "slabs"},
+       [](Config& c, const Value& v) {
+         c.run.particle_order = v.text == "slabs" ? ParticleOrder::slabs : ParticleOrder::morton;
+       },
+       [](const Config& c) { return toml_string(option_name(c.run.particle_order)); }},
       // [output] --------------------------------------------------------------
       {"output.series_interval", Kind::number, Dimension::dimensionless, "1e-4",
        "Strain between rows of series.csv.", {0, 1, true, "must lie in (0, 1]"}, {},

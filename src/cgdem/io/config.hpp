@@ -47,5 +47,6 @@ void validate(const Config& config);
 [[nodiscard]] std::string_view option_name(CapHeightRule r);
 [[nodiscard]] std::string_view option_name(SelectRule r);
 [[nodiscard]] std::string_view option_name(EndRule r);
+[[nodiscard]] std::string_view option_name(ParticleOrder r);
 
 }  // namespace cgdem

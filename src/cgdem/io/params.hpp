@@ -81,11 +81,20 @@ struct LoadingParams {
   double clamp_depth = 2.5;      ///< clamped layer thickness (from each face)
 };
 
+/// The order of the particles in memory, which is also the order of the
+/// pairs and of every force sum: results are deterministic for either, but
+/// the two give different round-off, and so runs that differ in detail.
+enum class ParticleOrder {
+  morton,  ///< along a Morton curve of cells of one diameter (the reference)
+  slabs,   ///< cells of one diameter row by row, slab by slab along the longest axis
+};
+
 struct RunParams {
   int threads = 0;               ///< 0: all cores
   double timestep = 0.0;         ///< dt; 0: t_c / dt_fraction
   double dt_fraction = 50.0;
   double skin = 0.1;             ///< pair-list skin
+  ParticleOrder particle_order = ParticleOrder::morton;
 };
 
 struct OutputParams {

@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <numbers>
 
@@ -14,10 +15,16 @@ namespace cgdem {
 
 namespace {
 
-/// Orders particles along a space-filling (Morton) curve of cells of one
-/// diameter, so that neighbours are close in memory, and renumbers the bonds
-/// to match (i < j, sorted). Deterministic: ties keep the input order.
-void sort_spatially(Particles& p, Bonds& bonds) {
+/// Orders particles by cells of one diameter, so that neighbours are close in
+/// memory, and renumbers the bonds to match (i < j, sorted). Deterministic:
+/// ties keep the input order.
+/// - morton: along a Morton (Z-order) curve of the cells.
+/// - slabs: row by row, slab by slab along the longest axis of the sample.
+///   The neighbours of a particle then lie within about two slabs of it in
+///   memory (a window that stays in cache as N grows), and a split of the
+///   particles into ranges is a plane across the sample, which has the
+///   fewest pairs across it.
+void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
   const std::size_t n = p.size();
   if (n == 0) return;
   Vec3 lo = p.position[0];
@@ -32,12 +39,24 @@ void sort_spatially(Particles& p, Bonds& bonds) {
     v = (v | v << 2) & 0x1249249249249249ULL;
     return v;
   };
+  Vec3 hi = lo;
+  for (const auto& r : p.position)
+    hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
+  // Slabs: the axes from the longest extent to the shortest (ties: z, y, x).
+  const Vec3 e = hi - lo;
+  const std::array<double, 3> ext{e.x, e.y, e.z};
+  std::array<int, 3> axes{2, 1, 0};
+  std::stable_sort(axes.begin(), axes.end(), [&ext](int a, int b) { return ext[static_cast<std::size_t>(a)] > ext[static_cast<std::size_t>(b)]; });
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 c = p.position[i] - lo;
-    key[i] = spread(static_cast<std::uint64_t>(c.x)) |
-             spread(static_cast<std::uint64_t>(c.y)) << 1 |
-             spread(static_cast<std::uint64_t>(c.z)) << 2;
+    const Vec3 r = p.position[i] - lo;
+    const std::array<double, 3> c{r.x, r.y, r.z};
+    const auto cell = [&c](int axis) {  // 21 bits per axis
+      return static_cast<std::uint64_t>(c[static_cast<std::size_t>(axis)]) & 0x1fffff;
+    };
+    key[i] = rule == ParticleOrder::slabs
+                 ? cell(axes[0]) << 42 | cell(axes[1]) << 21 | cell(axes[2])
+                 : spread(cell(0)) | spread(cell(1)) << 1 | spread(cell(2)) << 2;
   }
   std::vector<std::uint32_t> order(n);
   for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
@@ -104,7 +123,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   list_options_.skin = c.run.skin;
   list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
 
-  sort_spatially(p_, bonds_);
+  sort_spatially(p_, bonds_, c.run.particle_order);
   for (std::size_t i = 0; i < p_.size(); ++i) {
     p_.position0[i] = p_.position[i];
     p_.velocity[i] = {};
