@@ -8,6 +8,9 @@
 # may share its physical core with another tenant), so every one-core run is
 # made on each core in turn (taskset), and the ratios are given per core.
 #
+# cgdem runs in both particle orders (run.particle_order: the default "morton",
+# and "slabs").
+#
 # Usage: bench/compare_peers.sh [ROUNDS] [PEERS...]  (default 3 rounds; lammps
 #        liggghts). Needs the peers installed (../shared/peers/setup.sh).
 set -euo pipefail
@@ -29,17 +32,22 @@ peer_rate() {  # config, then the command prefix (taskset or nothing)
   ( cd "$work/peers" && "$@" ./bench.py "$cfg" --repeat 1 >/dev/null 2>&1 ) || true
   /usr/bin/python3 -c "import json; d=json.load(open('$work/peers/results/$cfg.json')); print(d['median']['particle_steps_per_s'])" 2>/dev/null || true
 }
-cgdem_rate() {  # threads, then the command prefix
-  local t=$1
-  shift
-  "$@" ./build/cgdem bench --sample "$sample" --threads "$t" --steps 2000 --repeat 1 |
-    awk '/^particle_steps_per_second/ {print $2}'
+cgdem_rate() {  # particle order, threads, then the command prefix
+  local order=$1 t=$2
+  shift 2
+  "$@" ./build/cgdem bench --set run.particle_order="\"$order\"" --sample "$sample" --threads "$t" \
+    --steps 2000 --repeat 1 | awk '/^particle_steps_per_second/ {print $2}'
 }
 for r in $(seq "$rounds"); do
-  for c in 0 1; do
-    echo "cgdem-1@core$c $(cgdem_rate 1 taskset -c $c)" >> "$log"
+  # cgdem: the default (Morton) particle order, and run.particle_order = "slabs".
+  for o in morton slabs; do
+    name=cgdem
+    [ "$o" = slabs ] && name=cgdem-slabs
+    for c in 0 1; do
+      echo "$name-1@core$c $(cgdem_rate $o 1 taskset -c $c)" >> "$log"
+    done
+    echo "$name-2 $(cgdem_rate $o 2 env)" >> "$log"
   done
-  echo "cgdem-2 $(cgdem_rate 2 env)" >> "$log"
   for p in "${peers[@]}"; do
     for c in 0 1; do
       v=$(peer_rate "$p-1rank" taskset -c $c)
@@ -62,20 +70,23 @@ med = {k: statistics.median(v) for k, v in runs.items()}
 print(f"{'config':18s} {'median':>12s}  runs")
 for k, v in runs.items():
     print(f"{k:18s} {med[k]:12.4g}  " + " ".join(f"{x:.3g}" for x in v))
-for c in (0, 1):
-    mine = med.get(f"cgdem-1@core{c}")
-    peer = {k: m for k, m in med.items() if k.endswith(f"-1@core{c}") and not k.startswith("cgdem")}
-    if mine and peer:
-        best = max(peer, key=peer.get)
-        print(f"core {c}: cgdem 1 thread / fastest peer on one core ({best}): {mine / peer[best]:.2f}")
-one = [med[k] for k in ("cgdem-1@core0", "cgdem-1@core1") if k in med]
-if one and "cgdem-2" in med:
-    print(f"cgdem 2 threads / 1 thread: {med['cgdem-2'] / statistics.mean(one):.2f} (mean of the cores), "
-          f"{med['cgdem-2'] / max(one):.2f} (faster core); "
-          f"2 threads / sum of the two cores alone: {med['cgdem-2'] / sum(one):.2f}")
+for name in ("cgdem", "cgdem-slabs"):
+    for c in (0, 1):
+        mine = med.get(f"{name}-1@core{c}")
+        peer = {k: m for k, m in med.items() if k.endswith(f"-1@core{c}") and not k.startswith("cgdem")}
+        if mine and peer:
+            best = max(peer, key=peer.get)
+            print(f"core {c}: {name} 1 thread / fastest peer on one core ({best}): {mine / peer[best]:.2f}")
+    one = [med[k] for k in (f"{name}-1@core0", f"{name}-1@core1") if k in med]
+    if one and f"{name}-2" in med:
+        two = med[f"{name}-2"]
+        print(f"{name} 2 threads / 1 thread: {two / statistics.mean(one):.2f} (mean of the cores), "
+              f"{two / max(one):.2f} (faster core); "
+              f"2 threads / sum of the two cores alone: {two / sum(one):.2f}")
+        if "lammps-2" in med:
+            print(f"{name} 2 threads / lammps 2 ranks: {two / med['lammps-2']:.2f}")
 if "lammps-2" in med:
     l1 = [med[k] for k in ("lammps-1@core0", "lammps-1@core1") if k in med]
     if l1:
         print(f"lammps 2 ranks / 1 rank: {med['lammps-2'] / statistics.mean(l1):.2f} (mean of the cores)")
-    print(f"cgdem 2 threads / lammps 2 ranks: {med['cgdem-2'] / med['lammps-2']:.2f}")
 PY
