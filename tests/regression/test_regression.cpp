@@ -49,24 +49,28 @@ Curve read_series(const std::filesystem::path& path) {
   return c;
 }
 
-// Runs the small sample with `extra` settings and, unless regenerating,
-// compares it with the stored reference.
-void check_against_reference(const std::vector<std::string>& extra, bool may_regenerate) {
-  const auto ref_path = std::filesystem::path(CGDEM_SOURCE_DIR) / "tests/regression/data/small_reference.json";
+// Runs the small sample with `extra` settings in the scratch directory
+// `name` (one per test: ctest runs tests in parallel) and, unless
+// regenerating, compares it with the stored reference.
+void check_against_reference(const std::string& name, const std::vector<std::string>& extra,
+                             bool may_regenerate) {
+  const auto ref_path =
+      std::filesystem::path(CGDEM_SOURCE_DIR) / "tests/regression/data/small_reference.json";
   const Config config = test::small_config(extra);
   RunOptions opt;
-  opt.dir = test::scratch("regression");
+  opt.dir = test::scratch(name);
   const RunSummary s = run_compression(config, prepare_sample(config), opt);
   ASSERT_EQ(s.status, "completed");
   const Curve c = read_series(opt.dir / "series.csv");
   std::vector<double> elastic;  // stress at each row before the first break
-  for (std::size_t k = 0; k < c.strain.size() && c.broken[k] == 0; ++k) elastic.push_back(c.stress[k]);
+  for (std::size_t k = 0; k < c.strain.size() && c.broken[k] == 0; ++k)
+    elastic.push_back(c.stress[k]);
 
   if (may_regenerate && std::getenv("CGDEM_REGENERATE")) {
     nlohmann::ordered_json j;
     j["about"] = "small sample of tests/regression/small_run.hpp; see test_regression.cpp";
-    j["tolerance"] = {{"elastic_stress_rel", 1e-6}, {"peak_stress_rel", 0.02},
-                      {"broken_bonds_rel", 0.10}};
+    j["tolerance"] = {
+        {"elastic_stress_rel", 1e-6}, {"peak_stress_rel", 0.02}, {"broken_bonds_rel", 0.10}};
     j["n_particles"] = s.n_particles;
     j["n_bonds"] = s.n_bonds;
     j["peak_stress"] = s.peak_stress;
@@ -87,7 +91,8 @@ void check_against_reference(const std::vector<std::string>& extra, bool may_reg
   const std::size_t n = std::min(elastic.size(), ref_elastic.size());
   ASSERT_GE(n + 1, ref_elastic.size());  // the first break may shift by one row at most
   for (std::size_t k = 0; k < n; ++k) {
-    EXPECT_TRUE(test::near(elastic[k], ref_elastic[k], tol["elastic_stress_rel"].get<double>(), 1e-12))
+    EXPECT_TRUE(
+        test::near(elastic[k], ref_elastic[k], tol["elastic_stress_rel"].get<double>(), 1e-12))
         << "row " << k;
   }
   EXPECT_TRUE(test::near(s.peak_stress, ref["peak_stress"].get<double>(),
@@ -98,13 +103,15 @@ void check_against_reference(const std::vector<std::string>& extra, bool may_reg
   EXPECT_LT(c.stress.back(), s.peak_stress);
 }
 
-TEST(Regression, SmallSamplePastPeak) { check_against_reference({}, true); }
+TEST(Regression, SmallSamplePastPeak) {
+  check_against_reference("regression", {}, true);
+}
 
 // The slab order sums the same forces in another order: a difference of
 // round-off, like that of another compiler, so it must meet the same
 // tolerances against the reference (which is of the Morton order).
 TEST(Regression, SlabOrderMatchesTheReference) {
-  check_against_reference({"run.particle_order=\"slabs\""}, false);
+  check_against_reference("regression_slabs", {"run.particle_order=\"slabs\""}, false);
 }
 
 }  // namespace
