@@ -47,7 +47,9 @@ TEST(CubicLattice, YoungsModulusIsBondStiffnessOverSpacing) {
   Sample s;
   s.cylinder.height = (nz - 1) * a;
   s.cylinder.radius = a * std::sqrt(nx * ny / std::numbers::pi);
-  auto index = [&](int x, int y, int z) { return static_cast<std::uint32_t>((z * ny + y) * nx + x); };
+  auto index = [&](int x, int y, int z) {
+    return static_cast<std::uint32_t>((z * ny + y) * nx + x);
+  };
   for (int z = 0; z < nz; ++z) {
     for (int y = 0; y < ny; ++y) {
       for (int x = 0; x < nx; ++x) s.particles.add(index(x, y, z), {x * a, y * a, z * a}, 1.0);
@@ -65,15 +67,15 @@ TEST(CubicLattice, YoungsModulusIsBondStiffnessOverSpacing) {
         for (std::uint32_t j : js) {
           const auto& p = s.particles;
           const double gap = norm(p.position[i] - p.position[j]) - 1.0;
-          s.bonds.push_back(Bond{i, j, gap,
-                                 bond_length(gap, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height)});
+          s.bonds.push_back(
+              Bond{i, j, gap,
+                   bond_length(gap, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height)});
         }
       }
     }
   }
-  std::sort(s.bonds.begin(), s.bonds.end(), [](const Bond& l, const Bond& r) {
-    return l.i != r.i ? l.i < r.i : l.j < r.j;
-  });
+  std::sort(s.bonds.begin(), s.bonds.end(),
+            [](const Bond& l, const Bond& r) { return l.i != r.i ? l.i < r.i : l.j < r.j; });
   Simulation sim(s, cfg);
   const auto& p = sim.particles();
   // The Simulation orders particles spatially: map the ids back.
@@ -131,6 +133,17 @@ TEST(CubicLattice, YoungsModulusIsBondStiffnessOverSpacing) {
     for (int x = 0; x < nx; ++x) {
       const std::size_t m = at[index(x, y, nz / 2)];
       EXPECT_TRUE(near(p.position[m].z - p.position0[m].z, 0.5 * lift, 0.0, 1e-4)) << x << "," << y;
+    }
+  }
+  // The clamped layers are where the loading puts them at this step's time,
+  // t = n dt, to round-off (~1e-15 of the coordinates; one step of the loading
+  // is v dt = 4e-6): bottom at z0 + v t, top at z0.
+  EXPECT_EQ(sim.time(), static_cast<double>(sim.step_count()) * sim.dt());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.family[i] == Family::bottom) {
+      EXPECT_TRUE(near(p.position[i].z, p.position0[i].z + lift, 0.0, 1e-12)) << i;
+    } else if (p.family[i] == Family::top) {
+      EXPECT_EQ(p.position[i].z, p.position0[i].z) << i;
     }
   }
 }
