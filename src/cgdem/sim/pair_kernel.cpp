@@ -240,6 +240,27 @@ void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t
   }
 }
 
+// The kernel's view of a set of pairs: the pair list and a PairSubset hold
+// the same per-pair arrays under the same names.
+template <class Pairs>
+PairKernelData view_of(Pairs& p, const Vec3* x, const Vec3* v, const Vec3* u) noexcept {
+  return {p.first.data(),
+          p.second.data(),
+          x,
+          v,
+          u,
+          p.contact_distance.data(),
+          p.bond_on.data(),
+          p.rest_gap.data(),
+          p.threshold.data(),
+          p.sb_x.data(),
+          p.sb_y.data(),
+          p.sb_z.data(),
+          p.sc_x.data(),
+          p.sc_y.data(),
+          p.sc_z.data()};
+}
+
 }  // namespace
 
 void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
@@ -253,21 +274,7 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
 }
 
 PairKernelData kernel_data(PairList& list, const Vec3* x, const Vec3* v, const Vec3* u) noexcept {
-  return {list.first.data(),
-          list.second.data(),
-          x,
-          v,
-          u,
-          list.contact_distance.data(),
-          list.bond_on.data(),
-          list.rest_gap.data(),
-          list.threshold.data(),
-          list.sb_x.data(),
-          list.sb_y.data(),
-          list.sb_z.data(),
-          list.sc_x.data(),
-          list.sc_y.data(),
-          list.sc_z.data()};
+  return view_of(list, x, v, u);
 }
 
 void PairSubset::select(const PairList& list, const std::vector<std::uint32_t>& pairs) {
@@ -296,21 +303,7 @@ void PairSubset::select(const PairList& list, const std::vector<std::uint32_t>& 
 }
 
 PairKernelData PairSubset::data(const Vec3* x, const Vec3* v, const Vec3* u) noexcept {
-  return {first.data(),
-          second.data(),
-          x,
-          v,
-          u,
-          contact_distance.data(),
-          bond_on.data(),
-          rest_gap.data(),
-          threshold.data(),
-          sb_x.data(),
-          sb_y.data(),
-          sb_z.data(),
-          sc_x.data(),
-          sc_y.data(),
-          sc_z.data()};
+  return view_of(*this, x, v, u);
 }
 
 }  // namespace cgdem

@@ -3,8 +3,10 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
 #include <sstream>
@@ -148,10 +150,24 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
         d.wall_seconds + std::chrono::duration<double>(Clock::now() - t_start).count();
     write_checkpoint(opt.dir / "checkpoint.bin", sim, now);
   };
-  auto snapshot_due = [&] {
-    return d.next_snapshot < snaps.size() && snaps[d.next_snapshot] <= c.loading.final_strain &&
-           sim.step_count() >= step_at_strain(sim, snaps[d.next_snapshot]);
+  // The steps at which the next row, snapshot and checkpoint are due (none:
+  // the largest step).
+  constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
+  auto row_step = [&] {
+    return step_at_strain(sim, static_cast<double>(d.next_row) * c.output.series_interval);
   };
+  auto snapshot_step = [&] {
+    return d.next_snapshot < snaps.size() && snaps[d.next_snapshot] <= c.loading.final_strain
+               ? step_at_strain(sim, snaps[d.next_snapshot])
+               : kNever;
+  };
+  auto checkpoint_step = [&] {
+    return c.output.checkpoint_interval > 0.0
+               ? step_at_strain(
+                     sim, static_cast<double>(d.next_checkpoint) * c.output.checkpoint_interval)
+               : kNever;
+  };
+  auto snapshot_due = [&] { return sim.step_count() >= snapshot_step(); };
   auto write_snapshot = [&] {
     const Snapshot snap =
         make_snapshot(sim.particles(), sim.bonds_per_particle(), sim.step_count(), sim.strain());
@@ -185,7 +201,6 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     while (snapshot_due()) write_snapshot();
   }
   auto last_report = Clock::now();
-  std::uint64_t last_row_step = sim.step_count();
   try {
     while (sim.step_count() < final_step) {
       if ((opt.interrupt && *opt.interrupt) ||
@@ -200,16 +215,7 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
       // interrupt flag is polled at least every kPollWork particle-steps.
       constexpr double kPollWork = 1e7;
       const std::uint64_t at = sim.step_count();
-      std::uint64_t stop =
-          std::min(final_step,
-                   step_at_strain(sim, static_cast<double>(d.next_row) * c.output.series_interval));
-      if (d.next_snapshot < snaps.size() && snaps[d.next_snapshot] <= c.loading.final_strain) {
-        stop = std::min(stop, step_at_strain(sim, snaps[d.next_snapshot]));
-      }
-      if (c.output.checkpoint_interval > 0.0) {
-        stop = std::min(stop, step_at_strain(sim, static_cast<double>(d.next_checkpoint) *
-                                                      c.output.checkpoint_interval));
-      }
+      std::uint64_t stop = std::min({final_step, row_step(), snapshot_step(), checkpoint_step()});
       if (opt.stop_after_steps > 0) stop = std::min(stop, start_step + opt.stop_after_steps);
       stop = std::min(stop, at + static_cast<std::uint64_t>(std::max(1.0, kPollWork / n)));
       sim.advance(std::max(stop, at + 1) - at);
@@ -217,12 +223,10 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
         breaks.append(break_row(e));
         ++d.n_breaks;
       }
-      const double row_strain = static_cast<double>(d.next_row) * c.output.series_interval;
       const bool last = sim.step_count() == final_step;
-      if (sim.step_count() >= step_at_strain(sim, row_strain) || last) {
+      if (sim.step_count() >= row_step() || last) {
         sim.check_health();
         const Observables o = record_row();
-        last_row_step = sim.step_count();
         series.flush();
         breaks.flush();
         if (c.loading.stop_fraction > 0.0 && d.peak_stress > 0.0 && o.strain > d.peak_strain &&
@@ -250,9 +254,7 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
         }
       }
       while (snapshot_due()) write_snapshot();
-      if (c.output.checkpoint_interval > 0.0 &&
-          sim.step_count() >= step_at_strain(sim, static_cast<double>(d.next_checkpoint) *
-                                                      c.output.checkpoint_interval)) {
+      if (sim.step_count() >= checkpoint_step()) {
         ++d.next_checkpoint;
         checkpoint();
       }
@@ -261,7 +263,6 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     finish("failed", e.what());
     throw;
   }
-  (void)last_row_step;
   checkpoint();
   return finish("completed", "reached the final strain");
 }

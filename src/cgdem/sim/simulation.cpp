@@ -240,11 +240,9 @@ double Simulation::finish_step(unsigned what) {
         t[i] = (0.5 * d[i]) * t[i];
         if (platens) platen_forces(i, f[i]);
       }
-      if (kick) {
-        if (fam[i] == Family::free) {
-          v[i] += (h / m[i]) * f[i];
-          w[i] += (h / I[i]) * t[i];
-        }
+      if (kick && fam[i] == Family::free) {
+        v[i] += (h / m[i]) * f[i];
+        w[i] += (h / I[i]) * t[i];
       }
       if (!next) continue;
       switch (fam[i]) {
