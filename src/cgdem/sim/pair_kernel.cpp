@@ -273,6 +273,26 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
   slip_fixup(law, p, k0, m, out);
 }
 
+void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const Vec3* f,
+                    const Vec3* t) noexcept {
+  for (std::size_t k = k0; k < k0 + m; ++k) {
+    const std::uint32_t j = p.second[k];
+    __builtin_prefetch(&p.x[j]);
+    __builtin_prefetch(&p.v[j]);
+    __builtin_prefetch(&p.u[j]);
+    __builtin_prefetch(&f[j], 1);
+    __builtin_prefetch(&t[j], 1);
+  }
+  constexpr std::size_t kPerLine = 64 / sizeof(double);
+  for (std::size_t k = k0; k < k0 + m; k += kPerLine) {
+    __builtin_prefetch(p.contact_distance + k);
+    __builtin_prefetch(p.rest_gap + k);
+    __builtin_prefetch(p.threshold + k);
+    for (const double* a : {p.bond_on, p.sb_x, p.sb_y, p.sb_z, p.sc_x, p.sc_y, p.sc_z})
+      __builtin_prefetch(a + k, 1);
+  }
+}
+
 PairKernelData kernel_data(PairList& list, const Vec3* x, const Vec3* v, const Vec3* u) noexcept {
   return view_of(list, x, v, u);
 }

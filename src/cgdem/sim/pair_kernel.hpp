@@ -70,6 +70,12 @@ struct PairBlock {
 void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
                     std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept;
 
+/// Asks the cache for what evaluate_block(p, k0, m) will read: the per-pair
+/// arrays and the data of the second partners (x, v, u, and the force and
+/// lever sums `f`, `t` they are added to). No effect on any result.
+void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const Vec3* f,
+                    const Vec3* t) noexcept;
+
 /// A compact copy of some listed pairs (a thread's ghosts: the cross pairs of
 /// earlier threads), in the layout the kernel reads, so that pairs scattered
 /// over the list are evaluated in full blocks. `select` copies the pairs'

@@ -46,7 +46,9 @@ void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
   const Vec3 e = hi - lo;
   const std::array<double, 3> ext{e.x, e.y, e.z};
   std::array<int, 3> axes{2, 1, 0};
-  std::stable_sort(axes.begin(), axes.end(), [&ext](int a, int b) { return ext[static_cast<std::size_t>(a)] > ext[static_cast<std::size_t>(b)]; });
+  std::stable_sort(axes.begin(), axes.end(), [&ext](int a, int b) {
+    return ext[static_cast<std::size_t>(a)] > ext[static_cast<std::size_t>(b)];
+  });
   std::vector<std::uint64_t> key(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3 r = p.position[i] - lo;
@@ -128,6 +130,8 @@ Simulation::Simulation(Sample sample, const Config& c)
     p_.position0[i] = p_.position[i];
     p_.velocity[i] = {};
     p_.omega[i] = {};
+    p_.force[i] = {};  // compute_forces adds to zero (finish_step zeroes them after)
+    p_.torque[i] = {};
   }
   loading_.assign_families(p_);
   for (std::size_t i = 0; i < p_.size(); ++i) {
@@ -264,6 +268,10 @@ double Simulation::finish_step(unsigned what) {
       }
       u[i] = (0.5 * d[i]) * w[i];
       moved2 = std::max(moved2, norm2(x[i] - ref[i]));
+      // The forces of the next step start from zero; zeroed here, while the
+      // particle is in cache, rather than in a pass of their own.
+      f[i] = {};
+      t[i] = {};
     }
   }
   return moved2;
@@ -395,14 +403,13 @@ void Simulation::compute_forces() {
     // 1. Own particles start from the ghosts, the cross pairs of earlier
     //    threads (they come first in pair order), applied to the second
     //    particle only; their breaks and contacts are counted by their owner.
-    for (std::uint32_t i = lo; i < hi; ++i) {
-      f[i] = {};
-      t[i] = {};  // the lever sum; scaled by D_i / 2 below
-    }
     PairSubset& ghost = ghost_[tid];
     const PairKernelData ghost_data = ghost.data(x, v, u);
     for (std::size_t e0 = 0; e0 < ghost.size(); e0 += PairBlock::kSize) {
       const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
+      if (e0 + n_blk < ghost.size())
+        prefetch_block(ghost_data, e0 + n_blk,
+                       std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), f, t);
       evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
       for (std::size_t q = 0; q < n_blk; ++q) {
         const std::uint32_t j = ghost.second[e0 + q];
@@ -421,6 +428,12 @@ void Simulation::compute_forces() {
     Vec3 ti = lo < hi ? t[lo] : Vec3{};
     for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
       const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
+      // What the next block reads, fetched while this one is evaluated: its
+      // second partners are scattered (the hardware prefetcher does not see
+      // them coming) and its per-pair arrays are many streams at once.
+      if (k0 + n_blk < k_end)
+        prefetch_block(data, k0 + n_blk,
+                       std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), f, t);
       evaluate_block(law, data, k0, n_blk, kAll, blk);
       for (std::uint32_t q = 0; q < n_blk; ++q) {
         const std::uint32_t k = k0 + q;
