@@ -39,7 +39,7 @@ struct Pairs {
   std::vector<Vec3> x, v, w;
   std::vector<double> d;
   std::vector<std::uint32_t> first, second;
-  std::vector<double> reach, on, rest_gap, threshold, sbx, sby, sbz, scx, scy, scz;
+  std::vector<double> reach, rest_gap, threshold, sbx, sby, sbz, scx, scy, scz;
 
   Pairs(std::size_t n, double gap, bool sliding) {
     std::mt19937_64 rng(3);
@@ -55,7 +55,6 @@ struct Pairs {
       first.push_back(static_cast<std::uint32_t>(k / 3));
       second.push_back(static_cast<std::uint32_t>(k / 3 + 1));  // the touching neighbour
       reach.push_back(1.0);
-      on.push_back(1.0);
       rest_gap.push_back(0.05);
       threshold.push_back(1.0);  // never breaks: the state stays comparable
       sbx.push_back(0.0);
@@ -67,9 +66,9 @@ struct Pairs {
     }
   }
   PairKernelData data() {
-    return {first.data(), second.data(), x.data(),        v.data(),         w.data(),
-            reach.data(), on.data(),     rest_gap.data(), threshold.data(), sbx.data(),
-            sby.data(),   sbz.data(),    scx.data(),      scy.data(),       scz.data()};
+    return {first.data(), second.data(),   x.data(),         v.data(),   w.data(),
+            reach.data(), rest_gap.data(), threshold.data(), sbx.data(), sby.data(),
+            sbz.data(),   scx.data(),      scy.data(),       scz.data()};
   }
 };
 

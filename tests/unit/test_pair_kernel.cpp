@@ -45,11 +45,11 @@ struct Rig {
   std::vector<Vec3> x, v, w;
   std::vector<double> d;
   std::vector<std::uint32_t> first, second;
-  std::vector<double> on, rest_gap, threshold, sbx, sby, sbz;
-  std::vector<Vec3> spin;                // (D/2) w, as the engine keeps it
-  std::vector<double> contact_distance;  // (D_i + D_j) / 2 per pair
-  std::vector<Vec3> s_c;                 // reference side
-  std::vector<double> scx, scy, scz;     // kernel side (kept equal to s_c on input)
+  std::vector<double> rest_gap, threshold, sbx, sby, sbz;  // threshold: kNoBond unbonded
+  std::vector<Vec3> spin;                                  // (D/2) w, as the engine keeps it
+  std::vector<double> contact_distance;                    // (D_i + D_j) / 2 per pair
+  std::vector<Vec3> s_c;                                   // reference side
+  std::vector<double> scx, scy, scz;  // kernel side (kept equal to s_c on input)
 
   explicit Rig(std::uint32_t seed, std::size_t n_pairs) {
     std::mt19937_64 rng(seed);
@@ -80,10 +80,9 @@ struct Rig {
       spin.push_back((0.5 * di) * w[i]);
       spin.push_back((0.5 * dj) * w[i + 1]);
       const bool bonded = k % 3 != 0;
-      on.push_back(bonded ? 1.0 : 0.0);
       rest_gap.push_back(bonded ? 0.04 * (1.0 + u(rng)) : 0.0);
       // Thresholds from "breaks at once" to "never", through the pair's own state.
-      threshold.push_back(bonded ? std::abs(0.003 * u(rng)) : 0.0);
+      threshold.push_back(bonded ? std::abs(0.003 * u(rng)) : kNoBond);
       const bool zero_sb = k % 7 == 1;
       const Vec3 sb = zero_sb ? Vec3{} : vec(0.05);
       sbx.push_back(sb.x);
@@ -97,11 +96,11 @@ struct Rig {
   }
 
   PairKernelData data() {
-    return {first.data(), second.data(),   x.data(),
-            v.data(),     spin.data(),     contact_distance.data(),
-            on.data(),    rest_gap.data(), threshold.data(),
-            sbx.data(),   sby.data(),      sbz.data(),
-            scx.data(),   scy.data(),      scz.data()};
+    return {first.data(),    second.data(),    x.data(),
+            v.data(),        spin.data(),      contact_distance.data(),
+            rest_gap.data(), threshold.data(), sbx.data(),
+            sby.data(),      sbz.data(),       scx.data(),
+            scy.data(),      scz.data()};
   }
 };
 
@@ -111,13 +110,13 @@ PairResult reference(const PairInteraction& p, Rig& rig, std::size_t k) {
   const std::uint32_t j = rig.second[k];
   const PairKinematics kin{rig.x[i], rig.x[j], rig.v[i], rig.v[j],
                            rig.w[i], rig.w[j], rig.d[i], rig.d[j]};
-  if (rig.on[k] == 0.0) return p.evaluate(kin, rig.s_c[k], nullptr);
+  if (rig.threshold[k] < 0.0) return p.evaluate(kin, rig.s_c[k], nullptr);
   BondState b{rig.rest_gap[k], rig.threshold[k], {rig.sbx[k], rig.sby[k], rig.sbz[k]}, true};
   const PairResult r = p.evaluate(kin, rig.s_c[k], &b);
   rig.sbx[k] = b.s_b.x;
   rig.sby[k] = b.s_b.y;
   rig.sbz[k] = b.s_b.z;
-  rig.on[k] = b.intact ? 1.0 : 0.0;
+  if (!b.intact) rig.threshold[k] = kNoBond;
   return r;
 }
 
@@ -143,7 +142,7 @@ TEST_P(KernelVsReference, SameBitsForEveryPairAndBlockLength) {
         EXPECT_TRUE(same_bits(ref.s_c[k], {ker.scx[k], ker.scy[k], ker.scz[k]}));
         EXPECT_TRUE(
             same_bits({ref.sbx[k], ref.sby[k], ref.sbz[k]}, {ker.sbx[k], ker.sby[k], ker.sbz[k]}));
-        EXPECT_EQ(ref.on[k], ker.on[k]);
+        EXPECT_EQ(ref.threshold[k], ker.threshold[k]);
         touching += r.touching ? 1 : 0;
         broke += r.broke ? 1 : 0;
         // A slip: the spring came out shorter than its trial length.
@@ -179,7 +178,7 @@ TEST(PairKernel, SkipsPairsAtOrAboveTheLimit) {
       EXPECT_TRUE(same_bits({before.sbx[k], before.sby[k], before.sbz[k]},
                             {rig.sbx[k], rig.sby[k], rig.sbz[k]}))
           << k;
-      EXPECT_EQ(before.on[k], rig.on[k]) << k;
+      EXPECT_EQ(before.threshold[k], rig.threshold[k]) << k;
     }
   }
 }

@@ -80,7 +80,8 @@ bool both_clamped(const Particles& p, std::uint32_t i, std::uint32_t j) {
 }  // namespace
 
 void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
-                     std::span<const std::uint32_t> bond_offset, const PairListOptions& opt) {
+                     std::span<const std::uint32_t> bond_offset, const PairListOptions& opt,
+                     std::span<const double> bond_threshold) {
   const std::size_t n = p.size();
   double dmax = 0.0;
   for (double d : p.diameter) dmax = std::max(dmax, d);
@@ -194,16 +195,17 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
   for (std::size_t k = 0; k < total; ++k) {
     next.contact_distance[k] = 0.5 * (p.diameter[next.first[k]] + p.diameter[next.second[k]]);
   }
-  next.bond_on.assign(total, 0.0);
   next.rest_gap.assign(total, 0.0);
-  next.threshold.assign(total, 0.0);
+  next.threshold.assign(total, kNoBond);
   next.sb_x.assign(total, 0.0);
   next.sb_y.assign(total, 0.0);
   next.sb_z.assign(total, 0.0);
   for (std::size_t k = 0; k < total; ++k) {
     if (next.bond[k] < 0) continue;
     const Bond& b = bonds[static_cast<std::size_t>(next.bond[k])];
-    next.bond_on[k] = 1.0;  // only intact bonds are listed
+    // Only intact bonds are listed.
+    next.threshold[k] =
+        bond_threshold.empty() ? 0.0 : bond_threshold[static_cast<std::size_t>(next.bond[k])];
     next.rest_gap[k] = b.rest_gap;
     next.sb_x[k] = b.s_b.x;
     next.sb_y[k] = b.s_b.y;

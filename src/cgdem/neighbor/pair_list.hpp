@@ -15,6 +15,9 @@
 
 namespace cgdem {
 
+/// The threshold of a listed pair without an intact bond (a real threshold is >= 0).
+inline constexpr double kNoBond = -1.0;
+
 /// Half pair list in CSR form (pairs of i as first are [offset[i], offset[i+1])),
 /// one array per per-pair quantity, so that the pair kernel reads them with
 /// vector loads.
@@ -26,13 +29,14 @@ struct PairList {
   // The bond of each pair while the list lives, one array per quantity so that
   // the pair kernel reads them with vector loads. Copied from Bonds when the
   // list is built; the simulation writes them back (Simulation::bonds()).
-  std::vector<double> contact_distance;   ///< (D_i + D_j) / 2
-  std::vector<double> bond_on;            ///< 1 while the pair's bond is intact, else 0
-  std::vector<double> rest_gap;           ///< delta_0 of the bond (0 without one)
-  std::vector<double> threshold;          ///< 2 G l / E_p of the bond (set by the simulation)
-  std::vector<double> sb_x, sb_y, sb_z;   ///< s_b of the bond
-  std::vector<std::uint32_t> offset;      ///< pairs of i as first: [offset[i], offset[i+1])
-  std::vector<Vec3> reference;  ///< positions at the last build
+  std::vector<double> contact_distance;  ///< (D_i + D_j) / 2
+  std::vector<double> rest_gap;          ///< delta_0 of the bond (0 without one)
+  /// 2 G l / E_p of the bond while it is intact; kNoBond without one or once
+  /// it broke (one array for both: one stream less for the pair kernel).
+  std::vector<double> threshold;
+  std::vector<double> sb_x, sb_y, sb_z;  ///< s_b of the bond
+  std::vector<std::uint32_t> offset;     ///< pairs of i as first: [offset[i], offset[i+1])
+  std::vector<Vec3> reference;           ///< positions at the last build
   double skin = 0.1;
   std::uint64_t builds = 0;
 
@@ -44,6 +48,8 @@ struct PairList {
     sc_z[k] = s.z;
   }
   [[nodiscard]] Vec3 s_b(std::size_t k) const noexcept { return {sb_x[k], sb_y[k], sb_z[k]}; }
+  /// Whether pair k has an intact bond.
+  [[nodiscard]] bool bonded(std::size_t k) const noexcept { return threshold[k] >= 0.0; }
 };
 
 /// Options of the list: which pairs are left out (both particles in the same
@@ -55,9 +61,11 @@ struct PairListOptions {
 
 /// Builds (or rebuilds) `list` from the particles with a cell list, keeping
 /// the contact history of pairs that stay. `bond_offset` indexes the bonds of
-/// each particle i as first partner (bonds sorted by (i, j)).
+/// each particle i as first partner (bonds sorted by (i, j)); `bond_threshold`
+/// the Griffith threshold of each bond (empty: 0 for all).
 void build_pair_list(PairList& list, const Particles& particles, const Bonds& bonds,
-                     std::span<const std::uint32_t> bond_offset, const PairListOptions& options);
+                     std::span<const std::uint32_t> bond_offset, const PairListOptions& options,
+                     std::span<const double> bond_threshold = {});
 
 /// The same pairs by an O(N^2) search (for tests): (i, j) with i < j.
 [[nodiscard]] std::vector<std::pair<std::uint32_t, std::uint32_t>> brute_force_pairs(

@@ -51,9 +51,8 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
   const double* __restrict v = &p.v->x;
   const double* __restrict u = &p.u->x;
   const double* __restrict reach = p.contact_distance + k0;
-  double* __restrict on = p.bond_on + k0;
   const double* __restrict delta0 = p.rest_gap + k0;
-  const double* __restrict thr = p.threshold + k0;
+  double* __restrict thr = p.threshold + k0;
   double* __restrict sbx = p.sb_x + k0;
   double* __restrict sby = p.sb_y + k0;
   double* __restrict sbz = p.sb_z + k0;
@@ -106,7 +105,7 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double dz = x[3 * i + 2] - x[3 * j + 2];
     const double r2 = dx * dx + dy * dy + dz * dz;
     const double sum_r = reach[q];
-    const bool had_bond = on[q] != 0.0;
+    const bool had_bond = thr[q] >= 0.0;
     const bool far = !had_bond & (r2 > sum_r * sum_r);
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
@@ -142,7 +141,7 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
       sby[q] = s1.y;
       sbz[q] = s1.z;
     }
-    if (update & breaks) on[q] = 0.0;
+    if (update & breaks) thr[q] = kNoBond;
 
     // Touching: the glass contact (spring-dashpot, Coulomb cap with the slip
     // rule of ContactLaw::tangential) plus the bond's share.
@@ -223,7 +222,7 @@ void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double f_n = out.fn[q];
     Vec3 s_c{p.sc_x[k], p.sc_y[k], p.sc_z[k]};
     Vec3 f_t = law.contact.tangential(s_c, v_t, f_n);
-    if (law.bond_shear_in_contact && p.bond_on[k] != 0.0) {
+    if (law.bond_shear_in_contact && p.threshold[k] >= 0.0) {
       f_t -= law.bond.k_t * Vec3{p.sb_x[k], p.sb_y[k], p.sb_z[k]};
     }
     p.sc_x[k] = s_c.x;
@@ -250,7 +249,6 @@ PairKernelData view_of(Pairs& p, const Vec3* x, const Vec3* v, const Vec3* u) no
           v,
           u,
           p.contact_distance.data(),
-          p.bond_on.data(),
           p.rest_gap.data(),
           p.threshold.data(),
           p.sb_x.data(),
@@ -287,8 +285,7 @@ void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, cons
   for (std::size_t k = k0; k < k0 + m; k += kPerLine) {
     __builtin_prefetch(p.contact_distance + k);
     __builtin_prefetch(p.rest_gap + k);
-    __builtin_prefetch(p.threshold + k);
-    for (const double* a : {p.bond_on, p.sb_x, p.sb_y, p.sb_z, p.sc_x, p.sc_y, p.sc_z})
+    for (const double* a : {p.threshold, p.sb_x, p.sb_y, p.sb_z, p.sc_x, p.sc_y, p.sc_z})
       __builtin_prefetch(a + k, 1);
   }
 }
@@ -304,7 +301,7 @@ void PairSubset::select(const PairList& list, const std::vector<std::uint32_t>& 
   contact_distance.resize(n);
   rest_gap.resize(n);
   threshold.resize(n);
-  for (auto* a : {&bond_on, &sb_x, &sb_y, &sb_z, &sc_x, &sc_y, &sc_z}) a->resize(n);
+  for (auto* a : {&sb_x, &sb_y, &sb_z, &sc_x, &sc_y, &sc_z}) a->resize(n);
   for (std::size_t e = 0; e < n; ++e) {
     const std::uint32_t k = pairs[e];
     first[e] = list.first[k];
@@ -312,7 +309,6 @@ void PairSubset::select(const PairList& list, const std::vector<std::uint32_t>& 
     contact_distance[e] = list.contact_distance[k];
     rest_gap[e] = list.rest_gap[k];
     threshold[e] = list.threshold[k];
-    bond_on[e] = list.bond_on[k];
     sb_x[e] = list.sb_x[k];
     sb_y[e] = list.sb_y[k];
     sb_z[e] = list.sb_z[k];

@@ -33,9 +33,8 @@ struct PairKernelData {
   const Vec3* v = nullptr;
   const Vec3* u = nullptr;                   ///< (D_i / 2) w_i per particle
   const double* contact_distance = nullptr;  ///< (D_i + D_j) / 2 per pair
-  double* bond_on = nullptr;
   const double* rest_gap = nullptr;
-  const double* threshold = nullptr;
+  double* threshold = nullptr;  ///< kNoBond: no intact bond (set so when it breaks)
   double* sb_x = nullptr;
   double* sb_y = nullptr;
   double* sb_z = nullptr;
@@ -84,7 +83,7 @@ void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, cons
 struct PairSubset {
   std::vector<std::uint32_t> first, second;
   std::vector<double> contact_distance, rest_gap, threshold;
-  std::vector<double> bond_on, sb_x, sb_y, sb_z, sc_x, sc_y, sc_z;
+  std::vector<double> sb_x, sb_y, sb_z, sc_x, sc_y, sc_z;
 
   [[nodiscard]] std::size_t size() const noexcept { return first.size(); }
   /// Copies the listed pairs `pairs` (indices into `list`, ascending).

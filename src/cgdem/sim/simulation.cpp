@@ -156,11 +156,7 @@ Simulation::Simulation(Sample sample, const Config& c)
 
 void Simulation::rebuild_pairs() {
   sync_bonds();  // the list being replaced holds the latest bond state
-  build_pair_list(list_, p_, bonds_, bond_offset_, list_options_);
-  for (std::size_t k = 0; k < list_.size(); ++k) {
-    if (list_.bond[k] >= 0)
-      list_.threshold[k] = threshold_[static_cast<std::size_t>(list_.bond[k])];
-  }
+  build_pair_list(list_, p_, bonds_, bond_offset_, list_options_, threshold_);
   bonds_edited_ = false;
 }
 
@@ -175,7 +171,7 @@ void Simulation::sync_bonds() const noexcept {
     if (b < 0) continue;
     Bond& bd = bonds_[static_cast<std::size_t>(b)];
     bd.s_b = {list_.sb_x[k], list_.sb_y[k], list_.sb_z[k]};
-    bd.intact = list_.bond_on[k] != 0.0;
+    bd.intact = list_.bonded(k);
   }
   bonds_stale_ = false;
 }
@@ -559,7 +555,7 @@ Observables Simulation::observe() const {
     const double gap =
         norm(p_.position[i] - p_.position[j]) - 0.5 * (p_.diameter[i] + p_.diameter[j]);
     if (gap <= 0.0) o.elastic_energy += law_.contact.energy(gap, list_.s_c(k));
-    if (list_.bond_on[k] != 0.0) {
+    if (list_.bonded(k)) {
       const Vec3 s_b = list_.s_b(k);
       o.elastic_energy += law_.bond.energy(gap, list_.rest_gap[k], s_b);
     }
