@@ -45,8 +45,8 @@ Cloud make_cloud(std::uint64_t seed, std::size_t n = 400, double side = 9.0) {
   int far = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     for (std::uint32_t j = i + 1; j < n; ++j) {
-      const double gap = norm(c.p.position[i] - c.p.position[j]) -
-                         0.5 * (c.p.diameter[i] + c.p.diameter[j]);
+      const double gap =
+          norm(c.p.position[i] - c.p.position[j]) - 0.5 * (c.p.diameter[i] + c.p.diameter[j]);
       if (gap < 0.1 && (i + j) % 2 == 0) chosen.insert({i, j});
     }
   }
@@ -54,8 +54,8 @@ Cloud make_cloud(std::uint64_t seed, std::size_t n = 400, double side = 9.0) {
     std::uint32_t i = pick(rng), j = pick(rng);
     if (i == j) continue;
     if (i > j) std::swap(i, j);
-    const double gap = norm(c.p.position[i] - c.p.position[j]) -
-                       0.5 * (c.p.diameter[i] + c.p.diameter[j]);
+    const double gap =
+        norm(c.p.position[i] - c.p.position[j]) - 0.5 * (c.p.diameter[i] + c.p.diameter[j]);
     if (gap > 0.5 && chosen.insert({i, j}).second) ++far;
   }
   for (auto [i, j] : chosen) c.bonds.push_back(Bond{i, j, 0.05, 0.12, {}, true});
@@ -77,7 +77,8 @@ PairSet expected_pairs(const Particles& p, const Bonds& bonds, const PairListOpt
   };
   for (std::uint32_t i = 0; i < p.size(); ++i) {
     for (std::uint32_t j = i + 1; j < p.size(); ++j) {
-      const double gap = norm(p.position[i] - p.position[j]) - 0.5 * (p.diameter[i] + p.diameter[j]);
+      const double gap =
+          norm(p.position[i] - p.position[j]) - 0.5 * (p.diameter[i] + p.diameter[j]);
       if (gap < o.skin && !same_layer(i, j)) s.insert({i, j});
     }
   }
@@ -139,7 +140,7 @@ TEST(PairList, CellListEqualsBruteForceWithFarBonds) {
         }
         if (b.intact && gap > 0.5) ++far_in;
       }
-      EXPECT_GT(far_in, 25);  // 40 far bonds, one in 7 broken
+      EXPECT_GT(far_in, 25);        // 40 far bonds, one in 7 broken
       EXPECT_GT(got.size(), 500u);  // a non-trivial list
     }
   }
@@ -156,7 +157,8 @@ TEST(PairList, ClampedPairsOfOneLayerAreLeftOut) {
   EXPECT_EQ(list_pairs(l), brute_force_pairs(c.p, c.bonds, opt));
   EXPECT_EQ(list_pairs(l), expected_pairs(c.p, c.bonds, opt));
   for (std::size_t k = 0; k < l.size(); ++k) {
-    EXPECT_FALSE(c.p.family[l.first[k]] == Family::bottom && c.p.family[l.second[k]] == Family::bottom);
+    EXPECT_FALSE(c.p.family[l.first[k]] == Family::bottom &&
+                 c.p.family[l.second[k]] == Family::bottom);
   }
   // Without the option every pair is in.
   const PairListOptions all{0.1, false};
@@ -182,6 +184,40 @@ TEST(PairList, PairsAcrossTheTwoClampedLayersAreKept) {
   PairList l;
   build_pair_list(l, p, bonds, bond_offsets(bonds, p.size()), opt);
   EXPECT_EQ(list_pairs(l), (PairSet{{0, 1}}));
+}
+
+TEST(PairList, ThresholdMarksTheIntactBondsOnly) {
+  // A listed pair carries its bond's Griffith threshold while the bond is
+  // intact, and kNoBond otherwise (no bond, or a broken one): the pair kernel
+  // reads that one array as both the flag and the threshold.
+  Cloud c = make_cloud(8);
+  for (std::size_t b = 2; b < c.bonds.size(); b += 5) c.bonds[b].intact = false;
+  std::vector<double> threshold(c.bonds.size());
+  for (std::size_t b = 0; b < c.bonds.size(); ++b) threshold[b] = 1e-3 * static_cast<double>(b + 1);
+  const PairListOptions opt{0.1, true};
+  PairList l;
+  build_pair_list(l, c.p, c.bonds, bond_offsets(c.bonds, c.p.size()), opt, threshold);
+  int bonded = 0, unbonded = 0;
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    if (l.bond[k] >= 0) {
+      const auto b = static_cast<std::size_t>(l.bond[k]);
+      ASSERT_TRUE(c.bonds[b].intact) << k;  // only intact bonds are listed as bonds
+      EXPECT_EQ(l.threshold[k], threshold[b]) << k;
+      EXPECT_TRUE(l.bonded(k));
+      ++bonded;
+    } else {
+      EXPECT_EQ(l.threshold[k], kNoBond) << k;
+      EXPECT_FALSE(l.bonded(k));
+      ++unbonded;
+    }
+  }
+  EXPECT_GT(bonded, 50);
+  EXPECT_GT(unbonded, 50);
+  // Without thresholds, an intact bond is listed with threshold 0 (still bonded).
+  build_pair_list(l, c.p, c.bonds, bond_offsets(c.bonds, c.p.size()), opt);
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    EXPECT_EQ(l.threshold[k], l.bond[k] >= 0 ? 0.0 : kNoBond) << k;
+  }
 }
 
 TEST(PairList, SameListForOneAndTwoThreads) {
@@ -231,7 +267,8 @@ TEST(PairList, ContactHistorySurvivesARebuild) {
     const auto it = std::lower_bound(tagged.begin(), tagged.end(), key,
                                      [](const auto& a, const auto& b) { return a.first < b; });
     if (it != tagged.end() && it->first == key) {
-      EXPECT_EQ(l.s_c(k), it->second) << key.first << "," << key.second;  // carried over bit for bit
+      EXPECT_EQ(l.s_c(k), it->second)
+          << key.first << "," << key.second;  // carried over bit for bit
       ++kept;
     } else {
       EXPECT_EQ(l.s_c(k), Vec3{});  // a new pair starts without history
