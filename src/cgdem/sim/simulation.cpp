@@ -7,6 +7,8 @@
 #include <array>
 #include <cmath>
 #include <numbers>
+#include <type_traits>
+#include <utility>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
@@ -75,6 +77,117 @@ void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
   }
   std::sort(bonds.begin(), bonds.end(),
             [](const Bond& x, const Bond& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+}
+
+/// The particle arrays finish_range works on, as flat arrays of doubles
+/// (x, y, z of particle i at 3i, 3i+1, 3i+2).
+struct FinishArrays {
+  double *x, *v, *w, *f, *t, *u;
+  const double *x0, *ref, *m, *I, *d;
+  const Family* fam;
+};
+
+/// Particles [lo, hi): what Simulation::finish_step documents, in one SIMD
+/// loop. The branches on the family are selects between values computed with
+/// the same operations as the scalar code, so every particle gets the bits it
+/// would get there. Returns the largest squared move since the list was built
+/// (kNext), else 0.
+template <bool kTorques, bool kKick, bool kNext>
+double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, double h, double dt,
+                    double lift, double v_load) noexcept {
+  double* __restrict x = a.x;
+  double* __restrict v = a.v;
+  double* __restrict w = a.w;
+  double* __restrict f = a.f;
+  double* __restrict t = a.t;
+  double* __restrict u = a.u;
+  const double* __restrict x0 = a.x0;
+  const double* __restrict ref = a.ref;
+  const double* __restrict m = a.m;
+  const double* __restrict I = a.I;
+  const double* __restrict d = a.d;
+  const Family* __restrict fam = a.fam;
+  double moved2 = 0.0;
+#pragma omp simd reduction(max : moved2)
+  for (std::size_t i = lo; i < hi; ++i) {
+    const double hd = 0.5 * d[i];
+    double tx = t[3 * i + 0];
+    double ty = t[3 * i + 1];
+    double tz = t[3 * i + 2];
+    if constexpr (kTorques) {
+      tx = tx * hd;
+      ty = ty * hd;
+      tz = tz * hd;
+    }
+    const bool free = fam[i] == Family::free;
+    const bool bottom = fam[i] == Family::bottom;
+    const double fx = f[3 * i + 0];
+    const double fy = f[3 * i + 1];
+    const double fz = f[3 * i + 2];
+    const double km = h / m[i];
+    const double ki = h / I[i];
+    double vx = v[3 * i + 0];
+    double vy = v[3 * i + 1];
+    double vz = v[3 * i + 2];
+    double wx = w[3 * i + 0];
+    double wy = w[3 * i + 1];
+    double wz = w[3 * i + 2];
+    if constexpr (kKick) {  // the second half kick, free particles only
+      vx = free ? vx + km * fx : vx;
+      vy = free ? vy + km * fy : vy;
+      vz = free ? vz + km * fz : vz;
+      wx = free ? wx + ki * tx : wx;
+      wy = free ? wy + ki * ty : wy;
+      wz = free ? wz + ki * tz : wz;
+    }
+    if constexpr (kNext) {
+      // Free: the first half kick and the drift; clamped: the layer's motion.
+      const double kvx = vx + km * fx;
+      const double kvy = vy + km * fy;
+      const double kvz = vz + km * fz;
+      vx = free ? kvx : 0.0;
+      vy = free ? kvy : 0.0;
+      vz = free ? kvz : (bottom ? v_load : 0.0);
+      wx = free ? wx + ki * tx : 0.0;
+      wy = free ? wy + ki * ty : 0.0;
+      wz = free ? wz + ki * tz : 0.0;
+      const double xx = free ? x[3 * i + 0] + dt * vx : x0[3 * i + 0];
+      const double xy = free ? x[3 * i + 1] + dt * vy : x0[3 * i + 1];
+      const double xz =
+          free ? x[3 * i + 2] + dt * vz : (bottom ? x0[3 * i + 2] + lift : x0[3 * i + 2]);
+      x[3 * i + 0] = xx;
+      x[3 * i + 1] = xy;
+      x[3 * i + 2] = xz;
+      u[3 * i + 0] = wx * hd;
+      u[3 * i + 1] = wy * hd;
+      u[3 * i + 2] = wz * hd;
+      // The forces of the next step start from zero.
+      f[3 * i + 0] = 0.0;
+      f[3 * i + 1] = 0.0;
+      f[3 * i + 2] = 0.0;
+      t[3 * i + 0] = 0.0;
+      t[3 * i + 1] = 0.0;
+      t[3 * i + 2] = 0.0;
+      const double dx = xx - ref[3 * i + 0];
+      const double dy = xy - ref[3 * i + 1];
+      const double dz = xz - ref[3 * i + 2];
+      const double m2 = dx * dx + dy * dy + dz * dz;
+      moved2 = moved2 < m2 ? m2 : moved2;
+    } else if constexpr (kTorques) {
+      t[3 * i + 0] = tx;
+      t[3 * i + 1] = ty;
+      t[3 * i + 2] = tz;
+    }
+    if constexpr (kKick || kNext) {
+      v[3 * i + 0] = vx;
+      v[3 * i + 1] = vy;
+      v[3 * i + 2] = vz;
+      w[3 * i + 0] = wx;
+      w[3 * i + 1] = wy;
+      w[3 * i + 2] = wz;
+    }
+  }
+  return moved2;
 }
 
 }  // namespace
@@ -208,7 +321,8 @@ double Simulation::finish_step(unsigned what) {
   // kernel uses (kNextStep). Each thread does the particles whose forces it
   // sums (the same split as compute_forces), so a particle's data stay in
   // one core's cache. The operations of each particle are those of separate
-  // passes, in the same order.
+  // passes, in the same order, in one SIMD loop (finish_range) with the
+  // platens' forces, when there are platens, in a pass before it.
   const bool torques = (what & kTorques) != 0;
   const bool kick = (what & kSecondKick) != 0;
   const bool next = (what & kNextStep) != 0;
@@ -216,59 +330,48 @@ double Simulation::finish_step(unsigned what) {
   const double t1 = static_cast<double>(step_ + 1) * dt_;  // the next step: t = n dt
   const double lift = loading_.displacement(t1);
   const double v_load = loading_.velocity;
+  const double dt = dt_;
   const bool platens = loading_.ends == EndRule::platens;
-  Vec3* x = p_.position.data();
-  Vec3* v = p_.velocity.data();
-  Vec3* w = p_.omega.data();
+  const auto flat = [](auto* vec3s) {  // Vec3 arrays as flat arrays of doubles
+    using D = std::conditional_t<std::is_const_v<std::remove_pointer_t<decltype(vec3s)>>,
+                                 const double*, double*>;
+    return reinterpret_cast<D>(vec3s);
+  };
+  const FinishArrays arrays{flat(p_.position.data()),
+                            flat(p_.velocity.data()),
+                            flat(p_.omega.data()),
+                            flat(p_.force.data()),
+                            flat(p_.torque.data()),
+                            flat(spin_.data()),
+                            flat(std::as_const(p_.position0).data()),
+                            flat(std::as_const(list_.reference).data()),
+                            p_.mass.data(),
+                            p_.inertia.data(),
+                            p_.diameter.data(),
+                            p_.family.data()};
+  using Range = double (*)(const FinishArrays&, std::size_t, std::size_t, double, double, double,
+                           double) noexcept;
+  static constexpr Range kRange[8] = {
+      finish_range<false, false, false>, finish_range<true, false, false>,
+      finish_range<false, true, false>,  finish_range<true, true, false>,
+      finish_range<false, false, true>,  finish_range<true, false, true>,
+      finish_range<false, true, true>,   finish_range<true, true, true>};
+  const Range range_fn = kRange[(torques ? 1 : 0) | (kick ? 2 : 0) | (next ? 4 : 0)];
   Vec3* f = p_.force.data();
-  Vec3* t = p_.torque.data();
-  const Vec3* x0 = p_.position0.data();
-  const double* m = p_.mass.data();
-  const double* I = p_.inertia.data();
-  const Family* fam = p_.family.data();
-  const double* d = p_.diameter.data();
-  Vec3* u = spin_.data();
   const int nthreads = omp_get_max_threads();
   ensure_partition(nthreads);
-  const Vec3* ref = list_.reference.data();
   double moved2 = 0.0;
 #pragma omp parallel num_threads(nthreads) reduction(max : moved2)
   {
     const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    for (std::size_t i = range_[tid]; i < range_[tid + 1]; ++i) {
-      if (torques) {
-        t[i] = (0.5 * d[i]) * t[i];
-        if (platens) platen_forces(i, f[i]);
-      }
-      if (kick && fam[i] == Family::free) {
-        v[i] += (h / m[i]) * f[i];
-        w[i] += (h / I[i]) * t[i];
-      }
-      if (!next) continue;
-      switch (fam[i]) {
-        case Family::free:
-          v[i] += (h / m[i]) * f[i];
-          w[i] += (h / I[i]) * t[i];
-          x[i] += dt_ * v[i];
-          break;
-        case Family::bottom:
-          x[i] = {x0[i].x, x0[i].y, x0[i].z + lift};
-          v[i] = {0.0, 0.0, v_load};
-          w[i] = {};
-          break;
-        case Family::top:
-          x[i] = x0[i];
-          v[i] = {};
-          w[i] = {};
-          break;
-      }
-      u[i] = (0.5 * d[i]) * w[i];
-      moved2 = std::max(moved2, norm2(x[i] - ref[i]));
-      // The forces of the next step start from zero; zeroed here, while the
-      // particle is in cache, rather than in a pass of their own.
-      f[i] = {};
-      t[i] = {};
+    const std::size_t lo = range_[tid];
+    const std::size_t hi = range_[tid + 1];
+    // The platens act on the force before the kicks (a pass of their own:
+    // they read only the particle's own position and velocity).
+    if (torques && platens) {
+      for (std::size_t i = lo; i < hi; ++i) platen_forces(i, f[i]);
     }
+    moved2 = range_fn(arrays, lo, hi, h, dt, lift, v_load);
   }
   return moved2;
 }
