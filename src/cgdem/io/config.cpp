@@ -94,6 +94,11 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 
 #define CGDEM_NUMBER(field) \
   [](Config& c, const Value& v) { c.field = v.number; }, [](const Config& c) { return num(c.field); }
+// A key that takes the two values of an enum, by their option_name (first: the default's).
+#define CGDEM_CHOICE(field, first, second)                                                   \
+  {option_name(first), option_name(second)},                                                 \
+      [](Config& c, const Value& v) { c.field = v.text == option_name(second) ? second : first; }, \
+      [](const Config& c) { return toml_string(option_name(c.field)); }
 
 const std::vector<KeySpec>& schema() {
   static const std::vector<KeySpec> table = {
@@ -163,12 +168,7 @@ const std::vector<KeySpec>& schema() {
       {"bond.cap_height", Kind::choice, Dimension::dimensionless, "\"mean-diameter\"",
        "Diameter that sets w, the cap height under a bond: \"mean-diameter\" (D = 1, MODEL.md "
        "Decision) or \"pair-mean\" ((D_i + D_j)/2).",
-       {}, {"mean-diameter", "pair-mean"},
-       [](Config& c, const Value& v) {
-         c.bond.cap_height = v.text == "pair-mean" ? CapHeightRule::pair_mean
-                                                   : CapHeightRule::mean_diameter;
-       },
-       [](const Config& c) { return toml_string(option_name(c.bond.cap_height)); }},
+       {}, CGDEM_CHOICE(bond.cap_height, CapHeightRule::mean_diameter, CapHeightRule::pair_mean)},
       {"bond.shear_in_contact", Kind::choice, Dimension::dimensionless, "\"spring\"",
        "The bond's tangential spring while its beads overlap: \"spring\" (it acts beside the "
        "glass contact, energy-consistent) or \"none\" (MODEL.md section 3 as written: silent "
@@ -198,11 +198,7 @@ const std::vector<KeySpec>& schema() {
       {"sample.select", Kind::choice, Dimension::dimensionless, "\"centre\"",
        "Which particles the cylinder keeps: \"centre\" (centre inside, MODEL.md Decision) or "
        "\"entire\" (sphere entirely inside).",
-       {}, {"centre", "entire"},
-       [](Config& c, const Value& v) {
-         c.sample.select = v.text == "entire" ? SelectRule::entire : SelectRule::centre;
-       },
-       [](const Config& c) { return toml_string(option_name(c.sample.select)); }},
+       {}, CGDEM_CHOICE(sample.select, SelectRule::centre, SelectRule::entire)},
       {"sample.box_margin", Kind::number, Dimension::length, "1.0",
        "Margin between the cylinder and the side of the periodic packing box.",
        {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(sample.box_margin)},
@@ -231,11 +227,7 @@ const std::vector<KeySpec>& schema() {
       {"loading.ends", Kind::choice, Dimension::dimensionless, "\"clamped\"",
        "\"clamped\": rigid clamped layers (MODEL.md Decision); \"platens\": flat frictionless "
        "platens, no clamping.",
-       {}, {"clamped", "platens"},
-       [](Config& c, const Value& v) {
-         c.loading.ends = v.text == "platens" ? EndRule::platens : EndRule::clamped;
-       },
-       [](const Config& c) { return toml_string(option_name(c.loading.ends)); }},
+       {}, CGDEM_CHOICE(loading.ends, EndRule::clamped, EndRule::platens)},
       {"loading.clamp_depth", Kind::number, Dimension::length, "2.5",
        "Particles with centres within this distance of a face are clamped to it.",
        {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(loading.clamp_depth)},
@@ -259,11 +251,7 @@ const std::vector<KeySpec>& schema() {
        "Order of the particles (and of the force sums): \"morton\" (the reference) or "
        "\"slabs\" (faster on two threads and for large samples; the same physics with other "
        "round-off, see README).",
-       {}, {"morton", "slabs"},
-       [](Config& c, const Value& v) {
-         c.run.particle_order = v.text == "slabs" ? ParticleOrder::slabs : ParticleOrder::morton;
-       },
-       [](const Config& c) { return toml_string(option_name(c.run.particle_order)); }},
+       {}, CGDEM_CHOICE(run.particle_order, ParticleOrder::morton, ParticleOrder::slabs)},
       // [output] --------------------------------------------------------------
       {"output.series_interval", Kind::number, Dimension::dimensionless, "1e-4",
        "Strain between rows of series.csv.", {0, 1, true, "must lie in (0, 1]"}, {},
@@ -285,6 +273,7 @@ const std::vector<KeySpec>& schema() {
 }
 
 #undef CGDEM_NUMBER
+#undef CGDEM_CHOICE
 
 std::string_view section_of(std::string_view key) { return key.substr(0, key.find('.')); }
 std::string_view name_of(std::string_view key) { return key.substr(key.find('.') + 1); }
