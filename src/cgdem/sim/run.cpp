@@ -177,9 +177,9 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     // index.csv is rewritten whole, from the snapshots written so far.
     std::string index = "index,step,strain,file\n";
     for (std::uint64_t k = 0; k <= d.next_snapshot; ++k) {
-      index += fmt::format(
-          "{},{},{:.10g},snap_{:04d}.npy\n", k, step_at_strain(sim, snaps[k]),
-          sim.loading().strain(static_cast<double>(step_at_strain(sim, snaps[k])) * sim.dt()), k);
+      const std::uint64_t at = step_at_strain(sim, snaps[k]);
+      index += fmt::format("{},{},{:.10g},snap_{:04d}.npy\n", k, at,
+                           sim.loading().strain(static_cast<double>(at) * sim.dt()), k);
     }
     write_file_atomic(snap_dir / "index.csv", index);
     ++d.next_snapshot;

@@ -30,8 +30,11 @@ void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
   const std::size_t n = p.size();
   if (n == 0) return;
   Vec3 lo = p.position[0];
-  for (const auto& r : p.position)
+  Vec3 hi = lo;
+  for (const auto& r : p.position) {
     lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
+    hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
+  }
   auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
     v &= 0x1fffff;
     v = (v | v << 32) & 0x1f00000000ffffULL;
@@ -41,9 +44,6 @@ void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
     v = (v | v << 2) & 0x1249249249249249ULL;
     return v;
   };
-  Vec3 hi = lo;
-  for (const auto& r : p.position)
-    hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
   // Slabs: the axes from the longest extent to the shortest (ties: z, y, x).
   const Vec3 e = hi - lo;
   const std::array<double, 3> ext{e.x, e.y, e.z};
