@@ -130,8 +130,8 @@ TEST(Consistency, SlabOrderIsAlsoThreadIndependent) {
 }
 
 TEST(Consistency, AdvanceEqualsSingleSteps) {
-  // advance(n) kicks and moves each particle for the next step inside the
-  // force loop; the state and the breaks must be those of n calls of step(),
+  // advance(n) does the end of one step and the start of the next in one pass
+  // over the particles; the state and the breaks must be those of n calls of step(),
   // on one thread and on several, with clamped layers and with platens.
   constexpr int kSteps = 4000;
   for (const std::string ends : {"clamped", "platens"}) {
