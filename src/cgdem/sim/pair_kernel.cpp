@@ -152,12 +152,10 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
   for (std::size_t q = 0; q < m; ++q) {
     const bool active = second64[q] < j_limit;
     const bool had_bond = thr[q] >= 0.0;
-    const bool far = ofar[q] != 0.0;
     const double nx = onx[q];
     const double ny = ony[q];
     const double nz = onz[q];
     const double gap = ogap[q];
-    const double vn = ovn[q];
     const double vtx = ovtx[q];
     const double vty = ovty[q];
     const double vtz = ovtz[q];
@@ -263,6 +261,12 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
 // slipped), the cap and the slip rule, then the forces as in the loop.
 void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t k0, std::size_t m,
                 PairBlock& out) noexcept {
+  // Most blocks have no such lane: one vector test over the flags (0 or 1)
+  // spares them the scalar scan.
+  double slips = 0.0;
+#pragma omp simd reduction(+ : slips)
+  for (std::size_t q = 0; q < m; ++q) slips += out.slip[q];
+  if (slips == 0.0) return;
   for (std::size_t q = 0; q < m; ++q) {
     if (out.slip[q] == 0.0) continue;
     const std::size_t k = k0 + q;

@@ -534,6 +534,20 @@ void Simulation::compute_forces() {
         prefetch_block(data, k0 + n_blk,
                        std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), f, t);
       evaluate_block(law, data, k0, n_blk, kAll, blk);
+      // The flags are 0 or 1: their sums count the block's contacts and breaks.
+      double touches = 0.0;
+      double breaks = 0.0;
+#pragma omp simd reduction(+ : touches, breaks)
+      for (std::uint32_t q = 0; q < n_blk; ++q) {
+        touches += blk.touch[q];
+        breaks += blk.broke[q];
+      }
+      touching += static_cast<std::size_t>(touches);
+      if (breaks != 0.0) {
+        for (std::uint32_t q = 0; q < n_blk; ++q) {
+          if (blk.broke[q] != 0.0) my_breaks.push_back(k0 + q);
+        }
+      }
       for (std::uint32_t q = 0; q < n_blk; ++q) {
         const std::uint32_t k = k0 + q;
         const std::uint32_t i = first[k];
@@ -545,8 +559,6 @@ void Simulation::compute_forces() {
           fi = f[i];
           ti = t[i];
         }
-        touching += blk.touch[q] != 0.0 ? 1 : 0;
-        if (blk.broke[q] != 0.0) my_breaks.push_back(k);
         const Vec3 force{blk.fx[q], blk.fy[q], blk.fz[q]};
         const Vec3 lever{blk.lx[q], blk.ly[q], blk.lz[q]};
         fi += force;
