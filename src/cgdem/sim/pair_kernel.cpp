@@ -102,9 +102,13 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
   double* __restrict os1y = out.s1y;
   double* __restrict os1z = out.s1z;
   double* __restrict obonded = out.bonded;
+  double* __restrict oc1x = out.c1x;
+  double* __restrict oc1y = out.c1y;
+  double* __restrict oc1z = out.c1z;
 
   // Three loops over the block, each over all its pairs: (1) geometry and
-  // relative velocity, (2) the bond, (3) the contact and the forces. The
+  // relative velocity, (2) the two springs (the bond's with its Griffith
+  // rule, and the contact's), (3) the contact and the forces. The
   // work of one pair is a long chain of dependent square roots and
   // divisions; in one loop, one pair's body fills the processor's window of
   // instructions and the chains of successive pairs hardly overlap. A short
@@ -179,6 +183,13 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     os1x[q] = s1.x;
     os1y[q] = s1.y;
     os1z[q] = s1.z;
+    // The contact's spring s_c, rotated and advanced the same way (an
+    // independent chain of a division and a square root beside the bond's;
+    // it is used, or forgotten, in (3)).
+    const Lane3 c1 = spring_advanced({scx[q], scy[q], scz[q]}, nx, ny, nz, vtx, vty, vtz, dt);
+    oc1x[q] = c1.x;
+    oc1y[q] = c1.y;
+    oc1z[q] = c1.z;
     obonded[q] = bonded ? 1.0 : 0.0;
     obroke[q] = update & breaks ? 1.0 : 0.0;
   }
@@ -203,7 +214,7 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double c0x = scx[q];
     const double c0y = scy[q];
     const double c0z = scz[q];
-    const Lane3 c1 = spring_advanced({c0x, c0y, c0z}, nx, ny, nz, vtx, vty, vtz, dt);
+    const Lane3 c1{oc1x[q], oc1y[q], oc1z[q]};
     const double cfn = ((-kn_c) * gap - zeta_c * vn) + (bonded ? kn_b * delta0[q] : 0.0);
     const double trial_x = c1.x * (-kt_c) - vtx * zeta_c;
     const double trial_y = c1.y * (-kt_c) - vty * zeta_c;

@@ -2,12 +2,12 @@
 /// \file pair_kernel.hpp
 /// The pair interaction of law/pair_interaction.hpp evaluated a block of
 /// listed pairs at a time, in three SIMD loops over the block: geometry and
-/// relative velocity; the bond (tangent-plane rotation of s_b, its increment,
-/// the Griffith rule); the glass contact (tangent-plane rotation of s_c, the
-/// Coulomb cap and slip rule) and the forces. Every lane takes every path (the
-/// branches of the reference become selects), so the compiler vectorises the
-/// loops; particle data are gathered by index, per-pair data read with vector
-/// loads.
+/// relative velocity; the springs (tangent-plane rotation of s_b and its
+/// increment, the Griffith rule; the same rotation and increment of s_c);
+/// the glass contact (the Coulomb cap and slip rule) and the forces. Every
+/// lane takes every path (the branches of the reference become selects), so
+/// the compiler vectorises the loops; particle data are gathered by index,
+/// per-pair data read with vector loads.
 ///
 /// Each lane performs the reference's operations in the reference's order,
 /// and IEEE arithmetic gives the same bits in a vector lane as in a scalar
@@ -62,9 +62,11 @@ struct PairBlock {
   alignas(64) double nx[kSize], ny[kSize], nz[kSize], fn[kSize];
   alignas(64) double vtx[kSize], vty[kSize], vtz[kSize];
   // Handed from one of the kernel's loops to the next: gap, v_n, 1 where the
-  // pair is apart and unbonded; the advanced s_b and 1 where the bond holds.
+  // pair is apart and unbonded; the advanced s_b, 1 where the bond holds, and
+  // the advanced s_c.
   alignas(64) double gap[kSize], vn[kSize], far[kSize];
   alignas(64) double s1x[kSize], s1y[kSize], s1z[kSize], bonded[kSize];
+  alignas(64) double c1x[kSize], c1y[kSize], c1z[kSize];
 };
 
 /// The pairs [k0, k0 + m), m <= PairBlock::kSize, evaluated as
