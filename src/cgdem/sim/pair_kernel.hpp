@@ -78,7 +78,8 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
 
 /// Asks the cache for what evaluate_block(p, k0, m) will read: the per-pair
 /// arrays and the data of the second partners (x, v, u, and the force and
-/// lever sums `f`, `t` they are added to). No effect on any result.
+/// lever sums `f`, `t` they are added to; not with `f` null, for particle
+/// arrays that stay in cache). No effect on any result.
 void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const Vec3* f,
                     const Vec3* t) noexcept;
 

@@ -483,6 +483,15 @@ void Simulation::compute_forces() {
   Vec3* t = p_.torque.data();
   const Vec3* u = spin_.data();
   const PairKernelData data = kernel_data(list_, x, v, u);
+  // The second partners' data are prefetched only when the arrays the kernel
+  // gathers from (x, v, u, f, t) outgrow the caches: while they fit, the
+  // prefetches cost more than they save. Measured on the 2-core machine of
+  // bench/ (bench/ab.sh), without them: 1.01-1.06x at 1e4 particles, 1.02x
+  // at 2e4; 0.96x at 3.5e4, 0.74x at 6e4, 0.76x at 1e5.
+  constexpr std::size_t kPrefetchFromBytes = std::size_t{3} << 20;
+  const bool fetch_particles = p_.size() * 5 * sizeof(Vec3) > kPrefetchFromBytes;
+  Vec3* f_fetch = fetch_particles ? f : nullptr;
+  Vec3* t_fetch = fetch_particles ? t : nullptr;
   const PairInteraction law = law_;
   std::size_t touching = 0;
   if (thread_breaks_.size() < static_cast<std::size_t>(nthreads)) {
@@ -508,7 +517,8 @@ void Simulation::compute_forces() {
       const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
       if (e0 + n_blk < ghost.size())
         prefetch_block(ghost_data, e0 + n_blk,
-                       std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), f, t);
+                       std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), f_fetch,
+                       t_fetch);
       evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
       for (std::size_t q = 0; q < n_blk; ++q) {
         const std::uint32_t j = ghost.second[e0 + q];
@@ -532,7 +542,8 @@ void Simulation::compute_forces() {
       // them coming) and its per-pair arrays are many streams at once.
       if (k0 + n_blk < k_end)
         prefetch_block(data, k0 + n_blk,
-                       std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), f, t);
+                       std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), f_fetch,
+                       t_fetch);
       evaluate_block(law, data, k0, n_blk, kAll, blk);
       // The flags are 0 or 1: their sums count the block's contacts and breaks.
       double touches = 0.0;
