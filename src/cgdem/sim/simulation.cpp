@@ -483,13 +483,16 @@ void Simulation::compute_forces() {
   Vec3* t = p_.torque.data();
   const Vec3* u = spin_.data();
   const PairKernelData data = kernel_data(list_, x, v, u);
-  // The second partners' data are prefetched only when the arrays the kernel
-  // gathers from (x, v, u, f, t) outgrow the caches: while they fit, the
-  // prefetches cost more than they save. Measured on the 2-core machine of
-  // bench/ (bench/ab.sh), without them: 1.01-1.06x at 1e4 particles, 1.02x
-  // at 2e4; 0.96x at 3.5e4, 0.74x at 6e4, 0.76x at 1e5.
+  // The second partners' data are prefetched when the arrays the kernel
+  // gathers from (x, v, u, f, t) outgrow the caches, or with several threads
+  // (some second partners are then particles of another thread, which its
+  // core writes every step: a miss each time). On one thread while they fit,
+  // the prefetches cost more than they save. Measured on the 2-core machine
+  // of bench/ (bench/ab.sh), without them: on one thread 1.01-1.06x at 1e4
+  // particles, 1.02x at 2e4, 0.96x at 3.5e4, 0.74x at 6e4, 0.76x at 1e5; on
+  // two threads 0.89x at 1e4.
   constexpr std::size_t kPrefetchFromBytes = std::size_t{3} << 20;
-  const bool fetch_particles = p_.size() * 5 * sizeof(Vec3) > kPrefetchFromBytes;
+  const bool fetch_particles = nthreads > 1 || p_.size() * 5 * sizeof(Vec3) > kPrefetchFromBytes;
   Vec3* f_fetch = fetch_particles ? f : nullptr;
   Vec3* t_fetch = fetch_particles ? t : nullptr;
   const PairInteraction law = law_;
