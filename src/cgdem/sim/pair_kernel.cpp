@@ -335,16 +335,15 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
   slip_fixup(law, p, k0, m, out);
 }
 
-void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const Vec3* f,
-                    const Vec3* t) noexcept {
-  if (f != nullptr) {
+void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m,
+                    const PairSums* sums) noexcept {
+  if (sums != nullptr) {
     for (std::size_t k = k0; k < k0 + m; ++k) {
       const std::uint32_t j = p.second[k];
       __builtin_prefetch(&p.x[j]);
       __builtin_prefetch(&p.v[j]);
       __builtin_prefetch(&p.u[j]);
-      __builtin_prefetch(&f[j], 1);
-      __builtin_prefetch(&t[j], 1);
+      __builtin_prefetch(&sums[j], 1);
     }
   }
   constexpr std::size_t kPerLine = 64 / sizeof(double);

@@ -44,6 +44,13 @@ struct PairKernelData {
   double* sc_z = nullptr;
 };
 
+/// The force and torque-lever sums of one particle in one cache line: the
+/// force at v[0..2], the lever at v[3..5], v[6..7] zero. A pair's six numbers
+/// are added to it with one vector operation.
+struct alignas(64) PairSums {
+  double v[8];
+};
+
 /// The kernel's view of a whole pair list, reading the particle arrays `x`,
 /// `v` and `u` = (D/2) w.
 [[nodiscard]] PairKernelData kernel_data(PairList& list, const Vec3* x, const Vec3* v,
@@ -77,11 +84,11 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
                     std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept;
 
 /// Asks the cache for what evaluate_block(p, k0, m) will read: the per-pair
-/// arrays and the data of the second partners (x, v, u, and the force and
-/// lever sums `f`, `t` they are added to; not with `f` null, for particle
-/// arrays that stay in cache). No effect on any result.
-void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const Vec3* f,
-                    const Vec3* t) noexcept;
+/// arrays and the data of the second partners (x, v, u, and the sums they
+/// are added to; not with `sums` null, for particle arrays that stay in
+/// cache). No effect on any result.
+void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m,
+                    const PairSums* sums) noexcept;
 
 /// A compact copy of some listed pairs (a thread's ghosts: the cross pairs of
 /// earlier threads), in the layout the kernel reads, so that pairs scattered

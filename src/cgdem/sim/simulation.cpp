@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstring>
 #include <numbers>
 #include <type_traits>
 #include <utility>
@@ -80,9 +81,9 @@ void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
 }
 
 /// The particle arrays finish_range works on, as flat arrays of doubles
-/// (x, y, z of particle i at 3i, 3i+1, 3i+2).
+/// (x, y, z of particle i at 3i, 3i+1, 3i+2; its PairSums at 8i .. 8i+7).
 struct FinishArrays {
-  double *x, *v, *w, *f, *t, *u;
+  double *x, *v, *w, *s, *u;  // s: the PairSums of each particle, 8 doubles apart
   const double *x0, *ref, *m, *I, *d;
   const Family* fam;
 };
@@ -98,8 +99,8 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
   double* __restrict x = a.x;
   double* __restrict v = a.v;
   double* __restrict w = a.w;
-  double* __restrict f = a.f;
-  double* __restrict t = a.t;
+  double* __restrict f = a.s;      // force at 8i .. 8i+2
+  double* __restrict t = a.s + 3;  // lever, then torque, at 8i+3 .. 8i+5
   double* __restrict u = a.u;
   const double* __restrict x0 = a.x0;
   const double* __restrict ref = a.ref;
@@ -111,9 +112,9 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
 #pragma omp simd reduction(max : moved2)
   for (std::size_t i = lo; i < hi; ++i) {
     const double hd = 0.5 * d[i];
-    double tx = t[3 * i + 0];
-    double ty = t[3 * i + 1];
-    double tz = t[3 * i + 2];
+    double tx = t[8 * i + 0];
+    double ty = t[8 * i + 1];
+    double tz = t[8 * i + 2];
     if constexpr (kTorques) {
       tx = tx * hd;
       ty = ty * hd;
@@ -121,9 +122,9 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
     }
     const bool free = fam[i] == Family::free;
     const bool bottom = fam[i] == Family::bottom;
-    const double fx = f[3 * i + 0];
-    const double fy = f[3 * i + 1];
-    const double fz = f[3 * i + 2];
+    const double fx = f[8 * i + 0];
+    const double fy = f[8 * i + 1];
+    const double fz = f[8 * i + 2];
     const double km = h / m[i];
     const double ki = h / I[i];
     double vx = v[3 * i + 0];
@@ -162,21 +163,21 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       u[3 * i + 1] = wy * hd;
       u[3 * i + 2] = wz * hd;
       // The forces of the next step start from zero.
-      f[3 * i + 0] = 0.0;
-      f[3 * i + 1] = 0.0;
-      f[3 * i + 2] = 0.0;
-      t[3 * i + 0] = 0.0;
-      t[3 * i + 1] = 0.0;
-      t[3 * i + 2] = 0.0;
+      f[8 * i + 0] = 0.0;
+      f[8 * i + 1] = 0.0;
+      f[8 * i + 2] = 0.0;
+      t[8 * i + 0] = 0.0;
+      t[8 * i + 1] = 0.0;
+      t[8 * i + 2] = 0.0;
       const double dx = xx - ref[3 * i + 0];
       const double dy = xy - ref[3 * i + 1];
       const double dz = xz - ref[3 * i + 2];
       const double m2 = dx * dx + dy * dy + dz * dz;
       moved2 = moved2 < m2 ? m2 : moved2;
     } else if constexpr (kTorques) {
-      t[3 * i + 0] = tx;
-      t[3 * i + 1] = ty;
-      t[3 * i + 2] = tz;
+      t[8 * i + 0] = tx;
+      t[8 * i + 1] = ty;
+      t[8 * i + 2] = tz;
     }
     if constexpr (kKick || kNext) {
       v[3 * i + 0] = vx;
@@ -261,6 +262,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   thread_breaks_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   spin_.resize(p_.size());
   update_spin();
+  load_sums();
   rebuild_pairs();
   compute_forces();
   finish_step(kTorques);
@@ -271,6 +273,23 @@ void Simulation::rebuild_pairs() {
   sync_bonds();  // the list being replaced holds the latest bond state
   build_pair_list(list_, p_, bonds_, bond_offset_, list_options_, threshold_);
   bonds_edited_ = false;
+}
+
+void Simulation::load_sums() {
+  sums_.resize(p_.size());
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const Vec3& f = p_.force[i];
+    const Vec3& t = p_.torque[i];
+    sums_[i] = {{f.x, f.y, f.z, t.x, t.y, t.z, 0.0, 0.0}};
+  }
+}
+
+void Simulation::store_sums() {
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const double* v = sums_[i].v;
+    p_.force[i] = {v[0], v[1], v[2]};
+    p_.torque[i] = {v[3], v[4], v[5]};
+  }
 }
 
 void Simulation::update_spin() {
@@ -302,6 +321,7 @@ void Simulation::step() {
 void Simulation::advance(std::uint64_t n) {
   if (n == 0) return;
   if (bonds_edited_) rebuild_pairs();
+  load_sums();                             // the forces of the last step, as they are now
   double moved2 = finish_step(kNextStep);  // the first half kick and drift only
   const double half_skin = 0.5 * list_.skin;
   for (std::uint64_t s = 0; s < n; ++s) {
@@ -340,8 +360,7 @@ double Simulation::finish_step(unsigned what) {
   const FinishArrays arrays{flat(p_.position.data()),
                             flat(p_.velocity.data()),
                             flat(p_.omega.data()),
-                            flat(p_.force.data()),
-                            flat(p_.torque.data()),
+                            &sums_.data()->v[0],
                             flat(spin_.data()),
                             flat(std::as_const(p_.position0).data()),
                             flat(std::as_const(list_.reference).data()),
@@ -357,7 +376,7 @@ double Simulation::finish_step(unsigned what) {
       finish_range<false, false, true>,  finish_range<true, false, true>,
       finish_range<false, true, true>,   finish_range<true, true, true>};
   const Range range_fn = kRange[(torques ? 1 : 0) | (kick ? 2 : 0) | (next ? 4 : 0)];
-  Vec3* f = p_.force.data();
+  PairSums* sums = sums_.data();
   const int nthreads = omp_get_max_threads();
   ensure_partition(nthreads);
   double moved2 = 0.0;
@@ -369,10 +388,18 @@ double Simulation::finish_step(unsigned what) {
     // The platens act on the force before the kicks (a pass of their own:
     // they read only the particle's own position and velocity).
     if (torques && platens) {
-      for (std::size_t i = lo; i < hi; ++i) platen_forces(i, f[i]);
+      for (std::size_t i = lo; i < hi; ++i) {
+        double* v = sums[i].v;
+        Vec3 f{v[0], v[1], v[2]};
+        platen_forces(i, f);
+        v[0] = f.x;
+        v[1] = f.y;
+        v[2] = f.z;
+      }
     }
     moved2 = range_fn(arrays, lo, hi, h, dt, lift, v_load);
   }
+  if (!next) store_sums();  // the step's forces and torques, for observers
   return moved2;
 }
 
@@ -479,8 +506,7 @@ void Simulation::compute_forces() {
   const std::uint32_t* off = list_.offset.data();
   const Vec3* x = p_.position.data();
   Vec3* v = p_.velocity.data();
-  Vec3* f = p_.force.data();
-  Vec3* t = p_.torque.data();
+  PairSums* sums = sums_.data();
   const Vec3* u = spin_.data();
   const PairKernelData data = kernel_data(list_, x, v, u);
   // The second partners' data are prefetched when the arrays the kernel
@@ -493,8 +519,20 @@ void Simulation::compute_forces() {
   // two threads 0.89x at 1e4.
   constexpr std::size_t kPrefetchFromBytes = std::size_t{3} << 20;
   const bool fetch_particles = nthreads > 1 || p_.size() * 5 * sizeof(Vec3) > kPrefetchFromBytes;
-  Vec3* f_fetch = fetch_particles ? f : nullptr;
-  Vec3* t_fetch = fetch_particles ? t : nullptr;
+  const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
+  // A pair's six numbers (force, lever) go to its first particle's sums as
+  // they are and to its second's with these signs: -force, +lever (a + (-1) b
+  // is a - b, bit for bit, as x + 1 b is x + b).
+  // The sums as one vector of 8 doubles (GCC and Clang vector extensions:
+  // element by element, exactly the scalar operations, in one instruction).
+  using V8 = double __attribute__((vector_size(64)));
+  constexpr V8 kSecond = {-1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+  const auto load = [](const PairSums& p) {
+    V8 r;
+    std::memcpy(&r, p.v, sizeof r);
+    return r;
+  };
+  const auto store = [](PairSums& p, const V8& r) { std::memcpy(p.v, &r, sizeof r); };
   const PairInteraction law = law_;
   std::size_t touching = 0;
   if (thread_breaks_.size() < static_cast<std::size_t>(nthreads)) {
@@ -520,13 +558,14 @@ void Simulation::compute_forces() {
       const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
       if (e0 + n_blk < ghost.size())
         prefetch_block(ghost_data, e0 + n_blk,
-                       std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), f_fetch,
-                       t_fetch);
+                       std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk),
+                       sums_fetch);
       evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
       for (std::size_t q = 0; q < n_blk; ++q) {
-        const std::uint32_t j = ghost.second[e0 + q];
-        f[j] -= Vec3{blk.fx[q], blk.fy[q], blk.fz[q]};
-        t[j] += Vec3{blk.lx[q], blk.ly[q], blk.lz[q]};
+        const V8 pair = {blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q],
+                         blk.ly[q], blk.lz[q], 0.0,       0.0};
+        PairSums& sj = sums[ghost.second[e0 + q]];
+        store(sj, load(sj) + kSecond * pair);
       }
     }
     // 2. The own pairs in order, a block at a time. The pairs of one first
@@ -536,8 +575,7 @@ void Simulation::compute_forces() {
     //    and stored once. A cross pair's force goes to i only.
     const std::uint32_t k_end = off[hi];
     std::uint32_t run_i = lo;
-    Vec3 fi = lo < hi ? f[lo] : Vec3{};
-    Vec3 ti = lo < hi ? t[lo] : Vec3{};
+    V8 si = lo < hi ? load(sums[lo]) : V8{};
     for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
       const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
       // What the next block reads, fetched while this one is evaluated: its
@@ -545,8 +583,7 @@ void Simulation::compute_forces() {
       // them coming) and its per-pair arrays are many streams at once.
       if (k0 + n_blk < k_end)
         prefetch_block(data, k0 + n_blk,
-                       std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), f_fetch,
-                       t_fetch);
+                       std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), sums_fetch);
       evaluate_block(law, data, k0, n_blk, kAll, blk);
       // The flags are 0 or 1: their sums count the block's contacts and breaks.
       double touches = 0.0;
@@ -567,26 +604,17 @@ void Simulation::compute_forces() {
         const std::uint32_t i = first[k];
         const std::uint32_t j = second[k];
         if (i != run_i) {
-          f[run_i] = fi;
-          t[run_i] = ti;
+          store(sums[run_i], si);
           run_i = i;
-          fi = f[i];
-          ti = t[i];
+          si = load(sums[i]);
         }
-        const Vec3 force{blk.fx[q], blk.fy[q], blk.fz[q]};
-        const Vec3 lever{blk.lx[q], blk.ly[q], blk.lz[q]};
-        fi += force;
-        ti += lever;
-        if (j < hi) {
-          f[j] -= force;
-          t[j] += lever;
-        }
+        const V8 pair = {blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q],
+                         blk.ly[q], blk.lz[q], 0.0,       0.0};
+        si += pair;
+        if (j < hi) store(sums[j], load(sums[j]) + kSecond * pair);
       }
     }
-    if (lo < hi) {
-      f[run_i] = fi;
-      t[run_i] = ti;
-    }
+    if (lo < hi) store(sums[run_i], si);
     busy_[tid] += omp_get_wtime() - busy_from;
   }
   contacts_ = touching;

@@ -140,6 +140,11 @@ class Simulation {
   PairListOptions list_options_;
   PairList list_;
   std::vector<Vec3> spin_;  // (D_i / 2) w_i, set with w_i
+  // The force and lever sums while advance() runs (p_.force and p_.torque
+  // outside it): one cache line per particle for the ordered sums.
+  std::vector<PairSums> sums_;
+  void load_sums();   // p_.force, p_.torque -> sums_
+  void store_sums();  // sums_ -> p_.force, p_.torque
   std::vector<std::vector<std::uint32_t>> thread_breaks_;
   // The split of particles and pairs over threads (see compute_forces).
   std::vector<std::uint32_t> range_;
