@@ -516,7 +516,7 @@ void Simulation::compute_forces() {
   const Vec3* u = spin_.data();
   const PairKernelData data = kernel_data(list_, x, v, u);
   // The second partners' data are prefetched when the arrays the kernel
-  // gathers from (x, v, u, f, t) outgrow the caches, or with several threads
+  // gathers from (x, v, u and the sums) outgrow the caches, or with several threads
   // (some second partners are then particles of another thread, which its
   // core writes every step: a miss each time). On one thread while they fit,
   // the prefetches cost more than they save. Measured on the 2-core machine
@@ -524,7 +524,8 @@ void Simulation::compute_forces() {
   // particles, 1.02x at 2e4, 0.96x at 3.5e4, 0.74x at 6e4, 0.76x at 1e5; on
   // two threads 0.89x at 1e4.
   constexpr std::size_t kPrefetchFromBytes = std::size_t{3} << 20;
-  const bool fetch_particles = nthreads > 1 || p_.size() * 5 * sizeof(Vec3) > kPrefetchFromBytes;
+  const bool fetch_particles =
+      nthreads > 1 || p_.size() * (3 * sizeof(Vec3) + sizeof(PairSums)) > kPrefetchFromBytes;
   const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
   // A pair's six numbers (force, lever) go to its first particle's sums as
   // they are and to its second's with these signs: -force, +lever (a + (-1) b
