@@ -527,11 +527,11 @@ void Simulation::compute_forces() {
   const bool fetch_particles =
       nthreads > 1 || p_.size() * (3 * sizeof(Vec3) + sizeof(PairSums)) > kPrefetchFromBytes;
   const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
+  // The sums as one vector of 8 doubles (GCC and Clang vector extensions:
+  // element by element, exactly the scalar operations, in one instruction).
   // A pair's six numbers (force, lever) go to its first particle's sums as
   // they are and to its second's with these signs: -force, +lever (a + (-1) b
   // is a - b, bit for bit, as x + 1 b is x + b).
-  // The sums as one vector of 8 doubles (GCC and Clang vector extensions:
-  // element by element, exactly the scalar operations, in one instruction).
   using V8 = double __attribute__((vector_size(64)));
   constexpr V8 kSecond = {-1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
   const auto load = [](const PairSums& p) {
