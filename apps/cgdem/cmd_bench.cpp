@@ -26,6 +26,7 @@ void add_bench_command(CLI::App& app, int& status) {
     int warmup = 200;
     int repeat = 3;
     std::string sample;
+    bool phases = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
@@ -36,6 +37,8 @@ void add_bench_command(CLI::App& app, int& status) {
   cmd->add_option("--warmup", opts->warmup, "Untimed steps first");
   cmd->add_option("--repeat", opts->repeat, "Timed repeats (the median is reported)");
   cmd->add_option("--sample", opts->sample, "Use this sample directory instead of packing one");
+  cmd->add_flag("--phases", opts->phases,
+                "Also time each thread's phases of a step (adds two barriers a step)");
   cmd->callback([opts, &status] {
     const Config config = load_config(opts->config.file, opts->config.sets);
     if (opts->threads > 0) omp_set_num_threads(opts->threads);
@@ -44,6 +47,7 @@ void add_bench_command(CLI::App& app, int& status) {
                               : read_sample(opts->sample, config.material, config.bond);
     Simulation sim(sample, config);
     sim.advance(static_cast<std::uint64_t>(std::max(0, opts->warmup)));
+    if (opts->phases) sim.time_phases(true);
     std::vector<double> rates;
     for (int r = 0; r < std::max(1, opts->repeat); ++r) {
       const auto t0 = std::chrono::steady_clock::now();
@@ -68,6 +72,24 @@ void add_bench_command(CLI::App& app, int& status) {
     std::string shares;
     for (double x : sim.thread_shares()) shares += fmt::format(" {:.3f}", x);
     fmt::print("thread_shares:{}\n", shares.empty() ? " 1.000" : shares);
+    if (opts->phases && sim.timed_steps() > 0) {
+      // Microseconds per step; `other` is the rest of the step on that
+      // thread: starting and joining the parallel passes, the serial work.
+      const double per_step = 1e6 / static_cast<double>(sim.timed_steps());
+      const double step_us = sim.timed_seconds() * per_step;
+      fmt::print(
+          "phases_us_per_step: thread ghosts pairs wait_forces finish wait_finish other "
+          "(step {:.1f})\n",
+          step_us);
+      const auto& ph = sim.phase_times();
+      for (std::size_t t = 0; t < ph.size(); ++t) {
+        const auto& p = ph[t];
+        const double sum = p.ghosts + p.pairs + p.wait_forces + p.finish + p.wait_finish;
+        fmt::print("  {} {:.1f} {:.1f} {:.1f} {:.1f} {:.1f} {:.1f}\n", t, p.ghosts * per_step,
+                   p.pairs * per_step, p.wait_forces * per_step, p.finish * per_step,
+                   p.wait_finish * per_step, step_us - sum * per_step);
+      }
+    }
     // Peak resident memory of the whole process (sample preparation included).
     rusage use{};
     getrusage(RUSAGE_SELF, &use);

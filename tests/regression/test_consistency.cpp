@@ -113,6 +113,39 @@ TEST(Consistency, AnySplitOfTheWorkGivesTheSameBits) {
   }
 }
 
+TEST(Consistency, TimingThePhasesChangesNoBit) {
+  // cgdem bench --phases times each thread's passes (with a barrier after
+  // each): the state must be the one without timing, and the times must add
+  // up to no more than the wall time of the timed steps.
+  constexpr int kSteps = 3000;
+  const EngineState plain = run_steps(2, {}, kSteps, 1000);
+  omp_set_num_threads(2);
+  const Config config = test::small_config(
+      {"loading.velocity=2e-3", "loading.ends=\"clamped\"", "run.particle_order=\"morton\""});
+  Simulation sim(prepare_sample(config), config);
+  sim.time_phases(true);
+  std::vector<BreakEvent> breaks;
+  for (int k = 0; k < kSteps; k += 1000) {
+    sim.advance(1000);
+    for (const auto& e : sim.take_breaks()) breaks.push_back(e);
+  }
+  const Particles& p = sim.particles();
+  expect_same_state(
+      plain, {p.position, p.velocity, p.omega, p.force, sim.bonds(), sim.intact_bonds(), breaks});
+  EXPECT_EQ(sim.timed_steps(), static_cast<std::uint64_t>(kSteps));
+  ASSERT_EQ(sim.phase_times().size(), 2u);
+  for (const auto& t : sim.phase_times()) {
+    EXPECT_GT(t.pairs, 0.0);
+    EXPECT_GT(t.finish, 0.0);
+    EXPECT_GE(t.ghosts, 0.0);
+    EXPECT_GE(t.wait_forces, 0.0);
+    EXPECT_GE(t.wait_finish, 0.0);
+    EXPECT_LE(t.ghosts + t.pairs + t.wait_forces + t.finish + t.wait_finish, sim.timed_seconds());
+  }
+  // The second thread evaluates the cross pairs' ghosts; the first has none.
+  EXPECT_EQ(sim.phase_times()[0].ghosts < sim.phase_times()[1].ghosts, true);
+}
+
 TEST(Consistency, SlabOrderIsAlsoThreadIndependent) {
   // run.particle_order = "slabs" gives other round-off than the Morton order
   // (Regression.SlabOrderMatchesTheReference bounds the difference), but is

@@ -318,8 +318,16 @@ void Simulation::step() {
   advance(1);
 }
 
+void Simulation::time_phases(bool on) {
+  time_phases_ = on;
+  phase_.assign(static_cast<std::size_t>(omp_get_max_threads()), PhaseTimes{});
+  timed_steps_ = 0;
+  timed_seconds_ = 0.0;
+}
+
 void Simulation::advance(std::uint64_t n) {
   if (n == 0) return;
+  const double wall_from = omp_get_wtime();
   if (bonds_edited_) rebuild_pairs();
   load_sums();                             // the forces of the last step, as they are now
   double moved2 = finish_step(kNextStep);  // the first half kick and drift only
@@ -330,6 +338,10 @@ void Simulation::advance(std::uint64_t n) {
     if (moved2 > half_skin * half_skin) rebuild_pairs();
     compute_forces();
     moved2 = finish_step(kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0));
+  }
+  if (time_phases_) {
+    timed_steps_ += n;
+    timed_seconds_ += omp_get_wtime() - wall_from;
   }
 }
 
@@ -379,6 +391,7 @@ double Simulation::finish_step(unsigned what) {
   PairSums* sums = sums_.data();
   const int nthreads = omp_get_max_threads();
   ensure_partition(nthreads);
+  const bool timed = time_phases_ && phase_.size() == static_cast<std::size_t>(nthreads);
   double moved2 = 0.0;
 #pragma omp parallel num_threads(nthreads) reduction(max : moved2)
   {
@@ -397,7 +410,14 @@ double Simulation::finish_step(unsigned what) {
         v[2] = f.z;
       }
     }
+    const double from = timed ? omp_get_wtime() : 0.0;
     moved2 = range_fn(arrays, lo, hi, h, dt, lift, v_load);
+    if (timed) {
+      const double done = omp_get_wtime();
+#pragma omp barrier
+      phase_[tid].finish += done - from;
+      phase_[tid].wait_finish += omp_get_wtime() - done;
+    }
   }
   if (!next) store_sums();  // the step's forces and torques, for observers
   return moved2;
@@ -547,6 +567,7 @@ void Simulation::compute_forces() {
   }
   for (auto& tb : thread_breaks_) tb.clear();
   constexpr std::uint32_t kAll = 0xffffffffU;
+  const bool timed = time_phases_ && phase_.size() == static_cast<std::size_t>(nthreads);
 
 #pragma omp parallel num_threads(nthreads) reduction(+ : touching)
   {
@@ -575,6 +596,7 @@ void Simulation::compute_forces() {
         store(sj, load(sj) + kSecond * pair);
       }
     }
+    const double ghosts_done = timed ? omp_get_wtime() : 0.0;
     // 2. The own pairs in order, a block at a time. The pairs of one first
     //    particle i are consecutive, and every pair in which i is second
     //    comes before them: f[i] is complete up to the start of its run,
@@ -622,7 +644,15 @@ void Simulation::compute_forces() {
       }
     }
     if (lo < hi) store(sums[run_i], si);
-    busy_[tid] += omp_get_wtime() - busy_from;
+    const double pairs_done = omp_get_wtime();
+    busy_[tid] += pairs_done - busy_from;
+    if (timed) {
+#pragma omp barrier
+      PhaseTimes& pt = phase_[tid];
+      pt.ghosts += ghosts_done - busy_from;
+      pt.pairs += pairs_done - ghosts_done;
+      pt.wait_forces += omp_get_wtime() - pairs_done;
+    }
   }
   contacts_ = touching;
   bonds_stale_ = true;

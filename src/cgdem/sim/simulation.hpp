@@ -92,6 +92,20 @@ class Simulation {
   /// The current share of the work of each thread.
   [[nodiscard]] const std::vector<double>& thread_shares() const noexcept { return share_; }
 
+  /// Where each thread's time goes, summed over the steps since timing was
+  /// switched on (seconds; a diagnostic of cgdem bench --phases): ghosts
+  /// (the cross pairs of earlier threads), its own pairs and sums, waiting
+  /// for the other threads after them, the finishing pass (kicks, drift),
+  /// and waiting after it. Off by default: timing adds a barrier per pass.
+  struct PhaseTimes {
+    double ghosts = 0.0, pairs = 0.0, wait_forces = 0.0, finish = 0.0, wait_finish = 0.0;
+  };
+  void time_phases(bool on);
+  [[nodiscard]] const std::vector<PhaseTimes>& phase_times() const noexcept { return phase_; }
+  /// Steps and wall seconds of advance() since timing was switched on.
+  [[nodiscard]] std::uint64_t timed_steps() const noexcept { return timed_steps_; }
+  [[nodiscard]] double timed_seconds() const noexcept { return timed_seconds_; }
+
   /// Intact bonds of each particle.
   [[nodiscard]] std::vector<int> bonds_per_particle() const;
 
@@ -158,6 +172,10 @@ class Simulation {
   std::vector<double> busy_;   // seconds each thread spent on forces since the last rebalance
   int busy_steps_ = 0;
   bool auto_balance_ = true;
+  bool time_phases_ = false;
+  std::vector<PhaseTimes> phase_;
+  std::uint64_t timed_steps_ = 0;
+  double timed_seconds_ = 0.0;
   std::vector<BreakEvent> breaks_;
   std::vector<std::uint32_t> top_;  // indices of the top layer
   std::vector<double> platen_top_;  // force of each particle on the top platen (platens only)
