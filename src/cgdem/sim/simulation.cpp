@@ -12,6 +12,7 @@
 #include <utility>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/sim/finish_pass.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
 
 namespace cgdem {
@@ -78,117 +79,6 @@ void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
   }
   std::sort(bonds.begin(), bonds.end(),
             [](const Bond& x, const Bond& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
-}
-
-/// The particle arrays finish_range works on, as flat arrays of doubles
-/// (x, y, z of particle i at 3i, 3i+1, 3i+2; its PairSums at 8i .. 8i+7).
-struct FinishArrays {
-  double *x, *v, *w, *s, *u;  // s: the PairSums of each particle, 8 doubles apart
-  const double *x0, *ref, *m, *I, *d;
-  const Family* fam;
-};
-
-/// Particles [lo, hi): what Simulation::finish_step documents, in one SIMD
-/// loop. The branches on the family are selects between values computed with
-/// the same operations as the scalar code, so every particle gets the bits it
-/// would get there. Returns the largest squared move since the list was built
-/// (kNext), else 0.
-template <bool kTorques, bool kKick, bool kNext>
-double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, double h, double dt,
-                    double lift, double v_load) noexcept {
-  double* __restrict x = a.x;
-  double* __restrict v = a.v;
-  double* __restrict w = a.w;
-  double* __restrict f = a.s;      // force at 8i .. 8i+2
-  double* __restrict t = a.s + 3;  // lever, then torque, at 8i+3 .. 8i+5
-  double* __restrict u = a.u;
-  const double* __restrict x0 = a.x0;
-  const double* __restrict ref = a.ref;
-  const double* __restrict m = a.m;
-  const double* __restrict I = a.I;
-  const double* __restrict d = a.d;
-  const Family* __restrict fam = a.fam;
-  double moved2 = 0.0;
-#pragma omp simd reduction(max : moved2)
-  for (std::size_t i = lo; i < hi; ++i) {
-    const double hd = 0.5 * d[i];
-    double tx = t[8 * i + 0];
-    double ty = t[8 * i + 1];
-    double tz = t[8 * i + 2];
-    if constexpr (kTorques) {
-      tx = tx * hd;
-      ty = ty * hd;
-      tz = tz * hd;
-    }
-    const bool free = fam[i] == Family::free;
-    const bool bottom = fam[i] == Family::bottom;
-    const double fx = f[8 * i + 0];
-    const double fy = f[8 * i + 1];
-    const double fz = f[8 * i + 2];
-    const double km = h / m[i];
-    const double ki = h / I[i];
-    double vx = v[3 * i + 0];
-    double vy = v[3 * i + 1];
-    double vz = v[3 * i + 2];
-    double wx = w[3 * i + 0];
-    double wy = w[3 * i + 1];
-    double wz = w[3 * i + 2];
-    if constexpr (kKick) {  // the second half kick, free particles only
-      vx = free ? vx + km * fx : vx;
-      vy = free ? vy + km * fy : vy;
-      vz = free ? vz + km * fz : vz;
-      wx = free ? wx + ki * tx : wx;
-      wy = free ? wy + ki * ty : wy;
-      wz = free ? wz + ki * tz : wz;
-    }
-    if constexpr (kNext) {
-      // Free: the first half kick and the drift; clamped: the layer's motion.
-      const double kvx = vx + km * fx;
-      const double kvy = vy + km * fy;
-      const double kvz = vz + km * fz;
-      vx = free ? kvx : 0.0;
-      vy = free ? kvy : 0.0;
-      vz = free ? kvz : (bottom ? v_load : 0.0);
-      wx = free ? wx + ki * tx : 0.0;
-      wy = free ? wy + ki * ty : 0.0;
-      wz = free ? wz + ki * tz : 0.0;
-      const double xx = free ? x[3 * i + 0] + dt * vx : x0[3 * i + 0];
-      const double xy = free ? x[3 * i + 1] + dt * vy : x0[3 * i + 1];
-      const double xz =
-          free ? x[3 * i + 2] + dt * vz : (bottom ? x0[3 * i + 2] + lift : x0[3 * i + 2]);
-      x[3 * i + 0] = xx;
-      x[3 * i + 1] = xy;
-      x[3 * i + 2] = xz;
-      u[3 * i + 0] = wx * hd;
-      u[3 * i + 1] = wy * hd;
-      u[3 * i + 2] = wz * hd;
-      // The forces of the next step start from zero.
-      f[8 * i + 0] = 0.0;
-      f[8 * i + 1] = 0.0;
-      f[8 * i + 2] = 0.0;
-      t[8 * i + 0] = 0.0;
-      t[8 * i + 1] = 0.0;
-      t[8 * i + 2] = 0.0;
-      const double dx = xx - ref[3 * i + 0];
-      const double dy = xy - ref[3 * i + 1];
-      const double dz = xz - ref[3 * i + 2];
-      const double m2 = dx * dx + dy * dy + dz * dz;
-      moved2 = moved2 < m2 ? m2 : moved2;
-    } else if constexpr (kTorques) {
-      t[8 * i + 0] = tx;
-      t[8 * i + 1] = ty;
-      t[8 * i + 2] = tz;
-    }
-    if constexpr (kKick || kNext) {
-      v[3 * i + 0] = vx;
-      v[3 * i + 1] = vy;
-      v[3 * i + 2] = vz;
-      w[3 * i + 0] = wx;
-      w[3 * i + 1] = wy;
-      w[3 * i + 2] = wz;
-    }
-  }
-  return moved2;
 }
 
 }  // namespace
@@ -353,7 +243,7 @@ double Simulation::finish_step(unsigned what) {
   // kernel uses (kNextStep). Each thread does the particles whose forces it
   // sums (the same split as compute_forces), so a particle's data stay in
   // one core's cache. The operations of each particle are those of separate
-  // passes, in the same order, in one SIMD loop (finish_range) with the
+  // passes, in the same order, in one loop (sim/finish_pass.hpp) with the
   // platens' forces, when there are platens, in a pass before it.
   const bool torques = (what & kTorques) != 0;
   const bool kick = (what & kSecondKick) != 0;
@@ -380,14 +270,7 @@ double Simulation::finish_step(unsigned what) {
                             p_.inertia.data(),
                             p_.diameter.data(),
                             p_.family.data()};
-  using Range = double (*)(const FinishArrays&, std::size_t, std::size_t, double, double, double,
-                           double) noexcept;
-  static constexpr Range kRange[8] = {
-      finish_range<false, false, false>, finish_range<true, false, false>,
-      finish_range<false, true, false>,  finish_range<true, true, false>,
-      finish_range<false, false, true>,  finish_range<true, false, true>,
-      finish_range<false, true, true>,   finish_range<true, true, true>};
-  const Range range_fn = kRange[(torques ? 1 : 0) | (kick ? 2 : 0) | (next ? 4 : 0)];
+  const FinishFunction range_fn = finish_function(torques, kick, next);
   PairSums* sums = sums_.data();
   const int nthreads = omp_get_max_threads();
   ensure_partition(nthreads);

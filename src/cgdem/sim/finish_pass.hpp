@@ -1,0 +1,36 @@
+#pragma once
+/// \file finish_pass.hpp
+/// The pass over the particles after the forces of a step (see
+/// Simulation::finish_step): torques from the lever sums, the second half
+/// kick, the first half kick and drift of the next step, as one loop over a
+/// range of particles.
+
+#include <cstddef>
+
+#include "cgdem/state/particles.hpp"
+
+namespace cgdem {
+
+/// The particle arrays the pass works on, as flat arrays of doubles
+/// (x, y, z of particle i at 3i, 3i+1, 3i+2; its PairSums at 8i .. 8i+7).
+struct FinishArrays {
+  double *x, *v, *w, *s, *u;  // s: the PairSums of each particle, 8 doubles apart
+  const double *x0, *ref, *m, *I, *d;
+  const Family* fam;
+};
+
+/// The pass over particles [lo, hi): with `torques`, the torque from the
+/// lever sum; with `kick`, the second half kick; with `next`, the first half
+/// kick and drift of the next step (the clamped layers follow the loading:
+/// bottom lifted by `lift`, moving at `v_load`), u = (D/2) w, and the sums
+/// zeroed. Returns the largest squared move from `ref` (with `next`), else 0.
+using FinishFunction = double (*)(const FinishArrays&, std::size_t lo, std::size_t hi, double h,
+                                  double dt, double lift, double v_load) noexcept;
+
+/// The pass for a combination of its parts. With `simd` (the default), the
+/// full pass (all three) is the AVX-512 version where the build has one; it
+/// gives the same bits as the portable loop (tests/unit/test_finish_pass.cpp).
+[[nodiscard]] FinishFunction finish_function(bool torques, bool kick, bool next,
+                                             bool simd = true) noexcept;
+
+}  // namespace cgdem
