@@ -335,8 +335,16 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
   slip_fixup(law, p, k0, m, out);
 }
 
-void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m,
-                    const PairSums* sums) noexcept {
+void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const PairSums* sums,
+                    bool firsts) noexcept {
+  if (firsts) {
+    for (std::size_t k = k0; k < k0 + m; ++k) {
+      const std::uint32_t i = p.first[k];
+      __builtin_prefetch(&p.x[i]);
+      __builtin_prefetch(&p.v[i]);
+      __builtin_prefetch(&p.u[i]);
+    }
+  }
   if (sums != nullptr) {
     for (std::size_t k = k0; k < k0 + m; ++k) {
       const std::uint32_t j = p.second[k];

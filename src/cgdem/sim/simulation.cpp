@@ -465,12 +465,19 @@ void Simulation::compute_forces() {
     //    particle only; their breaks and contacts are counted by their owner.
     PairSubset& ghost = ghost_[tid];
     const PairKernelData ghost_data = ghost.data(x, v, u);
+    // Their first particles belong to another thread, whose core wrote them
+    // in the last finishing pass: each is a miss, so they are prefetched too,
+    // from the first block on (cgdem bench --phases, 1e4 particles on two
+    // threads: ghosts 27.5 -> 18.7 us a step).
+    if (ghost.size() > 0)
+      prefetch_block(ghost_data, 0, std::min<std::size_t>(PairBlock::kSize, ghost.size()),
+                     sums_fetch, true);
     for (std::size_t e0 = 0; e0 < ghost.size(); e0 += PairBlock::kSize) {
       const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
       if (e0 + n_blk < ghost.size())
         prefetch_block(ghost_data, e0 + n_blk,
                        std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk),
-                       sums_fetch);
+                       sums_fetch, true);
       evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
       for (std::size_t q = 0; q < n_blk; ++q) {
         const V8 pair = {blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q],
