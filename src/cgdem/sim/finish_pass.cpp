@@ -1,6 +1,8 @@
 #include "cgdem/sim/finish_pass.hpp"
 
-#if defined(__AVX512F__)
+// The vector version of the full pass needs AVX-512 F, BW and VL.
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+#define CGDEM_FINISH_AVX512 1
 #include <immintrin.h>
 #endif
 
@@ -114,7 +116,7 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
   return moved2;
 }
 
-#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+#if defined(CGDEM_FINISH_AVX512)
 // The full pass of a step (torques, second kick, first kick and drift of the
 // next step), 8 particles at a time with AVX-512, the remainder by
 // finish_range. The operations of each lane are those of finish_range, in its
@@ -201,21 +203,23 @@ double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double
     const __m512d ki = _mm512_div_pd(vh, _mm512_loadu_pd(a.I + i));
     Xyz v = load_xyz(a.v + 3 * i);
     Xyz w = load_xyz(a.w + 3 * i);
+    // One half kick's increments (the two half kicks add the same products).
+    const Xyz dv{_mm512_mul_pd(km, fx), _mm512_mul_pd(km, fy), _mm512_mul_pd(km, fz)};
+    const Xyz dw{_mm512_mul_pd(ki, tx), _mm512_mul_pd(ki, ty), _mm512_mul_pd(ki, tz)};
     // The second half kick (free particles only).
-    v.x = _mm512_mask_add_pd(v.x, free, v.x, _mm512_mul_pd(km, fx));
-    v.y = _mm512_mask_add_pd(v.y, free, v.y, _mm512_mul_pd(km, fy));
-    v.z = _mm512_mask_add_pd(v.z, free, v.z, _mm512_mul_pd(km, fz));
-    w.x = _mm512_mask_add_pd(w.x, free, w.x, _mm512_mul_pd(ki, tx));
-    w.y = _mm512_mask_add_pd(w.y, free, w.y, _mm512_mul_pd(ki, ty));
-    w.z = _mm512_mask_add_pd(w.z, free, w.z, _mm512_mul_pd(ki, tz));
+    v.x = _mm512_mask_add_pd(v.x, free, v.x, dv.x);
+    v.y = _mm512_mask_add_pd(v.y, free, v.y, dv.y);
+    v.z = _mm512_mask_add_pd(v.z, free, v.z, dv.z);
+    w.x = _mm512_mask_add_pd(w.x, free, w.x, dw.x);
+    w.y = _mm512_mask_add_pd(w.y, free, w.y, dw.y);
+    w.z = _mm512_mask_add_pd(w.z, free, w.z, dw.z);
     // The next step's first half kick and drift; the clamped layers' motion.
-    v.x = _mm512_maskz_add_pd(free, v.x, _mm512_mul_pd(km, fx));
-    v.y = _mm512_maskz_add_pd(free, v.y, _mm512_mul_pd(km, fy));
-    v.z = _mm512_mask_blend_pd(free, _mm512_maskz_mov_pd(bottom, vload),
-                               _mm512_add_pd(v.z, _mm512_mul_pd(km, fz)));
-    w.x = _mm512_maskz_add_pd(free, w.x, _mm512_mul_pd(ki, tx));
-    w.y = _mm512_maskz_add_pd(free, w.y, _mm512_mul_pd(ki, ty));
-    w.z = _mm512_maskz_add_pd(free, w.z, _mm512_mul_pd(ki, tz));
+    v.x = _mm512_maskz_add_pd(free, v.x, dv.x);
+    v.y = _mm512_maskz_add_pd(free, v.y, dv.y);
+    v.z = _mm512_mask_blend_pd(free, _mm512_maskz_mov_pd(bottom, vload), _mm512_add_pd(v.z, dv.z));
+    w.x = _mm512_maskz_add_pd(free, w.x, dw.x);
+    w.y = _mm512_maskz_add_pd(free, w.y, dw.y);
+    w.z = _mm512_maskz_add_pd(free, w.z, dw.z);
     const Xyz p = load_xyz(a.x + 3 * i);
     // (The start positions only where a layer is clamped: most blocks have
     // none, and the stream is then not read at all.)
@@ -256,7 +260,7 @@ FinishFunction finish_function(bool torques, bool kick, bool next, bool simd) no
       finish_range<false, false, true>,  finish_range<true, false, true>,
       finish_range<false, true, true>,   finish_range<true, true, true>};
   const int which = (torques ? 1 : 0) | (kick ? 2 : 0) | (next ? 4 : 0);
-#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
+#if defined(CGDEM_FINISH_AVX512)
   if (simd && which == 7) return finish_full;
 #else
   (void)simd;
