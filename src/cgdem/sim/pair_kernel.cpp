@@ -337,20 +337,18 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
 
 void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const PairSums* sums,
                     bool firsts) noexcept {
+  const auto particle = [&p](std::uint32_t i) {  // what the kernel gathers of particle i
+    __builtin_prefetch(&p.x[i]);
+    __builtin_prefetch(&p.v[i]);
+    __builtin_prefetch(&p.u[i]);
+  };
   if (firsts) {
-    for (std::size_t k = k0; k < k0 + m; ++k) {
-      const std::uint32_t i = p.first[k];
-      __builtin_prefetch(&p.x[i]);
-      __builtin_prefetch(&p.v[i]);
-      __builtin_prefetch(&p.u[i]);
-    }
+    for (std::size_t k = k0; k < k0 + m; ++k) particle(p.first[k]);
   }
   if (sums != nullptr) {
     for (std::size_t k = k0; k < k0 + m; ++k) {
       const std::uint32_t j = p.second[k];
-      __builtin_prefetch(&p.x[j]);
-      __builtin_prefetch(&p.v[j]);
-      __builtin_prefetch(&p.u[j]);
+      particle(j);
       __builtin_prefetch(&sums[j], 1);
     }
   }
