@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cstring>
+#include <functional>
 #include <string>
 
 #include "cgdem/io/sample_io.hpp"
@@ -39,7 +40,9 @@ TEST(Consistency, OneAndTwoThreadsAreBitIdentical) {
 
 // The state after `steps` steps of the small sample on `threads` threads with
 // the work split `shares` (empty: balanced by the threads' measured speeds),
-// advanced `chunk` steps per call (advance(); 1: step()).
+// advanced `chunk` steps per call (advance(); 1: step()); with `timed`, the
+// phases timed (Simulation::time_phases), and `inspect` shown the simulation
+// at the end.
 struct EngineState {
   std::vector<Vec3> x, v, w, f;
   Bonds bonds;
@@ -47,7 +50,9 @@ struct EngineState {
   std::vector<BreakEvent> breaks;
 };
 EngineState run_steps(int threads, const std::vector<double>& shares, int steps, int chunk = 1,
-                      const std::string& ends = "clamped", const std::string& order = "morton") {
+                      const std::string& ends = "clamped", const std::string& order = "morton",
+                      bool timed = false,
+                      const std::function<void(const Simulation&)>& inspect = {}) {
   omp_set_num_threads(threads);
   // Fast loading: bonds break early.
   const Config config =
@@ -55,6 +60,7 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
                           "run.particle_order=\"" + order + "\""});
   Simulation sim(prepare_sample(config), config);
   if (!shares.empty()) sim.set_thread_shares(shares);
+  if (timed) sim.time_phases(true);
   std::vector<BreakEvent> breaks;
   for (int k = 0; k < steps; k += chunk) {
     if (chunk == 1) {
@@ -64,6 +70,7 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
     }
     for (const auto& e : sim.take_breaks()) breaks.push_back(e);
   }
+  if (inspect) inspect(sim);
   omp_set_num_threads(2);
   const Particles& p = sim.particles();
   return {p.position, p.velocity, p.omega, p.force, sim.bonds(), sim.intact_bonds(), breaks};
@@ -119,31 +126,21 @@ TEST(Consistency, TimingThePhasesChangesNoBit) {
   // up to no more than the wall time of the timed steps.
   constexpr int kSteps = 3000;
   const EngineState plain = run_steps(2, {}, kSteps, 1000);
-  omp_set_num_threads(2);
-  const Config config = test::small_config(
-      {"loading.velocity=2e-3", "loading.ends=\"clamped\"", "run.particle_order=\"morton\""});
-  Simulation sim(prepare_sample(config), config);
-  sim.time_phases(true);
-  std::vector<BreakEvent> breaks;
-  for (int k = 0; k < kSteps; k += 1000) {
-    sim.advance(1000);
-    for (const auto& e : sim.take_breaks()) breaks.push_back(e);
-  }
-  const Particles& p = sim.particles();
-  expect_same_state(
-      plain, {p.position, p.velocity, p.omega, p.force, sim.bonds(), sim.intact_bonds(), breaks});
-  EXPECT_EQ(sim.timed_steps(), static_cast<std::uint64_t>(kSteps));
-  ASSERT_EQ(sim.phase_times().size(), 2u);
-  for (const auto& t : sim.phase_times()) {
-    EXPECT_GT(t.pairs, 0.0);
-    EXPECT_GT(t.finish, 0.0);
-    EXPECT_GE(t.ghosts, 0.0);
-    EXPECT_GE(t.wait_forces, 0.0);
-    EXPECT_GE(t.wait_finish, 0.0);
-    EXPECT_LE(t.ghosts + t.pairs + t.wait_forces + t.finish + t.wait_finish, sim.timed_seconds());
-  }
-  // The second thread evaluates the cross pairs' ghosts; the first has none.
-  EXPECT_EQ(sim.phase_times()[0].ghosts < sim.phase_times()[1].ghosts, true);
+  const auto check_times = [](const Simulation& sim) {
+    EXPECT_EQ(sim.timed_steps(), static_cast<std::uint64_t>(kSteps));
+    ASSERT_EQ(sim.phase_times().size(), 2u);
+    for (const auto& t : sim.phase_times()) {
+      EXPECT_GT(t.pairs, 0.0);
+      EXPECT_GT(t.finish, 0.0);
+      EXPECT_GE(t.ghosts, 0.0);
+      EXPECT_GE(t.wait_forces, 0.0);
+      EXPECT_GE(t.wait_finish, 0.0);
+      EXPECT_LE(t.ghosts + t.pairs + t.wait_forces + t.finish + t.wait_finish, sim.timed_seconds());
+    }
+    // The second thread evaluates the cross pairs' ghosts; the first has none.
+    EXPECT_LT(sim.phase_times()[0].ghosts, sim.phase_times()[1].ghosts);
+  };
+  expect_same_state(plain, run_steps(2, {}, kSteps, 1000, "clamped", "morton", true, check_times));
 }
 
 TEST(Consistency, SlabOrderIsAlsoThreadIndependent) {
