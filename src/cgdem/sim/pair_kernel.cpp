@@ -2,6 +2,12 @@
 
 #include <cmath>
 
+// The gathers of the particle data with AVX-512 F and VL; the portable loop otherwise.
+#if defined(__AVX512F__) && defined(__AVX512VL__)
+#define CGDEM_KERNEL_AVX512 1
+#include <immintrin.h>
+#endif
+
 namespace cgdem {
 
 // Every expression below is the one PairInteraction::evaluate (and the laws it
@@ -38,18 +44,115 @@ struct Lane3 {
           (keep ? s.z : (flat ? 0.0 : tz * scale)) + vtz * dt};
 }
 
+// (0) What the block's pairs read of their particles, as the sums and
+// differences loop (1) starts from: x_i - x_j, v_i - v_j and u_i + u_j, into
+// out.dx .. out.az. Pairs [q0, m) of the block, one at a time.
+void gather_range(const PairKernelData& p, std::size_t k0, std::size_t q0, std::size_t m,
+                  PairBlock& out) noexcept {
+  const double* __restrict x = &p.x->x;
+  const double* __restrict v = &p.v->x;
+  const double* __restrict u = &p.u->x;
+  for (std::size_t q = q0; q < m; ++q) {
+    const std::size_t i = 3 * static_cast<std::size_t>(p.first[k0 + q]);
+    const std::size_t j = 3 * static_cast<std::size_t>(p.second[k0 + q]);
+    out.dx[q] = x[i + 0] - x[j + 0];
+    out.dy[q] = x[i + 1] - x[j + 1];
+    out.dz[q] = x[i + 2] - x[j + 2];
+    out.wx[q] = v[i + 0] - v[j + 0];
+    out.wy[q] = v[i + 1] - v[j + 1];
+    out.wz[q] = v[i + 2] - v[j + 2];
+    out.ax[q] = u[i + 0] + u[j + 0];
+    out.ay[q] = u[i + 1] + u[j + 1];
+    out.az[q] = u[i + 2] + u[j + 2];
+  }
+}
+
+#if defined(CGDEM_KERNEL_AVX512)
+// GCC 12's insert intrinsic starts from _mm512_undefined_pd, which
+// -Wmaybe-uninitialized takes for an uninitialised read.
+#pragma GCC diagnostic push
+#pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+struct Xyz8 {
+  __m512d x, y, z;
+};
+
+// The Vec3s of 8 particles (base + 3 idx[l]) as three 8-lane vectors: one
+// masked load of the three doubles each (nothing read past them), then a
+// transpose in two-source permutes. GCC would gather each component
+// element by element (24 loads and 21 inserts).
+[[gnu::always_inline]] inline Xyz8 load_xyz8(const double* base,
+                                             const std::uint32_t* idx) noexcept {
+  const auto row = [base, idx](int l) {
+    return _mm256_maskz_loadu_pd(0x7, base + 3 * static_cast<std::size_t>(idx[l]));
+  };
+  const auto two = [&row](int l) {  // [x y z 0] of particles l and l + 1
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(row(l)), row(l + 1), 1);
+  };
+  const __m512d a = two(0);
+  const __m512d b = two(2);
+  const __m512d c = two(4);
+  const __m512d d = two(6);
+  const __m512i xy = _mm512_setr_epi64(0, 4, 8, 12, 1, 5, 9, 13);
+  const __m512i zz = _mm512_setr_epi64(2, 6, 10, 14, 2, 6, 10, 14);
+  const __m512i lo = _mm512_setr_epi64(0, 1, 2, 3, 8, 9, 10, 11);
+  const __m512i hi = _mm512_setr_epi64(4, 5, 6, 7, 12, 13, 14, 15);
+  const __m512d ab_xy = _mm512_permutex2var_pd(a, xy, b);  // x0..x3 y0..y3
+  const __m512d cd_xy = _mm512_permutex2var_pd(c, xy, d);  // x4..x7 y4..y7
+  const __m512d ab_z = _mm512_permutex2var_pd(a, zz, b);
+  const __m512d cd_z = _mm512_permutex2var_pd(c, zz, d);
+  return {_mm512_permutex2var_pd(ab_xy, lo, cd_xy), _mm512_permutex2var_pd(ab_xy, hi, cd_xy),
+          _mm512_permutex2var_pd(ab_z, lo, cd_z)};
+}
+#endif
+
+// gather_range for the whole block, 8 pairs at a time where AVX-512 allows
+// (the same subtractions and additions, so the same bits).
+void gather_block(const PairKernelData& p, std::size_t k0, std::size_t m, PairBlock& out) noexcept {
+  std::size_t q = 0;
+#if defined(CGDEM_KERNEL_AVX512)
+  for (; q + 8 <= m; q += 8) {
+    const std::uint32_t* fi = p.first + k0 + q;
+    const std::uint32_t* se = p.second + k0 + q;
+    const auto put = [q](double* to, __m512d a) { _mm512_store_pd(to + q, a); };
+    const Xyz8 xi = load_xyz8(&p.x->x, fi);
+    const Xyz8 xj = load_xyz8(&p.x->x, se);
+    put(out.dx, _mm512_sub_pd(xi.x, xj.x));
+    put(out.dy, _mm512_sub_pd(xi.y, xj.y));
+    put(out.dz, _mm512_sub_pd(xi.z, xj.z));
+    const Xyz8 vi = load_xyz8(&p.v->x, fi);
+    const Xyz8 vj = load_xyz8(&p.v->x, se);
+    put(out.wx, _mm512_sub_pd(vi.x, vj.x));
+    put(out.wy, _mm512_sub_pd(vi.y, vj.y));
+    put(out.wz, _mm512_sub_pd(vi.z, vj.z));
+    const Xyz8 ui = load_xyz8(&p.u->x, fi);
+    const Xyz8 uj = load_xyz8(&p.u->x, se);
+    put(out.ax, _mm512_add_pd(ui.x, uj.x));
+    put(out.ay, _mm512_add_pd(ui.y, uj.y));
+    put(out.az, _mm512_add_pd(ui.z, uj.z));
+  }
+#endif
+  gather_range(p, k0, q, m, out);
+}
+#if defined(CGDEM_KERNEL_AVX512)
+#pragma GCC diagnostic pop
+#endif
+
 // One instance per value of bond.shear_in_contact: a run-time bool in the
 // loop would stop the vectoriser.
 template <bool kShearInContact>
 void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t k0, std::size_t m,
                 std::uint32_t j_limit, PairBlock& out) noexcept {
-  const std::uint32_t* __restrict first = p.first + k0;
   const std::uint32_t* __restrict second = p.second + k0;
-  // Vec3 arrays as flat arrays of doubles (x, y, z of particle i at 3i, 3i+1,
-  // 3i+2), which the vectoriser gathers.
-  const double* __restrict x = &p.x->x;
-  const double* __restrict v = &p.v->x;
-  const double* __restrict u = &p.u->x;
+  // The particle data, gathered by (0).
+  const double* __restrict gdx = out.dx;
+  const double* __restrict gdy = out.dy;
+  const double* __restrict gdz = out.dz;
+  const double* __restrict gwx = out.wx;
+  const double* __restrict gwy = out.wy;
+  const double* __restrict gwz = out.wz;
+  const double* __restrict gax = out.ax;
+  const double* __restrict gay = out.ay;
+  const double* __restrict gaz = out.az;
   const double* __restrict reach = p.contact_distance + k0;
   const double* __restrict delta0 = p.rest_gap + k0;
   double* __restrict thr = p.threshold + k0;
@@ -85,15 +188,11 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
   double* __restrict ovty = out.vty;
   double* __restrict ovtz = out.vtz;
 
-  // The indices widened to 64 bits first: with every value in the loop 64
+  // The indices widened to 64 bits first: with every value in the loops 64
   // bits wide, the vectoriser packs 8 lanes per register rather than 16 and
   // keeps them in registers (measured: 15-20 % faster than 32-bit indices).
-  alignas(64) std::uint64_t first64[PairBlock::kSize];
   alignas(64) std::uint64_t second64[PairBlock::kSize];
-  for (std::size_t q = 0; q < m; ++q) {
-    first64[q] = first[q];
-    second64[q] = second[q];
-  }
+  for (std::size_t q = 0; q < m; ++q) second64[q] = second[q];
   // Intermediate values of each pair, handed from one loop to the next.
   double* __restrict ogap = out.gap;
   double* __restrict ovn = out.vn;
@@ -117,12 +216,10 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
   // so the arithmetic, and every bit of the result, is that of one loop.
 #pragma omp simd
   for (std::size_t q = 0; q < m; ++q) {
-    const std::uint64_t i = first64[q];
-    const std::uint64_t j = second64[q];
     // (1) Geometry: d = r_i - r_j, n = d / r, gap = r - (D_i + D_j) / 2.
-    const double dx = x[3 * i + 0] - x[3 * j + 0];
-    const double dy = x[3 * i + 1] - x[3 * j + 1];
-    const double dz = x[3 * i + 2] - x[3 * j + 2];
+    const double dx = gdx[q];
+    const double dy = gdy[q];
+    const double dz = gdz[q];
     const double r2 = dx * dx + dy * dy + dz * dz;
     const double sum_r = reach[q];
     const bool had_bond = thr[q] >= 0.0;
@@ -135,12 +232,12 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
     const double gap = r - sum_r;
     // Relative velocity of the contact point: v_i - v_j + n x (D_i/2 w_i + D_j/2 w_j)
     // (u = D/2 w per particle, the same products computed once a step).
-    const double ax = u[3 * i + 0] + u[3 * j + 0];
-    const double ay = u[3 * i + 1] + u[3 * j + 1];
-    const double az = u[3 * i + 2] + u[3 * j + 2];
-    const double vx = (v[3 * i + 0] - v[3 * j + 0]) + (ny * az - nz * ay);
-    const double vy = (v[3 * i + 1] - v[3 * j + 1]) + (nz * ax - nx * az);
-    const double vz = (v[3 * i + 2] - v[3 * j + 2]) + (nx * ay - ny * ax);
+    const double ax = gax[q];
+    const double ay = gay[q];
+    const double az = gaz[q];
+    const double vx = gwx[q] + (ny * az - nz * ay);
+    const double vy = gwy[q] + (nz * ax - nx * az);
+    const double vz = gwz[q] + (nx * ay - ny * ax);
     const double vn = vx * nx + vy * ny + vz * nz;
     onx[q] = nx;
     ony[q] = ny;
@@ -327,6 +424,7 @@ PairKernelData view_of(Pairs& p, const Vec3* x, const Vec3* v, const Vec3* u) no
 
 void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::size_t k0,
                     std::size_t m, std::uint32_t j_limit, PairBlock& out) noexcept {
+  gather_block(p, k0, m, out);
   if (law.bond_shear_in_contact) {
     block_loop<true>(law, p, k0, m, j_limit, out);
   } else {

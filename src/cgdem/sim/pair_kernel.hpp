@@ -68,6 +68,10 @@ struct PairBlock {
   alignas(64) double slip[kSize];
   alignas(64) double nx[kSize], ny[kSize], nz[kSize], fn[kSize];
   alignas(64) double vtx[kSize], vty[kSize], vtz[kSize];
+  // The particle data of each pair: x_i - x_j, v_i - v_j, u_i + u_j.
+  alignas(64) double dx[kSize], dy[kSize], dz[kSize];
+  alignas(64) double wx[kSize], wy[kSize], wz[kSize];
+  alignas(64) double ax[kSize], ay[kSize], az[kSize];
   // Handed from one of the kernel's loops to the next: gap, v_n, 1 where the
   // pair is apart and unbonded; the advanced s_b, 1 where the bond holds, and
   // the advanced s_c.
