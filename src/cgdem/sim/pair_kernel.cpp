@@ -375,14 +375,23 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
 // slipped), the cap and the slip rule, then the forces as in the loop.
 void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t k0, std::size_t m,
                 PairBlock& out) noexcept {
-  // Most blocks have no such lane: one vector test over the flags (0 or 1)
-  // spares them the scalar scan.
-  double slips = 0.0;
-#pragma omp simd reduction(+ : slips)
-  for (std::size_t q = 0; q < m; ++q) slips += out.slip[q];
-  if (slips == 0.0) return;
-  for (std::size_t q = 0; q < m; ++q) {
-    if (out.slip[q] == 0.0) continue;
+  // The lanes at the cap as the bits of one word, visited lowest first (about
+  // two a block on the default sample: a scan of the 64 flags with a branch
+  // each mispredicted at every such lane).
+  static_assert(PairBlock::kSize <= 64);
+  std::uint64_t lanes = 0;
+#if defined(CGDEM_KERNEL_AVX512)
+  for (std::size_t g = 0; g < m; g += 8) {
+    const __mmask8 at_cap =
+        _mm512_cmpneq_pd_mask(_mm512_load_pd(out.slip + g), _mm512_setzero_pd());
+    lanes |= std::uint64_t{at_cap} << g;
+  }
+  if (m < 64) lanes &= (std::uint64_t{1} << m) - 1;  // flags past m are another block's
+#else
+  for (std::size_t q = 0; q < m; ++q) lanes |= std::uint64_t{out.slip[q] != 0.0} << q;
+#endif
+  for (; lanes != 0; lanes &= lanes - 1) {
+    const auto q = static_cast<std::size_t>(__builtin_ctzll(lanes));
     const std::size_t k = k0 + q;
     const Vec3 n{out.nx[q], out.ny[q], out.nz[q]};
     const Vec3 v_t{out.vtx[q], out.vty[q], out.vtz[q]};
