@@ -7,8 +7,10 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <bit>
 #include <cstdint>
+#include <iterator>
 #include <random>
 #include <vector>
 
@@ -198,6 +200,28 @@ TEST(PairKernel, BlockOffsetIsHonoured) {
   }
   for (std::size_t k : {k0 - 1, k0 + 17}) {  // neighbours untouched
     EXPECT_TRUE(same_bits(ref.s_c[k], {whole.scx[k], whole.scy[k], whole.scz[k]})) << k;
+  }
+}
+
+TEST(PairKernel, FlagsLeftInTheBlockPastItsLengthAreIgnored) {
+  // The engine reuses one PairBlock: a short block follows full ones, whose
+  // flags stay in the lanes past its length. Here every lane says "at the
+  // Coulomb cap" before a block of 13 pairs is evaluated.
+  const PairInteraction p = law(true);
+  Rig whole(13, 2 * PairBlock::kSize);
+  Rig ref = whole;
+  const Rig before = whole;
+  PairBlock blk;
+  std::fill(std::begin(blk.slip), std::end(blk.slip), 1.0);
+  constexpr std::size_t kShort = 13;
+  evaluate_block(p, whole.data(), 0, kShort, 0xffffffffU, blk);
+  for (std::size_t k = 0; k < kShort; ++k) {
+    const PairResult r = reference(p, ref, k);
+    EXPECT_TRUE(same_bits(r.force, {blk.fx[k], blk.fy[k], blk.fz[k]})) << k;
+    EXPECT_TRUE(same_bits(ref.s_c[k], {whole.scx[k], whole.scy[k], whole.scz[k]})) << k;
+  }
+  for (std::size_t k = kShort; k < before.first.size(); ++k) {  // pairs past the block untouched
+    EXPECT_TRUE(same_bits(before.s_c[k], {whole.scx[k], whole.scy[k], whole.scz[k]})) << k;
   }
 }
 
