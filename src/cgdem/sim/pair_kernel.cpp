@@ -375,9 +375,9 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
 // slipped), the cap and the slip rule, then the forces as in the loop.
 void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t k0, std::size_t m,
                 PairBlock& out) noexcept {
-  // The lanes at the cap as the bits of one word, visited lowest first (about
-  // two a block on the default sample: a scan of the 64 flags with a branch
-  // each mispredicted at every such lane).
+  // The lanes at the cap as the bits of one word, visited lowest first.
+  // There are about two in a block of 64 on the default sample; a scan of
+  // the 64 flags mispredicted its branch at each of them.
   static_assert(PairBlock::kSize <= 64);
   std::uint64_t lanes = 0;
 #if defined(CGDEM_KERNEL_AVX512)
