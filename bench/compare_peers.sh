@@ -2,7 +2,7 @@
 # Runs cgdem bench (1 and 2 threads) and the peer engines of ../shared/peers in
 # the same session, interleaved round by round (this machine is shared and its
 # speed drifts: a round holds one run of each), and prints the medians over the
-# rounds of particle-steps/s and the ratios.
+# rounds of particle-steps/s and the ratios (of the medians, and round by round).
 #
 # The two cores of this machine need not run at the same speed (one of them
 # may share its physical core with another tenant), so every one-core run is
@@ -77,6 +77,12 @@ for name in ("cgdem", "cgdem-slabs"):
         if mine and peer:
             best = max(peer, key=peer.get)
             print(f"core {c}: {name} 1 thread / fastest peer on one core ({best}): {mine / peer[best]:.2f}")
+            # The same ratio round by round (a slow phase of one core in one
+            # round moves a median of rates more than a median of ratios).
+            pairs = list(zip(runs[f"{name}-1@core{c}"], runs[best]))
+            rr = [a / b for a, b in pairs]
+            print(f"        by round: " + " ".join(f"{x:.2f}" for x in rr) +
+                  f" (median {statistics.median(rr):.2f})")
     one = [med[k] for k in (f"{name}-1@core0", f"{name}-1@core1") if k in med]
     if one and f"{name}-2" in med:
         two = med[f"{name}-2"]
