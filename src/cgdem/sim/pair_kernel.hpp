@@ -6,7 +6,8 @@
 /// increment, the Griffith rule; the same rotation and increment of s_c);
 /// the glass contact (the Coulomb cap and slip rule) and the forces. Every
 /// lane takes every path (the branches of the reference become selects), so
-/// the compiler vectorises the loops; particle data are gathered by index,
+/// the compiler vectorises the loops. The particle data are gathered by
+/// index into the block before the loops (8 pairs at a time with AVX-512),
 /// per-pair data read with vector loads.
 ///
 /// Each lane performs the reference's operations in the reference's order,
