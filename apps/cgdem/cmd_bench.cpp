@@ -38,7 +38,7 @@ void add_bench_command(CLI::App& app, int& status) {
   cmd->add_option("--repeat", opts->repeat, "Timed repeats (the median is reported)");
   cmd->add_option("--sample", opts->sample, "Use this sample directory instead of packing one");
   cmd->add_flag("--phases", opts->phases,
-                "Also time each thread's phases of a step (adds two barriers a step)");
+                "Also time each thread's phases of a step (reads the clock; changes no result)");
   cmd->callback([opts, &status] {
     const Config config = load_config(opts->config.file, opts->config.sets);
     if (opts->threads > 0) omp_set_num_threads(opts->threads);
@@ -73,21 +73,22 @@ void add_bench_command(CLI::App& app, int& status) {
     for (double x : sim.thread_shares()) shares += fmt::format(" {:.3f}", x);
     fmt::print("thread_shares:{}\n", shares.empty() ? " 1.000" : shares);
     if (opts->phases && sim.timed_steps() > 0) {
-      // Microseconds per step; `other` is the rest of the step on that
-      // thread: starting and joining the parallel passes, the serial work.
+      // Microseconds per step: each thread's ghosts, own pairs, finishing
+      // pass, and wait at the barrier that ends the step; `other` is the
+      // rest (the serial work between steps, starting and joining).
       const double per_step = 1e6 / static_cast<double>(sim.timed_steps());
       const double step_us = sim.timed_seconds() * per_step;
       fmt::print(
-          "phases_us_per_step: thread ghosts pairs wait_forces finish wait_finish other "
+          "phases_us_per_step: thread ghosts pairs finish wait other "
           "(step {:.1f})\n",
           step_us);
       const auto& ph = sim.phase_times();
       for (std::size_t t = 0; t < ph.size(); ++t) {
         const auto& p = ph[t];
-        const double sum = p.ghosts + p.pairs + p.wait_forces + p.finish + p.wait_finish;
-        fmt::print("  {} {:.1f} {:.1f} {:.1f} {:.1f} {:.1f} {:.1f}\n", t, p.ghosts * per_step,
-                   p.pairs * per_step, p.wait_forces * per_step, p.finish * per_step,
-                   p.wait_finish * per_step, step_us - sum * per_step);
+        const double sum = p.ghosts + p.pairs + p.finish + p.wait;
+        fmt::print("  {} {:.1f} {:.1f} {:.1f} {:.1f} {:.1f}\n", t, p.ghosts * per_step,
+                   p.pairs * per_step, p.finish * per_step, p.wait * per_step,
+                   step_us - sum * per_step);
       }
     }
     // Peak resident memory of the whole process (sample preparation included).

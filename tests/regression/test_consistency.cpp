@@ -121,9 +121,9 @@ TEST(Consistency, AnySplitOfTheWorkGivesTheSameBits) {
 }
 
 TEST(Consistency, TimingThePhasesChangesNoBit) {
-  // cgdem bench --phases times each thread's passes (with a barrier after
-  // each): the state must be the one without timing, and the times must add
-  // up to no more than the wall time of the timed steps.
+  // cgdem bench --phases times each thread's parts of a step: the state
+  // must be the one without timing, and the times must add up to no more
+  // than the wall time of the timed steps.
   constexpr int kSteps = 3000;
   const EngineState plain = run_steps(2, {}, kSteps, 1000);
   const auto check_times = [](const Simulation& sim) {
@@ -133,9 +133,8 @@ TEST(Consistency, TimingThePhasesChangesNoBit) {
       EXPECT_GT(t.pairs, 0.0);
       EXPECT_GT(t.finish, 0.0);
       EXPECT_GE(t.ghosts, 0.0);
-      EXPECT_GE(t.wait_forces, 0.0);
-      EXPECT_GE(t.wait_finish, 0.0);
-      EXPECT_LE(t.ghosts + t.pairs + t.wait_forces + t.finish + t.wait_finish, sim.timed_seconds());
+      EXPECT_GE(t.wait, 0.0);
+      EXPECT_LE(t.ghosts + t.pairs + t.finish + t.wait, sim.timed_seconds());
     }
     // The second thread evaluates the cross pairs' ghosts; the first has none.
     EXPECT_LT(sim.phase_times()[0].ghosts, sim.phase_times()[1].ghosts);

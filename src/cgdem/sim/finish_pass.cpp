@@ -18,7 +18,9 @@ namespace {
 /// condition, stays scalar, which is faster than GCC's vector version with
 /// the loads made unconditional: 0.90x on the whole step, bench/ab.sh.)
 /// Returns the largest squared move since the list was built (kNext), else 0.
-template <bool kTorques, bool kKick, bool kNext>
+/// With kSeparate, x, v and u of every particle are written to x_out, v_out
+/// and u_out (copied where the pass does not change them), not in place.
+template <bool kTorques, bool kKick, bool kNext, bool kSeparate>
 double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, double h, double dt,
                     double lift, double v_load) noexcept {
   double* __restrict x = a.x;
@@ -27,6 +29,9 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
   double* __restrict f = a.s;      // force at 8i .. 8i+2
   double* __restrict t = a.s + 3;  // lever, then torque, at 8i+3 .. 8i+5
   double* __restrict u = a.u;
+  double* __restrict x_out = a.x_out;  // (kSeparate only)
+  double* __restrict v_out = a.v_out;
+  double* __restrict u_out = a.u_out;
   const double* __restrict x0 = a.x0;
   const double* __restrict ref = a.ref;
   const double* __restrict m = a.m;
@@ -81,12 +86,21 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       const double xy = free ? x[3 * i + 1] + dt * vy : x0[3 * i + 1];
       const double xz =
           free ? x[3 * i + 2] + dt * vz : (bottom ? x0[3 * i + 2] + lift : x0[3 * i + 2]);
-      x[3 * i + 0] = xx;
-      x[3 * i + 1] = xy;
-      x[3 * i + 2] = xz;
-      u[3 * i + 0] = wx * hd;
-      u[3 * i + 1] = wy * hd;
-      u[3 * i + 2] = wz * hd;
+      if constexpr (kSeparate) {
+        x_out[3 * i + 0] = xx;
+        x_out[3 * i + 1] = xy;
+        x_out[3 * i + 2] = xz;
+        u_out[3 * i + 0] = wx * hd;
+        u_out[3 * i + 1] = wy * hd;
+        u_out[3 * i + 2] = wz * hd;
+      } else {
+        x[3 * i + 0] = xx;
+        x[3 * i + 1] = xy;
+        x[3 * i + 2] = xz;
+        u[3 * i + 0] = wx * hd;
+        u[3 * i + 1] = wy * hd;
+        u[3 * i + 2] = wz * hd;
+      }
       // The forces of the next step start from zero.
       f[8 * i + 0] = 0.0;
       f[8 * i + 1] = 0.0;
@@ -104,10 +118,22 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       t[8 * i + 1] = ty;
       t[8 * i + 2] = tz;
     }
-    if constexpr (kKick || kNext) {
+    if constexpr (kSeparate) {
+      v_out[3 * i + 0] = vx;
+      v_out[3 * i + 1] = vy;
+      v_out[3 * i + 2] = vz;
+      if constexpr (!kNext) {
+        for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
+          x_out[c] = x[c];
+          u_out[c] = u[c];
+        }
+      }
+    } else if constexpr (kKick || kNext) {
       v[3 * i + 0] = vx;
       v[3 * i + 1] = vy;
       v[3 * i + 2] = vz;
+    }
+    if constexpr (kKick || kNext) {
       w[3 * i + 0] = wx;
       w[3 * i + 1] = wy;
       w[3 * i + 2] = wz;
@@ -157,8 +183,12 @@ struct Xyz {
 // value: their headers start from _mm512_undefined_pd.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
+template <bool kSeparate>
 double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double h, double dt,
                    double lift, double v_load) noexcept {
+  double* const x_out = kSeparate ? a.x_out : a.x;
+  double* const v_out = kSeparate ? a.v_out : a.v;
+  double* const u_out = kSeparate ? a.u_out : a.u;
   const __m512d vh = _mm512_set1_pd(h);
   const __m512d vdt = _mm512_set1_pd(dt);
   const __m512d vlift = _mm512_set1_pd(lift);
@@ -228,10 +258,10 @@ double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double
                  _mm512_mask_add_pd(p0.y, free, p.y, _mm512_mul_pd(vdt, v.y)),
                  _mm512_mask_blend_pd(free, _mm512_mask_add_pd(p0.z, bottom, p0.z, vlift),
                                       _mm512_add_pd(p.z, _mm512_mul_pd(vdt, v.z)))};
-    store_xyz(a.x + 3 * i, xn);
-    store_xyz(a.u + 3 * i,
+    store_xyz(x_out + 3 * i, xn);
+    store_xyz(u_out + 3 * i,
               {_mm512_mul_pd(w.x, hd), _mm512_mul_pd(w.y, hd), _mm512_mul_pd(w.z, hd)});
-    store_xyz(a.v + 3 * i, v);
+    store_xyz(v_out + 3 * i, v);
     store_xyz(a.w + 3 * i, w);
     const Xyz ref = load_xyz(a.ref + 3 * i);
     const __m512d dx = _mm512_sub_pd(xn.x, ref.x);
@@ -244,7 +274,7 @@ double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double
   }
   alignas(64) double lanes[8];
   _mm512_store_pd(lanes, moved2);
-  double result = finish_range<true, true, true>(a, i, hi, h, dt, lift, v_load);
+  double result = finish_range<true, true, true, kSeparate>(a, i, hi, h, dt, lift, v_load);
   for (double m : lanes) result = result < m ? m : result;
   return result;
 }
@@ -253,19 +283,24 @@ double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double
 
 }  // namespace
 
-FinishFunction finish_function(bool torques, bool kick, bool next, bool simd) noexcept {
-  static constexpr FinishFunction kPortable[8] = {
-      finish_range<false, false, false>, finish_range<true, false, false>,
-      finish_range<false, true, false>,  finish_range<true, true, false>,
-      finish_range<false, false, true>,  finish_range<true, false, true>,
-      finish_range<false, true, true>,   finish_range<true, true, true>};
+FinishFunction finish_function(bool torques, bool kick, bool next, bool simd,
+                               bool separate) noexcept {
+  static constexpr FinishFunction kPortable[16] = {
+      finish_range<false, false, false, false>, finish_range<true, false, false, false>,
+      finish_range<false, true, false, false>,  finish_range<true, true, false, false>,
+      finish_range<false, false, true, false>,  finish_range<true, false, true, false>,
+      finish_range<false, true, true, false>,   finish_range<true, true, true, false>,
+      finish_range<false, false, false, true>,  finish_range<true, false, false, true>,
+      finish_range<false, true, false, true>,   finish_range<true, true, false, true>,
+      finish_range<false, false, true, true>,   finish_range<true, false, true, true>,
+      finish_range<false, true, true, true>,    finish_range<true, true, true, true>};
   const int which = (torques ? 1 : 0) | (kick ? 2 : 0) | (next ? 4 : 0);
 #if defined(CGDEM_FINISH_AVX512)
-  if (simd && which == 7) return finish_full;
+  if (simd && which == 7) return separate ? finish_full<true> : finish_full<false>;
 #else
   (void)simd;
 #endif
-  return kPortable[which];
+  return kPortable[which | (separate ? 8 : 0)];
 }
 
 }  // namespace cgdem

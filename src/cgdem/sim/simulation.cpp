@@ -149,7 +149,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   }
   bond_offset_ = bond_offsets(bonds_, p_.size());
   if (loading_.ends == EndRule::platens) platen_top_.assign(p_.size(), 0.0);
-  thread_breaks_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  thread_events_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   spin_.resize(p_.size());
   update_spin();
   load_sums();
@@ -216,19 +216,142 @@ void Simulation::time_phases(bool on) {
 }
 
 void Simulation::advance(std::uint64_t n) {
+  // One parallel region for the n steps. A step is, on each thread: its pair
+  // forces (ghosts, then its own pairs), then its finishing pass, then one
+  // barrier. With several threads the finishing pass writes x, v and u to
+  // the other of two sets of arrays (the other threads may still be reading
+  // this step's), and the sets swap at the barrier; so no thread waits
+  // between its forces and its finishing pass, and the threads meet once a
+  // step. What must be done by one thread (merging the breaks, moving the
+  // split, rebuilding the pair list) is done after the barrier, by one
+  // thread, only in the steps that need it. On one thread the arrays are
+  // updated in place. Any thread count gives the same bits.
   if (n == 0) return;
   const double wall_from = omp_get_wtime();
   if (bonds_edited_) rebuild_pairs();
-  load_sums();                             // the forces of the last step, as they are now
-  double moved2 = finish_step(kNextStep);  // the first half kick and drift only
+  load_sums();                                   // the forces of the last step, as they are now
+  const double moved2 = finish_step(kNextStep);  // the first half kick and drift only
   const double half_skin = 0.5 * list_.skin;
-  for (std::uint64_t s = 0; s < n; ++s) {
-    time_ = static_cast<double>(step_ + 1) * dt_;
-    ++step_;
-    if (moved2 > half_skin * half_skin) rebuild_pairs();
-    compute_forces();
-    moved2 = finish_step(kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0));
+  const double rebuild_from = half_skin * half_skin;
+  if (moved2 > rebuild_from) rebuild_pairs();
+  const int nthreads = omp_get_max_threads();
+  const auto nt = static_cast<std::size_t>(nthreads);
+  ensure_partition(nthreads);
+  const bool separate = nthreads > 1;
+  if (separate) {
+    next_x_.resize(p_.size());
+    next_v_.resize(p_.size());
+    next_u_.resize(p_.size());
   }
+  thread_step_.assign(2 * nt, ThreadStep{});
+  if (thread_events_.size() < nt) thread_events_.resize(nt);
+  if (busy_.size() != nt) busy_.assign(nt, 0.0);
+  const bool timed = time_phases_ && phase_.size() == nt;
+  const std::uint64_t step0 = step_;
+  constexpr int kBalanceSteps = 100;
+  const bool balance = nthreads > 1 && auto_balance_;
+  bool flipped = false;  // x, v, u are in next_x_, next_v_, next_u_ at the end
+
+#pragma omp parallel num_threads(nthreads)
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    // This step's x, v, u, and where the finishing pass writes them.
+    Vec3* x = p_.position.data();
+    Vec3* v = p_.velocity.data();
+    Vec3* u = spin_.data();
+    Vec3* x_next = separate ? next_x_.data() : x;
+    Vec3* v_next = separate ? next_v_.data() : v;
+    Vec3* u_next = separate ? next_u_.data() : u;
+    bool flip = false;
+    int steps_since_balance = busy_steps_;  // the same count on every thread
+    double busy = busy_[tid];               // seconds busy since the last rebalance
+    for (std::uint64_t s = 0; s < n; ++s) {
+      const std::uint64_t step = step0 + s + 1;
+      const double time = static_cast<double>(step) * dt_;
+      ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
+      const double from = omp_get_wtime();
+      PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
+      mine.touching = thread_forces(tid, x, v, u, step, time, pt);
+      mine.breaks = thread_events_[tid].size();
+      const double forces_done = omp_get_wtime();
+      const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
+      mine.moved2 = thread_finish(tid, what, x, v, u, x_next, v_next, u_next, step, separate);
+      const double done = omp_get_wtime();
+      busy += done - from;
+      mine.busy = busy;
+#pragma omp barrier
+      if (pt != nullptr) {
+        pt->finish += done - forces_done;
+        pt->wait += omp_get_wtime() - done;
+      }
+      if (separate) {
+        std::swap(x, x_next);
+        std::swap(v, v_next);
+        std::swap(u, u_next);
+        flip = !flip;
+      }
+      // Every thread reads the same values here (this step's slots are
+      // written again only two steps on, after the next barrier), so all
+      // take the same decisions.
+      double moved = 0.0;
+      std::size_t breaks = 0;
+      for (std::size_t t = 0; t < nt; ++t) {
+        const ThreadStep& ts = thread_step_[(s & 1) * nt + t];
+        moved = std::max(moved, ts.moved2);
+        breaks += ts.breaks;
+      }
+      const bool rebuild = s + 1 < n && moved > rebuild_from;
+      const bool rebalance_now = balance && ++steps_since_balance >= kBalanceSteps;
+      if (breaks > 0 || rebuild || rebalance_now) {
+#pragma omp single
+        {
+          busy_steps_ = steps_since_balance;  // (rebalance and a new split reset it)
+          for (std::size_t t = 0; t < nt; ++t) busy_[t] = thread_step_[(s & 1) * nt + t].busy;
+          if (breaks > 0) merge_breaks(nt);
+          if (rebalance_now) rebalance();
+          if (flip) {  // the current arrays back in p_ and spin_
+            p_.position.swap(next_x_);
+            p_.velocity.swap(next_v_);
+            spin_.swap(next_u_);
+          }
+          if (rebuild) {
+            bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
+            rebuild_pairs();
+          }
+          ensure_partition(nthreads);
+        }  // (a barrier)
+        steps_since_balance = busy_steps_;
+        busy = busy_[tid];
+        if (flip) {
+          x = p_.position.data();
+          v = p_.velocity.data();
+          u = spin_.data();
+          x_next = next_x_.data();
+          v_next = next_v_.data();
+          u_next = next_u_.data();
+          flip = false;
+        }
+      }
+    }
+    busy_[tid] = busy;  // (each thread its own)
+#pragma omp master
+    {
+      flipped = flip;
+      busy_steps_ = steps_since_balance;
+    }
+  }
+  if (flipped) {
+    p_.position.swap(next_x_);
+    p_.velocity.swap(next_v_);
+    spin_.swap(next_u_);
+  }
+  step_ = step0 + n;
+  time_ = static_cast<double>(step_) * dt_;
+  std::size_t touching = 0;
+  for (std::size_t t = 0; t < nt; ++t) touching += thread_step_[((n - 1) & 1) * nt + t].touching;
+  contacts_ = touching;
+  bonds_stale_ = true;
+  store_sums();  // the last step's forces and torques, for observers
   if (time_phases_) {
     timed_steps_ += n;
     timed_seconds_ += omp_get_wtime() - wall_from;
@@ -236,74 +359,80 @@ void Simulation::advance(std::uint64_t n) {
 }
 
 double Simulation::finish_step(unsigned what) {
+  // The finishing pass alone (in place), outside advance's steps.
+  const int nthreads = omp_get_max_threads();
+  ensure_partition(nthreads);
+  Vec3* x = p_.position.data();
+  Vec3* v = p_.velocity.data();
+  Vec3* u = spin_.data();
+  double moved2 = 0.0;
+#pragma omp parallel num_threads(nthreads) reduction(max : moved2)
+  moved2 = thread_finish(static_cast<std::size_t>(omp_get_thread_num()), what, x, v, u, x, v, u,
+                         step_, false);
+  if ((what & kNextStep) == 0) store_sums();  // the step's forces and torques, for observers
+  return moved2;
+}
+
+double Simulation::thread_finish(std::size_t tid, unsigned what, const Vec3* x, const Vec3* v,
+                                 const Vec3* u, Vec3* x_next, Vec3* v_next, Vec3* u_next,
+                                 std::uint64_t step, bool separate) {
   // Per particle, in this order: the torque from the lever sum and the
   // platens (kTorques), the second half kick (kSecondKick), the first half
   // kick and drift of the next step with the clamped layers following their
   // prescribed motion, and u = (D/2) w, the lever-arm velocity the pair
   // kernel uses (kNextStep). Each thread does the particles whose forces it
-  // sums (the same split as compute_forces), so a particle's data stay in
-  // one core's cache. The operations of each particle are those of separate
+  // sums (the same split as the forces), so a particle's data stay in one
+  // core's cache. The operations of each particle are those of separate
   // passes, in the same order, in one loop (sim/finish_pass.hpp) with the
-  // platens' forces, when there are platens, in a pass before it.
+  // platens' forces, when there are platens, in a pass before it. `step` is
+  // the step whose forces are in the sums. With `separate`, x, v, u are read
+  // from the first three arrays and written to the last three.
   const bool torques = (what & kTorques) != 0;
   const bool kick = (what & kSecondKick) != 0;
   const bool next = (what & kNextStep) != 0;
   const double h = 0.5 * dt_;
-  const double t1 = static_cast<double>(step_ + 1) * dt_;  // the next step: t = n dt
+  const double t1 = static_cast<double>(step + 1) * dt_;  // the next step: t = n dt
   const double lift = loading_.displacement(t1);
   const double v_load = loading_.velocity;
-  const double dt = dt_;
-  const bool platens = loading_.ends == EndRule::platens;
   const auto flat = [](auto* vec3s) {  // Vec3 arrays as flat arrays of doubles
     using D = std::conditional_t<std::is_const_v<std::remove_pointer_t<decltype(vec3s)>>,
                                  const double*, double*>;
     return reinterpret_cast<D>(vec3s);
   };
-  const FinishArrays arrays{flat(p_.position.data()),
-                            flat(p_.velocity.data()),
-                            flat(p_.omega.data()),
-                            &sums_.data()->v[0],
-                            flat(spin_.data()),
-                            flat(std::as_const(p_.position0).data()),
-                            flat(std::as_const(list_.reference).data()),
-                            p_.mass.data(),
-                            p_.inertia.data(),
-                            p_.diameter.data(),
-                            p_.family.data()};
-  const FinishFunction range_fn = finish_function(torques, kick, next);
-  PairSums* sums = sums_.data();
-  const int nthreads = omp_get_max_threads();
-  ensure_partition(nthreads);
-  const bool timed = time_phases_ && phase_.size() == static_cast<std::size_t>(nthreads);
-  double moved2 = 0.0;
-#pragma omp parallel num_threads(nthreads) reduction(max : moved2)
-  {
-    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    const std::size_t lo = range_[tid];
-    const std::size_t hi = range_[tid + 1];
-    // The platens act on the force before the kicks (a pass of their own:
-    // they read only the particle's own position and velocity).
-    if (torques && platens) {
-      for (std::size_t i = lo; i < hi; ++i) {
-        double* v = sums[i].v;
-        Vec3 f{v[0], v[1], v[2]};
-        platen_forces(i, f);
-        v[0] = f.x;
-        v[1] = f.y;
-        v[2] = f.z;
-      }
-    }
-    const double from = timed ? omp_get_wtime() : 0.0;
-    moved2 = range_fn(arrays, lo, hi, h, dt, lift, v_load);
-    if (timed) {
-      const double done = omp_get_wtime();
-#pragma omp barrier
-      phase_[tid].finish += done - from;
-      phase_[tid].wait_finish += omp_get_wtime() - done;
+  // (The pass writes x, v, u only through the x_out, v_out, u_out of
+  // `separate`; in place they are the same arrays.)
+  FinishArrays arrays{const_cast<double*>(flat(x)),
+                      const_cast<double*>(flat(v)),
+                      flat(p_.omega.data()),
+                      &sums_.data()->v[0],
+                      const_cast<double*>(flat(u)),
+                      flat(std::as_const(p_.position0).data()),
+                      flat(std::as_const(list_.reference).data()),
+                      p_.mass.data(),
+                      p_.inertia.data(),
+                      p_.diameter.data(),
+                      p_.family.data()};
+  arrays.x_out = flat(x_next);
+  arrays.v_out = flat(v_next);
+  arrays.u_out = flat(u_next);
+  const std::size_t lo = range_[tid];
+  const std::size_t hi = range_[tid + 1];
+  // The platens act on the force before the kicks (a pass of their own:
+  // they read only the particle's own position and velocity).
+  if (torques && loading_.ends == EndRule::platens) {
+    const double time = static_cast<double>(step) * dt_;
+    PairSums* sums = sums_.data();
+    for (std::size_t i = lo; i < hi; ++i) {
+      double* s = sums[i].v;
+      Vec3 f{s[0], s[1], s[2]};
+      platen_forces(i, x[i], v[i], time, f);
+      s[0] = f.x;
+      s[1] = f.y;
+      s[2] = f.z;
     }
   }
-  if (!next) store_sums();  // the step's forces and torques, for observers
-  return moved2;
+  const FinishFunction fn = finish_function(torques, kick, next, true, separate);
+  return fn(arrays, lo, hi, h, dt_, lift, v_load);
 }
 
 void Simulation::ensure_partition(int nthreads) {
@@ -404,19 +533,88 @@ void Simulation::set_thread_shares(std::vector<double> shares) {
 // measured 1.4 % slower).
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wpsabi"
+namespace {
+
+// The sums as one vector of 8 doubles (GCC and Clang vector extensions:
+// element by element, exactly the scalar operations, in one instruction).
+// A pair's six numbers (force, lever) go to its first particle's sums as
+// they are and to its second's with these signs: -force, +lever (a + (-1) b
+// is a - b, bit for bit, as x + 1 b is x + b).
+using V8 = double __attribute__((vector_size(64)));
+constexpr V8 kSecond = {-1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
+inline V8 load8(const PairSums& p) noexcept {
+  V8 r;
+  std::memcpy(&r, p.v, sizeof r);
+  return r;
+}
+inline void store8(PairSums& p, const V8& r) noexcept {
+  std::memcpy(p.v, &r, sizeof r);
+}
+inline V8 pair_sums(const PairBlock& blk, std::size_t q) noexcept {
+  return V8{blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q], blk.ly[q], blk.lz[q], 0.0, 0.0};
+}
+
+// The evaluated block of own pairs [k0, k0 + m) added to the sums, in pair
+// order. The run of pairs of one first particle (`run_i`) is summed in
+// `si`; a pair's second particle j gets its share now if this thread owns
+// it (j < hi). A function of its own, without calls in it, so that the
+// compiler keeps `si` in a register through the loop (inlined into its
+// caller, whose calls of the kernel clobber every vector register, GCC kept
+// it in memory: 0.966x on the whole step).
+[[gnu::noinline]] void add_block(const PairBlock& blk, const std::uint32_t* first,
+                                 const std::uint32_t* second, std::uint32_t k0, std::uint32_t m,
+                                 std::uint32_t hi, PairSums* sums, std::uint32_t& run_i,
+                                 V8& si) noexcept {
+  std::uint32_t ri = run_i;
+  V8 acc = si;
+  for (std::uint32_t q = 0; q < m; ++q) {
+    const std::uint32_t k = k0 + q;
+    const std::uint32_t i = first[k];
+    const std::uint32_t j = second[k];
+    if (i != ri) {
+      store8(sums[ri], acc);
+      ri = i;
+      acc = load8(sums[i]);
+    }
+    const V8 pair = pair_sums(blk, q);
+    acc += pair;
+    if (j < hi) store8(sums[j], load8(sums[j]) + kSecond * pair);
+  }
+  run_i = ri;
+  si = acc;
+}
+
+}  // namespace
+
 void Simulation::compute_forces() {
-  // Every particle sums its pair forces in ascending pair order (the order a
-  // serial loop over the pairs gives), whatever the number of threads: the
-  // result is bit-identical for 1, 2, ... threads.
+  // The pair forces alone, outside advance's steps (the forces at rest).
   const int nthreads = omp_get_max_threads();
   ensure_partition(nthreads);
+  if (thread_events_.size() < static_cast<std::size_t>(nthreads))
+    thread_events_.resize(static_cast<std::size_t>(nthreads));
+  const Vec3* x = p_.position.data();
+  const Vec3* v = p_.velocity.data();
+  const Vec3* u = spin_.data();
+  std::size_t touching = 0;
+#pragma omp parallel num_threads(nthreads) reduction(+ : touching)
+  touching +=
+      thread_forces(static_cast<std::size_t>(omp_get_thread_num()), x, v, u, step_, time_, nullptr);
+  contacts_ = touching;
+  bonds_stale_ = true;
+  merge_breaks(static_cast<std::size_t>(nthreads));
+}
+
+std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3* v, const Vec3* u,
+                                      std::uint64_t step, double time, PhaseTimes* timing) {
+  // Every particle sums its pair forces in ascending pair order (the order a
+  // serial loop over the pairs gives), whatever the number of threads: the
+  // result is bit-identical for 1, 2, ... threads. Returns the number of
+  // this thread's pairs in contact; its breaks go to thread_events_[tid].
+  const std::size_t nthreads = range_.size() - 1;
   const std::uint32_t* first = list_.first.data();
   const std::uint32_t* second = list_.second.data();
   const std::uint32_t* off = list_.offset.data();
-  const Vec3* x = p_.position.data();
-  Vec3* v = p_.velocity.data();
   PairSums* sums = sums_.data();
-  const Vec3* u = spin_.data();
   const PairKernelData data = kernel_data(list_, x, v, u);
   // The second partners' data are prefetched when the arrays the kernel
   // gathers from (x, v, u and the sums) outgrow the caches, or with several threads
@@ -430,163 +628,129 @@ void Simulation::compute_forces() {
   const bool fetch_particles =
       nthreads > 1 || p_.size() * (3 * sizeof(Vec3) + sizeof(PairSums)) > kPrefetchFromBytes;
   const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
-  // The sums as one vector of 8 doubles (GCC and Clang vector extensions:
-  // element by element, exactly the scalar operations, in one instruction).
-  // A pair's six numbers (force, lever) go to its first particle's sums as
-  // they are and to its second's with these signs: -force, +lever (a + (-1) b
-  // is a - b, bit for bit, as x + 1 b is x + b).
-  using V8 = double __attribute__((vector_size(64)));
-  constexpr V8 kSecond = {-1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
-  const auto load = [](const PairSums& p) {
-    V8 r;
-    std::memcpy(&r, p.v, sizeof r);
-    return r;
-  };
-  const auto store = [](PairSums& p, const V8& r) { std::memcpy(p.v, &r, sizeof r); };
   const PairInteraction law = law_;
   std::size_t touching = 0;
-  if (thread_breaks_.size() < static_cast<std::size_t>(nthreads)) {
-    thread_breaks_.resize(static_cast<std::size_t>(nthreads));
-  }
-  for (auto& tb : thread_breaks_) tb.clear();
   constexpr std::uint32_t kAll = 0xffffffffU;
-  const bool timed = time_phases_ && phase_.size() == static_cast<std::size_t>(nthreads);
-
-#pragma omp parallel num_threads(nthreads) reduction(+ : touching)
-  {
-    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    auto& my_breaks = thread_breaks_[tid];
-    const std::uint32_t lo = range_[tid];
-    const std::uint32_t hi = range_[tid + 1];
-    PairBlock blk;
-    const double busy_from = omp_get_wtime();
-    // 1. Own particles start from the ghosts, the cross pairs of earlier
-    //    threads (they come first in pair order), applied to the second
-    //    particle only; their breaks and contacts are counted by their owner.
-    PairSubset& ghost = ghost_[tid];
-    const PairKernelData ghost_data = ghost.data(x, v, u);
-    // Their first particles belong to another thread, whose core wrote them
-    // in the last finishing pass: each is a miss, so they are prefetched too,
-    // from the first block on (cgdem bench --phases, 1e4 particles on two
-    // threads: ghosts 27.5 -> 18.7 us a step).
-    if (ghost.size() > 0)
-      prefetch_block(ghost_data, 0, std::min<std::size_t>(PairBlock::kSize, ghost.size()),
-                     sums_fetch, true);
-    for (std::size_t e0 = 0; e0 < ghost.size(); e0 += PairBlock::kSize) {
-      const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
-      if (e0 + n_blk < ghost.size())
-        prefetch_block(ghost_data, e0 + n_blk,
-                       std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk),
-                       sums_fetch, true);
-      evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
-      for (std::size_t q = 0; q < n_blk; ++q) {
-        const V8 pair = {blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q],
-                         blk.ly[q], blk.lz[q], 0.0,       0.0};
-        PairSums& sj = sums[ghost.second[e0 + q]];
-        store(sj, load(sj) + kSecond * pair);
-      }
-    }
-    const double ghosts_done = timed ? omp_get_wtime() : 0.0;
-    // 2. The own pairs in order, a block at a time. The pairs of one first
-    //    particle i are consecutive, and every pair in which i is second
-    //    comes before them: f[i] is complete up to the start of its run,
-    //    which is summed in registers (the same additions in the same order)
-    //    and stored once. A cross pair's force goes to i only.
-    const std::uint32_t k_end = off[hi];
-    std::uint32_t run_i = lo;
-    V8 si = lo < hi ? load(sums[lo]) : V8{};
-    for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
-      const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
-      // What the next block reads, fetched while this one is evaluated: its
-      // second partners are scattered (the hardware prefetcher does not see
-      // them coming) and its per-pair arrays are many streams at once.
-      if (k0 + n_blk < k_end)
-        prefetch_block(data, k0 + n_blk,
-                       std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), sums_fetch);
-      evaluate_block(law, data, k0, n_blk, kAll, blk);
-      // The flags are 0 or 1: their sums count the block's contacts and breaks.
-      double touches = 0.0;
-      double breaks = 0.0;
-#pragma omp simd reduction(+ : touches, breaks)
-      for (std::uint32_t q = 0; q < n_blk; ++q) {
-        touches += blk.touch[q];
-        breaks += blk.broke[q];
-      }
-      touching += static_cast<std::size_t>(touches);
-      if (breaks != 0.0) {
-        for (std::uint32_t q = 0; q < n_blk; ++q) {
-          if (blk.broke[q] != 0.0) my_breaks.push_back(k0 + q);
-        }
-      }
-      for (std::uint32_t q = 0; q < n_blk; ++q) {
-        const std::uint32_t k = k0 + q;
-        const std::uint32_t i = first[k];
-        const std::uint32_t j = second[k];
-        if (i != run_i) {
-          store(sums[run_i], si);
-          run_i = i;
-          si = load(sums[i]);
-        }
-        const V8 pair = {blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q],
-                         blk.ly[q], blk.lz[q], 0.0,       0.0};
-        si += pair;
-        if (j < hi) store(sums[j], load(sums[j]) + kSecond * pair);
-      }
-    }
-    if (lo < hi) store(sums[run_i], si);
-    const double pairs_done = omp_get_wtime();
-    busy_[tid] += pairs_done - busy_from;
-    if (timed) {
-#pragma omp barrier
-      PhaseTimes& pt = phase_[tid];
-      pt.ghosts += ghosts_done - busy_from;
-      pt.pairs += pairs_done - ghosts_done;
-      pt.wait_forces += omp_get_wtime() - pairs_done;
+  std::vector<std::uint32_t> my_breaks;
+  const std::uint32_t lo = range_[tid];
+  const std::uint32_t hi = range_[tid + 1];
+  PairBlock blk;
+  const double busy_from = timing != nullptr ? omp_get_wtime() : 0.0;
+  // 1. Own particles start from the ghosts, the cross pairs of earlier
+  //    threads (they come first in pair order), applied to the second
+  //    particle only; their breaks and contacts are counted by their owner.
+  PairSubset& ghost = ghost_[tid];
+  const PairKernelData ghost_data = ghost.data(x, v, u);
+  // Their first particles belong to another thread, whose core wrote them
+  // in the last finishing pass: each is a miss, so they are prefetched too,
+  // from the first block on (cgdem bench --phases, 1e4 particles on two
+  // threads: ghosts 27.5 -> 18.7 us a step).
+  if (ghost.size() > 0)
+    prefetch_block(ghost_data, 0, std::min<std::size_t>(PairBlock::kSize, ghost.size()), sums_fetch,
+                   true);
+  for (std::size_t e0 = 0; e0 < ghost.size(); e0 += PairBlock::kSize) {
+    const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
+    if (e0 + n_blk < ghost.size())
+      prefetch_block(ghost_data, e0 + n_blk,
+                     std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), sums_fetch,
+                     true);
+    evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
+    for (std::size_t q = 0; q < n_blk; ++q) {
+      PairSums& sj = sums[ghost.second[e0 + q]];
+      store8(sj, load8(sj) + kSecond * pair_sums(blk, q));
     }
   }
-  contacts_ = touching;
-  bonds_stale_ = true;
-  record_breaks();
-  constexpr int kBalanceSteps = 100;
-  if (nthreads > 1 && auto_balance_ && ++busy_steps_ >= kBalanceSteps) rebalance();
+  const double ghosts_done = timing != nullptr ? omp_get_wtime() : 0.0;
+  // 2. The own pairs in order, a block at a time. The pairs of one first
+  //    particle i are consecutive, and every pair in which i is second
+  //    comes before them: f[i] is complete up to the start of its run,
+  //    which is summed in registers (the same additions in the same order)
+  //    and stored once. A cross pair's force goes to i only.
+  const std::uint32_t k_end = off[hi];
+  std::uint32_t run_i = lo;
+  V8 si = lo < hi ? load8(sums[lo]) : V8{};
+  for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
+    const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
+    // What the next block reads, fetched while this one is evaluated: its
+    // second partners are scattered (the hardware prefetcher does not see
+    // them coming) and its per-pair arrays are many streams at once.
+    if (k0 + n_blk < k_end)
+      prefetch_block(data, k0 + n_blk,
+                     std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), sums_fetch);
+    evaluate_block(law, data, k0, n_blk, kAll, blk);
+    // The flags are 0 or 1: their sums count the block's contacts and breaks.
+    double touches = 0.0;
+    double breaks = 0.0;
+#pragma omp simd reduction(+ : touches, breaks)
+    for (std::uint32_t q = 0; q < n_blk; ++q) {
+      touches += blk.touch[q];
+      breaks += blk.broke[q];
+    }
+    touching += static_cast<std::size_t>(touches);
+    if (breaks != 0.0) {
+      for (std::uint32_t q = 0; q < n_blk; ++q) {
+        if (blk.broke[q] != 0.0) my_breaks.push_back(k0 + q);
+      }
+    }
+    add_block(blk, first, second, k0, n_blk, hi, sums, run_i, si);
+  }
+  if (lo < hi) store8(sums[run_i], si);
+  if (timing != nullptr) {
+    timing->ghosts += ghosts_done - busy_from;
+    timing->pairs += omp_get_wtime() - ghosts_done;
+  }
+  // The breaks as events, while every thread still reads this step's x.
+  auto& events = thread_events_[tid];
+  events.clear();
+  for (std::uint32_t k : my_breaks) events.push_back({k, break_event(k, x, step, time)});
+  return touching;
 }
 #pragma GCC diagnostic pop
 
-void Simulation::record_breaks() {
-  std::vector<std::uint32_t> broken;
-  for (const auto& tb : thread_breaks_) broken.insert(broken.end(), tb.begin(), tb.end());
-  std::sort(broken.begin(), broken.end());  // pair order: independent of the threads
-  const Vec3* x = p_.position.data();
+BreakEvent Simulation::break_event(std::uint32_t k, const Vec3* x, std::uint64_t step,
+                                   double time) const {
+  const std::uint32_t i = list_.first[k];
+  const std::uint32_t j = list_.second[k];
   const double* d = p_.diameter.data();
-  for (std::uint32_t k : broken) {
-    const std::uint32_t i = list_.first[k];
-    const std::uint32_t j = list_.second[k];
-    const Bond& bd = bonds_[list_.bond[k]];
-    const Vec3 s_b = list_.s_b(k);
-    const double gap = norm(x[i] - x[j]) - 0.5 * (d[i] + d[j]);
-    const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(s_b));
-    BreakEvent ev;
-    ev.step = step_;
-    ev.time = time_;
-    ev.strain = loading_.strain(time_);
-    ev.id_i = p_.id[i];
-    ev.id_j = p_.id[j];
-    ev.midpoint = 0.5 * (x[i] + x[j]);
-    ev.rest_gap = bd.rest_gap;
-    ev.normal_energy = e.normal;
-    ev.tangential_energy = e.tangential;
-    breaks_.push_back(ev);
-    --intact_;
-  }
+  const Bond& bd = bonds_[static_cast<std::size_t>(list_.bond[k])];
+  const Vec3 s_b = list_.s_b(k);
+  const double gap = norm(x[i] - x[j]) - 0.5 * (d[i] + d[j]);
+  const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(s_b));
+  BreakEvent ev;
+  ev.step = step;
+  ev.time = time;
+  ev.strain = loading_.strain(time);
+  ev.id_i = p_.id[i];
+  ev.id_j = p_.id[j];
+  ev.midpoint = 0.5 * (x[i] + x[j]);
+  ev.rest_gap = bd.rest_gap;
+  ev.normal_energy = e.normal;
+  ev.tangential_energy = e.tangential;
+  return ev;
 }
 
-void Simulation::platen_forces(std::size_t i, Vec3& f) {
+void Simulation::merge_breaks(std::size_t nthreads) {
+  // Each thread's breaks are in ascending pair order and the threads own
+  // ascending ranges of pairs: in thread order, the events are in pair
+  // order, whatever the number of threads (sorted again all the same).
+  std::vector<std::pair<std::uint32_t, BreakEvent>> all;
+  for (std::size_t t = 0; t < nthreads && t < thread_events_.size(); ++t) {
+    all.insert(all.end(), thread_events_[t].begin(), thread_events_[t].end());
+    thread_events_[t].clear();
+  }
+  std::stable_sort(all.begin(), all.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (const auto& e : all) breaks_.push_back(e.second);
+  intact_ -= all.size();
+}
+
+void Simulation::platen_forces(std::size_t i, const Vec3& x, const Vec3& v, double time, Vec3& f) {
   // The platens are the glass contact law against an infinite mass, frictionless.
   const ContactLaw& c = law_.contact;
   const double r = 0.5 * p_.diameter[i];
-  const double z = p_.position[i].z;
-  const double vz = p_.velocity[i].z;
-  const double gap_bottom = (z - r) - loading_.displacement(time_);
+  const double z = x.z;
+  const double vz = v.z;
+  const double gap_bottom = (z - r) - loading_.displacement(time);
   if (gap_bottom <= 0.0) f.z += c.normal(gap_bottom, vz - loading_.velocity);
   const double gap_top = loading_.height - (z + r);
   const double on_top = gap_top <= 0.0 ? c.normal(gap_top, -vz) : 0.0;

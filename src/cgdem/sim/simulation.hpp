@@ -98,7 +98,7 @@ class Simulation {
   /// for the other threads after them, the finishing pass (kicks, drift),
   /// and waiting after it. Off by default: timing adds a barrier per pass.
   struct PhaseTimes {
-    double ghosts = 0.0, pairs = 0.0, wait_forces = 0.0, finish = 0.0, wait_finish = 0.0;
+    double ghosts = 0.0, pairs = 0.0, finish = 0.0, wait = 0.0;
   };
   void time_phases(bool on);
   [[nodiscard]] const std::vector<PhaseTimes>& phase_times() const noexcept { return phase_; }
@@ -127,6 +127,16 @@ class Simulation {
   void prepare_partition(int nthreads);
   void rebalance();
   void compute_forces();
+  // One thread's pair forces of step `step` on the particle arrays x, v, u
+  // (its ghosts, then its own pairs; timed into `timing` unless null).
+  // Returns its pairs in contact; its breaks go to thread_events_[tid].
+  std::size_t thread_forces(std::size_t tid, const Vec3* x, const Vec3* v, const Vec3* u,
+                            std::uint64_t step, double time, PhaseTimes* timing);
+  // One thread's finishing pass (the parts `what`, below) after the forces
+  // of step `step`; with `separate`, reading x, v, u and writing their next
+  // values to x_next, v_next, u_next, else in place.
+  double thread_finish(std::size_t tid, unsigned what, const Vec3* x, const Vec3* v, const Vec3* u,
+                       Vec3* x_next, Vec3* v_next, Vec3* u_next, std::uint64_t step, bool separate);
   // The passes over the particles around compute_forces, any of them in one
   // loop: kTorques (torques, platens), kSecondKick (second half kick),
   // kNextStep (first half kick and drift of the next step). Returns the
@@ -135,8 +145,10 @@ class Simulation {
   static constexpr unsigned kSecondKick = 2;
   static constexpr unsigned kNextStep = 4;
   double finish_step(unsigned what);
-  void record_breaks();
-  void platen_forces(std::size_t i, Vec3& f);
+  [[nodiscard]] BreakEvent break_event(std::uint32_t k, const Vec3* x, std::uint64_t step,
+                                       double time) const;
+  void merge_breaks(std::size_t nthreads);  // thread_events_ -> breaks_, in pair order
+  void platen_forces(std::size_t i, const Vec3& x, const Vec3& v, double time, Vec3& f);
   [[nodiscard]] double platen_stress() const;
 
   Particles p_;
@@ -159,7 +171,20 @@ class Simulation {
   std::vector<PairSums> sums_;
   void load_sums();   // p_.force, p_.torque -> sums_
   void store_sums();  // sums_ -> p_.force, p_.torque
-  std::vector<std::vector<std::uint32_t>> thread_breaks_;
+  // Per thread: the breaks of its pairs in the step, with their pair index.
+  std::vector<std::vector<std::pair<std::uint32_t, BreakEvent>>> thread_events_;
+  // With several threads, the x, v, u that the finishing pass writes while
+  // the other threads may still read this step's (advance() swaps the sets).
+  std::vector<Vec3> next_x_, next_v_, next_u_;
+  // What each thread hands to the others at the end of a step, two sets
+  // (even and odd steps), a cache line each.
+  struct alignas(64) ThreadStep {
+    double moved2 = 0.0;
+    double busy = 0.0;  // seconds busy since the last rebalance
+    std::size_t touching = 0;
+    std::size_t breaks = 0;
+  };
+  std::vector<ThreadStep> thread_step_;
   // The split of particles and pairs over threads (see compute_forces).
   std::vector<std::uint32_t> range_;
   std::vector<PairSubset>
@@ -169,7 +194,7 @@ class Simulation {
   bool partition_stale_ = false;
   std::vector<double> share_;  // share of the work of each thread
   std::vector<double> work_;   // work of each thread's range (pairs + particles / 2)
-  std::vector<double> busy_;   // seconds each thread spent on forces since the last rebalance
+  std::vector<double> busy_;   // seconds each thread spent on its steps since the last rebalance
   int busy_steps_ = 0;
   bool auto_balance_ = true;
   bool time_phases_ = false;
