@@ -496,7 +496,12 @@ void Simulation::prepare_partition(int nthreads) {
 void Simulation::rebalance() {
   // Every thread's speed (work per busy second) over the last steps; the new
   // shares make the threads equally busy, moved halfway there so that noise
-  // does not make them swing. A change of less than 1 % keeps the split.
+  // does not make them swing. A change of less than 0.2 % keeps the split.
+  // (With 1 %, the default sample on two threads kept one thread 5-11 us a
+  // step slower than the other, about 2 % of a step, and it came last at
+  // the barrier in 87-96 % of the steps; with 0.2 % the two are within 1.3
+  // us on average. A new split costs about 120 us, and comes about every
+  // 180 steps.)
   const std::size_t nt = busy_.size();
   std::vector<double> speed(nt);
   double sum = 0.0;
@@ -513,7 +518,7 @@ void Simulation::rebalance() {
   }
   busy_.assign(nt, 0.0);
   busy_steps_ = 0;
-  if (change < 0.01) return;
+  if (change < 0.002) return;
   share_ = next;
   partition_stale_ = true;
 }
@@ -542,16 +547,25 @@ namespace {
 // is a - b, bit for bit, as x + 1 b is x + b).
 using V8 = double __attribute__((vector_size(64)));
 constexpr V8 kSecond = {-1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
-inline V8 load8(const PairSums& p) noexcept {
-  V8 r;
+// (Out parameters, not return values: a build without 512-bit registers
+// warns at the end of the file, where the pragma no longer holds, that a
+// function returning one has another ABI there.)
+inline void load8(V8& r, const PairSums& p) noexcept {
   std::memcpy(&r, p.v, sizeof r);
-  return r;
 }
 inline void store8(PairSums& p, const V8& r) noexcept {
   std::memcpy(p.v, &r, sizeof r);
 }
-inline V8 pair_sums(const PairBlock& blk, std::size_t q) noexcept {
-  return V8{blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q], blk.ly[q], blk.lz[q], 0.0, 0.0};
+// The pair's force and lever from the block, as the sums add them.
+inline void pair8(V8& r, const PairBlock& blk, std::size_t q) noexcept {
+  r = V8{blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q], blk.ly[q], blk.lz[q], 0.0, 0.0};
+}
+// Pair q of the block added to the sums of its second particle.
+inline void add_to_second(PairSums& sj, const PairBlock& blk, std::size_t q) noexcept {
+  V8 pair, s;
+  pair8(pair, blk, q);
+  load8(s, sj);
+  store8(sj, s + kSecond * pair);
 }
 
 // The evaluated block of own pairs [k0, k0 + m) added to the sums, in pair
@@ -574,11 +588,16 @@ inline V8 pair_sums(const PairBlock& blk, std::size_t q) noexcept {
     if (i != ri) {
       store8(sums[ri], acc);
       ri = i;
-      acc = load8(sums[i]);
+      load8(acc, sums[i]);
     }
-    const V8 pair = pair_sums(blk, q);
+    V8 pair;
+    pair8(pair, blk, q);
     acc += pair;
-    if (j < hi) store8(sums[j], load8(sums[j]) + kSecond * pair);
+    if (j < hi) {
+      V8 sj;
+      load8(sj, sums[j]);
+      store8(sums[j], sj + kSecond * pair);
+    }
   }
   run_i = ri;
   si = acc;
@@ -655,10 +674,7 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
                      std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), sums_fetch,
                      true);
     evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
-    for (std::size_t q = 0; q < n_blk; ++q) {
-      PairSums& sj = sums[ghost.second[e0 + q]];
-      store8(sj, load8(sj) + kSecond * pair_sums(blk, q));
-    }
+    for (std::size_t q = 0; q < n_blk; ++q) add_to_second(sums[ghost.second[e0 + q]], blk, q);
   }
   const double ghosts_done = timing != nullptr ? omp_get_wtime() : 0.0;
   // 2. The own pairs in order, a block at a time. The pairs of one first
@@ -668,7 +684,8 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   //    and stored once. A cross pair's force goes to i only.
   const std::uint32_t k_end = off[hi];
   std::uint32_t run_i = lo;
-  V8 si = lo < hi ? load8(sums[lo]) : V8{};
+  V8 si{};
+  if (lo < hi) load8(si, sums[lo]);
   for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
     const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
     // What the next block reads, fetched while this one is evaluated: its
