@@ -690,11 +690,17 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
     const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
     // What the next block reads, fetched while this one is evaluated: its
     // second partners are scattered (the hardware prefetcher does not see
-    // them coming) and its per-pair arrays are many streams at once.
-    if (k0 + n_blk < k_end)
-      prefetch_block(data, k0 + n_blk,
-                     std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk), sums_fetch);
+    // them coming) and its per-pair arrays are many streams at once. A
+    // quarter of the block before the kernel, the rest after it (measured
+    // against all of them before it: one thread at 1e5 particles 1.04-1.08x,
+    // two threads at 1e4 1.02x; probably because some 330 cache lines asked
+    // for at once fill the queue of misses that the kernel's loads need).
+    const std::uint32_t next_m =
+        k0 + n_blk < k_end ? std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk) : 0;
+    const std::uint32_t early = std::min<std::uint32_t>(next_m, PairBlock::kSize / 4);
+    if (early > 0) prefetch_block(data, k0 + n_blk, early, sums_fetch);
     evaluate_block(law, data, k0, n_blk, kAll, blk);
+    if (next_m > early) prefetch_block(data, k0 + n_blk + early, next_m - early, sums_fetch);
     // The flags are 0 or 1: their sums count the block's contacts and breaks.
     double touches = 0.0;
     double breaks = 0.0;
