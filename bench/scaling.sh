@@ -3,6 +3,7 @@
 # aspect ratio (phi = 0.58) scaled to about 1e4, 1e5 and 1e6 particles.
 # Usage: bench/scaling.sh [THREADS] [SIZES...] [-- --set KEY=VALUE ...]
 #        e.g. bench/scaling.sh 1 1e4 1e5 1e6 -- --set run.particle_order='"slabs"'
+#        CGDEM=/path/to/cgdem bench/scaling.sh ...   (another build; default build/cgdem)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 threads=${1:-1}
@@ -17,7 +18,7 @@ for n in "${sizes[@]}"; do
   # The default cylinder (R 10.5027, H 29.4177) holds 11,289 beads; scale R and H alike.
   read -r R H steps < <(/usr/bin/python3 -c "
 n=float('$n'); f=(n/11289.0)**(1/3); print(f'{10.5027*f:.4f} {29.4177*f:.4f} {max(20, int(4e7/n))}')")
-  out=$(./build/cgdem bench "${sets[@]}" --threads "$threads" --steps "$steps" --warmup 20 --repeat 3 \
+  out=$("${CGDEM:-./build/cgdem}" bench "${sets[@]}" --threads "$threads" --steps "$steps" --warmup 20 --repeat 3 \
         --set sample.radius="$R" --set sample.height="$H" 2>/dev/null)
   get() { awk -v k="$1:" '$1 == k {print $2}' <<<"$out"; }
   printf "%-10s %-10s %-9s %-9s %-12s %-14s %-10s %s\n" "$n" "$(get particles)" "$R" "$H" "$steps" \
