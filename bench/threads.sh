@@ -20,11 +20,12 @@ shift 2 || shift $#
 sets=("$@")
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-./build/cgdem pack "${sets[@]}" --out "$work/sample" >/dev/null 2>&1
+cgdem=${CGDEM:-./build/cgdem}  # CGDEM=/path/to/cgdem: another build
+"$cgdem" pack "${sets[@]}" --out "$work/sample" >/dev/null 2>&1
 rate() {  # threads, then the command prefix
   local t=$1
   shift
-  "$@" ./build/cgdem bench "${sets[@]}" --sample "$work/sample" --threads "$t" \
+  "$@" "$cgdem" bench "${sets[@]}" --sample "$work/sample" --threads "$t" \
     --steps "$steps" --warmup 500 --repeat 1 | awk '/^particle_steps_per_second/ {print $2}'
 }
 printf "%-6s %-11s %-11s %-11s %-11s %-9s %s\n" round 1t@core0 1t@core1 pair 2t speedup efficiency
