@@ -52,7 +52,8 @@ struct EngineState {
 EngineState run_steps(int threads, const std::vector<double>& shares, int steps, int chunk = 1,
                       const std::string& ends = "clamped", const std::string& order = "morton",
                       bool timed = false,
-                      const std::function<void(const Simulation&)>& inspect = {}) {
+                      const std::function<void(const Simulation&)>& inspect = {},
+                      const std::function<void(Simulation&)>& setup = {}) {
   omp_set_num_threads(threads);
   // Fast loading: bonds break early.
   const Config config =
@@ -61,6 +62,7 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
   Simulation sim(prepare_sample(config), config);
   if (!shares.empty()) sim.set_thread_shares(shares);
   if (timed) sim.time_phases(true);
+  if (setup) setup(sim);
   std::vector<BreakEvent> breaks;
   for (int k = 0; k < steps; k += chunk) {
     if (chunk == 1) {
@@ -155,6 +157,28 @@ TEST(Consistency, SlabOrderIsAlsoThreadIndependent) {
        std::vector<std::pair<int, std::vector<double>>>{{2, {}}, {2, {0.3, 0.7}}, {3, {}}}) {
     SCOPED_TRACE(::testing::Message() << threads << " threads, " << shares.size() << " shares");
     expect_same_state(one, run_steps(threads, shares, kSteps, 500, "clamped", "slabs"));
+  }
+}
+
+TEST(Consistency, NextArraysInPlaceOrApartGiveTheSameBits) {
+  // With several threads the finishing pass writes the next x, v, u to a
+  // second set of arrays (small samples) or in place after a barrier (large
+  // ones); both must give the one-thread state, with breaks and rebuilds of
+  // the pair list inside an advance() call.
+  constexpr int kSteps = 3000;
+  for (const std::string ends : {"clamped", "platens"}) {
+    const EngineState one = run_steps(1, {}, kSteps, 1000, ends);
+    ASSERT_FALSE(one.breaks.empty()) << ends;
+    for (int threads : {2, 3}) {
+      for (std::size_t limit : {std::size_t{0}, std::size_t{1} << 30}) {
+        SCOPED_TRACE(::testing::Message()
+                     << ends << ", " << threads << " threads, limit " << limit);
+        const auto rebuilt = [](const Simulation& sim) { EXPECT_GT(sim.pairs().builds, 2u); };
+        expect_same_state(
+            one, run_steps(threads, {}, kSteps, 1000, ends, "morton", false, rebuilt,
+                           [limit](Simulation& sim) { sim.set_next_arrays_limit(limit); }));
+      }
+    }
   }
 }
 

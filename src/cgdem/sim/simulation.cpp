@@ -222,7 +222,8 @@ void Simulation::advance(std::uint64_t n) {
   // the other of two sets of arrays (the other threads may still be reading
   // this step's), and the sets swap at the barrier; so no thread waits
   // between its forces and its finishing pass, and the threads meet once a
-  // step. What must be done by one thread (merging the breaks, moving the
+  // step. (For large samples, in place after a second barrier instead: see
+  // `separate`.) What must be done by one thread (merging the breaks, moving the
   // split, rebuilding the pair list) is done after the barrier, by one
   // thread, only in the steps that need it. On one thread the arrays are
   // updated in place. Any thread count gives the same bits.
@@ -237,7 +238,12 @@ void Simulation::advance(std::uint64_t n) {
   const int nthreads = omp_get_max_threads();
   const auto nt = static_cast<std::size_t>(nthreads);
   ensure_partition(nthreads);
-  const bool separate = nthreads > 1;
+  // The second set of arrays pays while the particle arrays stay in cache;
+  // beyond, its extra traffic costs more than the barrier it saves (two
+  // threads, against in place with a barrier between the forces and the
+  // finishing pass, bench/ab.sh: 1.04x at 10^4 particles, 1.09x at
+  // 3.4 x 10^4, 0.99x at 6 x 10^4, 0.96x at 10^5).
+  const bool separate = nthreads > 1 && 3 * sizeof(Vec3) * p_.size() <= next_arrays_limit_;
   if (separate) {
     next_x_.resize(p_.size());
     next_v_.resize(p_.size());
@@ -273,6 +279,9 @@ void Simulation::advance(std::uint64_t n) {
       PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
       mine.touching = thread_forces(tid, x, v, u, step, time, pt);
       mine.breaks = thread_events_[tid].size();
+      if (!separate && nthreads > 1) {  // in place: every thread's pairs read first
+#pragma omp barrier
+      }
       const double forces_done = omp_get_wtime();
       const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
       mine.moved2 = thread_finish(tid, what, x, v, u, x_next, v_next, u_next, step, separate);
@@ -521,6 +530,10 @@ void Simulation::rebalance() {
   if (change < 0.002) return;
   share_ = next;
   partition_stale_ = true;
+}
+
+void Simulation::set_next_arrays_limit(std::size_t bytes) noexcept {
+  next_arrays_limit_ = bytes;
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {

@@ -89,6 +89,10 @@ class Simulation {
   /// instead of balancing them by their measured speed. The result does not
   /// depend on the split; tests use this to show it.
   void set_thread_shares(std::vector<double> shares);
+  /// With several threads, the finishing pass writes the next x, v and u to
+  /// a second set of arrays while x, v and u take at most `bytes` together
+  /// (default 3 MiB), else in place after a barrier. The same bits either way.
+  void set_next_arrays_limit(std::size_t bytes) noexcept;
   /// The current share of the work of each thread.
   [[nodiscard]] const std::vector<double>& thread_shares() const noexcept { return share_; }
 
@@ -176,6 +180,7 @@ class Simulation {
   // With several threads, the x, v, u that the finishing pass writes while
   // the other threads may still read this step's (advance() swaps the sets).
   std::vector<Vec3> next_x_, next_v_, next_u_;
+  std::size_t next_arrays_limit_ = std::size_t{3} << 20;
   // What each thread hands to the others at the end of a step, two sets
   // (even and odd steps), a cache line each.
   struct alignas(64) ThreadStep {
