@@ -10,7 +10,15 @@ namespace cgdem {
 
 namespace {
 
-/// Particles [lo, hi): what Simulation::finish_step documents, in one loop.
+// Particle i's 3-vector (a, b, c) into p (3 doubles apart).
+[[gnu::always_inline]] inline void put3(double* __restrict p, std::size_t i, double a, double b,
+                                        double c) noexcept {
+  p[3 * i + 0] = a;
+  p[3 * i + 1] = b;
+  p[3 * i + 2] = c;
+}
+
+/// Particles [lo, hi): what Simulation::finisher documents, in one loop.
 /// The branches on the family are selects between values computed with the
 /// same operations as the scalar code, so every particle gets the bits it
 /// would get there, vectorised or not. (GCC vectorises the passes without the
@@ -86,21 +94,8 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       const double xy = free ? x[3 * i + 1] + dt * vy : x0[3 * i + 1];
       const double xz =
           free ? x[3 * i + 2] + dt * vz : (bottom ? x0[3 * i + 2] + lift : x0[3 * i + 2]);
-      if constexpr (kSeparate) {
-        x_out[3 * i + 0] = xx;
-        x_out[3 * i + 1] = xy;
-        x_out[3 * i + 2] = xz;
-        u_out[3 * i + 0] = wx * hd;
-        u_out[3 * i + 1] = wy * hd;
-        u_out[3 * i + 2] = wz * hd;
-      } else {
-        x[3 * i + 0] = xx;
-        x[3 * i + 1] = xy;
-        x[3 * i + 2] = xz;
-        u[3 * i + 0] = wx * hd;
-        u[3 * i + 1] = wy * hd;
-        u[3 * i + 2] = wz * hd;
-      }
+      put3(kSeparate ? x_out : x, i, xx, xy, xz);
+      put3(kSeparate ? u_out : u, i, wx * hd, wy * hd, wz * hd);
       // The forces of the next step start from zero.
       f[8 * i + 0] = 0.0;
       f[8 * i + 1] = 0.0;
@@ -119,9 +114,7 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       t[8 * i + 2] = tz;
     }
     if constexpr (kSeparate) {
-      v_out[3 * i + 0] = vx;
-      v_out[3 * i + 1] = vy;
-      v_out[3 * i + 2] = vz;
+      put3(v_out, i, vx, vy, vz);
       if constexpr (!kNext) {
         for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
           x_out[c] = x[c];
@@ -129,15 +122,9 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
         }
       }
     } else if constexpr (kKick || kNext) {
-      v[3 * i + 0] = vx;
-      v[3 * i + 1] = vy;
-      v[3 * i + 2] = vz;
+      put3(v, i, vx, vy, vz);
     }
-    if constexpr (kKick || kNext) {
-      w[3 * i + 0] = wx;
-      w[3 * i + 1] = wy;
-      w[3 * i + 2] = wz;
-    }
+    if constexpr (kKick || kNext) put3(w, i, wx, wy, wz);
   }
   return moved2;
 }
