@@ -9,6 +9,7 @@
 
 #include <bit>
 #include <cstdint>
+#include <cstring>
 #include <random>
 #include <vector>
 
@@ -62,6 +63,11 @@ bool same_bits(const std::vector<double>& a, const std::vector<double>& b) {
   return true;
 }
 
+bool same_sums(const std::vector<PairSums>& a, const std::vector<PairSums>& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), a.size() * sizeof(PairSums)) == 0;  // bit for bit
+}
+
 TEST(FinishPass, VectorVersionGivesTheBitsOfThePortableLoop) {
   const FinishFunction simd = finish_function(true, true, true, true);
   const FinishFunction portable = finish_function(true, true, true, false);
@@ -82,13 +88,7 @@ TEST(FinishPass, VectorVersionGivesTheBitsOfThePortableLoop) {
         ASSERT_TRUE(same_bits(a.v, b.v));
         ASSERT_TRUE(same_bits(a.w, b.w));
         ASSERT_TRUE(same_bits(a.u, b.u));
-        for (std::size_t i = 0; i < 40; ++i) {
-          for (int k = 0; k < 8; ++k) {
-            ASSERT_EQ(std::bit_cast<std::uint64_t>(a.s[i].v[k]),
-                      std::bit_cast<std::uint64_t>(b.s[i].v[k]))
-                << i << " " << k;
-          }
-        }
+        ASSERT_TRUE(same_sums(a.s, b.s));
         ++cases;
       }
     }
@@ -184,13 +184,7 @@ TEST(FinishPass, SeparateOutputsGetTheBitsOfThePassInPlaceAndLeaveTheInputs) {
           ASSERT_EQ(std::bit_cast<std::uint64_t>(v_out[k]), std::bit_cast<std::uint64_t>(ev)) << k;
           ASSERT_EQ(std::bit_cast<std::uint64_t>(u_out[k]), std::bit_cast<std::uint64_t>(eu)) << k;
         }
-        for (std::size_t i = 0; i < 32; ++i) {
-          for (int k = 0; k < 8; ++k) {
-            ASSERT_EQ(std::bit_cast<std::uint64_t>(sep.s[i].v[k]),
-                      std::bit_cast<std::uint64_t>(in_place.s[i].v[k]))
-                << i << " " << k;
-          }
-        }
+        ASSERT_TRUE(same_sums(sep.s, in_place.s));
         ++cases;
       }
     }
