@@ -98,9 +98,9 @@ class Simulation {
 
   /// Where each thread's time goes, summed over the steps since timing was
   /// switched on (seconds; a diagnostic of cgdem bench --phases): ghosts
-  /// (the cross pairs of earlier threads), its own pairs and sums, waiting
-  /// for the other threads after them, the finishing pass (kicks, drift),
-  /// and waiting after it. Off by default: timing adds a barrier per pass.
+  /// (the cross pairs of earlier threads), its own pairs and sums, the
+  /// finishing pass (kicks, drift), and waiting for the other threads at the
+  /// barrier that ends the step. Off by default; it only reads the clock.
   struct PhaseTimes {
     double ghosts = 0.0, pairs = 0.0, finish = 0.0, wait = 0.0;
   };
@@ -141,7 +141,7 @@ class Simulation {
   // values to x_next, v_next, u_next, else in place.
   double thread_finish(std::size_t tid, unsigned what, const Vec3* x, const Vec3* v, const Vec3* u,
                        Vec3* x_next, Vec3* v_next, Vec3* u_next, std::uint64_t step, bool separate);
-  // The passes over the particles around compute_forces, any of them in one
+  // The passes over the particles around the pair forces, any of them in one
   // loop: kTorques (torques, platens), kSecondKick (second half kick),
   // kNextStep (first half kick and drift of the next step). Returns the
   // largest squared move since the list was built (kNextStep), else 0.
@@ -190,7 +190,7 @@ class Simulation {
     std::size_t breaks = 0;
   };
   std::vector<ThreadStep> thread_step_;
-  // The split of particles and pairs over threads (see compute_forces).
+  // The split of particles and pairs over threads (see prepare_partition).
   std::vector<std::uint32_t> range_;
   std::vector<PairSubset>
       ghost_;  // per thread: private copies of the cross pairs of earlier threads
