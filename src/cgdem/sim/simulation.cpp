@@ -318,11 +318,7 @@ void Simulation::advance(std::uint64_t n) {
           for (std::size_t t = 0; t < nt; ++t) busy_[t] = thread_step_[(s & 1) * nt + t].busy;
           if (breaks > 0) merge_breaks(nt);
           if (rebalance_now) rebalance();
-          if (flip) {  // the current arrays back in p_ and spin_
-            p_.position.swap(next_x_);
-            p_.velocity.swap(next_v_);
-            spin_.swap(next_u_);
-          }
+          if (flip) swap_next_arrays();  // the current arrays back in p_ and spin_
           if (rebuild) {
             bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
             rebuild_pairs();
@@ -349,11 +345,7 @@ void Simulation::advance(std::uint64_t n) {
       busy_steps_ = steps_since_balance;
     }
   }
-  if (flipped) {
-    p_.position.swap(next_x_);
-    p_.velocity.swap(next_v_);
-    spin_.swap(next_u_);
-  }
+  if (flipped) swap_next_arrays();
   step_ = step0 + n;
   time_ = static_cast<double>(step_) * dt_;
   std::size_t touching = 0;
@@ -532,6 +524,12 @@ void Simulation::rebalance() {
   partition_stale_ = true;
 }
 
+void Simulation::swap_next_arrays() noexcept {
+  p_.position.swap(next_x_);
+  p_.velocity.swap(next_v_);
+  spin_.swap(next_u_);
+}
+
 void Simulation::set_next_arrays_limit(std::size_t bytes) noexcept {
   next_arrays_limit_ = bytes;
 }
@@ -545,12 +543,6 @@ void Simulation::set_thread_shares(std::vector<double> shares) {
   partition_stale_ = true;
 }
 
-// A build without 512-bit registers warns that the vectors of 8 doubles
-// returned by value below have another ABI there; they are local and
-// inlined, so it does not matter (returning them through references instead
-// measured 1.4 % slower).
-#pragma GCC diagnostic push
-#pragma GCC diagnostic ignored "-Wpsabi"
 namespace {
 
 // The sums as one vector of 8 doubles (GCC and Clang vector extensions:
@@ -561,8 +553,7 @@ namespace {
 using V8 = double __attribute__((vector_size(64)));
 constexpr V8 kSecond = {-1.0, -1.0, -1.0, 1.0, 1.0, 1.0, 1.0, 1.0};
 // (Out parameters, not return values: a build without 512-bit registers
-// warns at the end of the file, where the pragma no longer holds, that a
-// function returning one has another ABI there.)
+// warns, -Wpsabi, that a function returning one has another ABI there.)
 inline void load8(V8& r, const PairSums& p) noexcept {
   std::memcpy(&r, p.v, sizeof r);
 }
@@ -573,10 +564,9 @@ inline void store8(PairSums& p, const V8& r) noexcept {
 inline void pair8(V8& r, const PairBlock& blk, std::size_t q) noexcept {
   r = V8{blk.fx[q], blk.fy[q], blk.fz[q], blk.lx[q], blk.ly[q], blk.lz[q], 0.0, 0.0};
 }
-// Pair q of the block added to the sums of its second particle.
-inline void add_to_second(PairSums& sj, const PairBlock& blk, std::size_t q) noexcept {
-  V8 pair, s;
-  pair8(pair, blk, q);
+// A pair's force and lever added to the sums of its second particle.
+inline void add_to_second(PairSums& sj, const V8& pair) noexcept {
+  V8 s;
   load8(s, sj);
   store8(sj, s + kSecond * pair);
 }
@@ -606,11 +596,7 @@ inline void add_to_second(PairSums& sj, const PairBlock& blk, std::size_t q) noe
     V8 pair;
     pair8(pair, blk, q);
     acc += pair;
-    if (j < hi) {
-      V8 sj;
-      load8(sj, sums[j]);
-      store8(sums[j], sj + kSecond * pair);
-    }
+    if (j < hi) add_to_second(sums[j], pair);
   }
   run_i = ri;
   si = acc;
@@ -663,7 +649,8 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   const PairInteraction law = law_;
   std::size_t touching = 0;
   constexpr std::uint32_t kAll = 0xffffffffU;
-  std::vector<std::uint32_t> my_breaks;
+  auto& events = thread_events_[tid];  // this step's breaks (x is not written during the pairs)
+  events.clear();
   const std::uint32_t lo = range_[tid];
   const std::uint32_t hi = range_[tid + 1];
   PairBlock blk;
@@ -687,7 +674,11 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
                      std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), sums_fetch,
                      true);
     evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
-    for (std::size_t q = 0; q < n_blk; ++q) add_to_second(sums[ghost.second[e0 + q]], blk, q);
+    for (std::size_t q = 0; q < n_blk; ++q) {
+      V8 pair;
+      pair8(pair, blk, q);
+      add_to_second(sums[ghost.second[e0 + q]], pair);
+    }
   }
   const double ghosts_done = timing != nullptr ? omp_get_wtime() : 0.0;
   // 2. The own pairs in order, a block at a time. The pairs of one first
@@ -725,7 +716,7 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
     touching += static_cast<std::size_t>(touches);
     if (breaks != 0.0) {
       for (std::uint32_t q = 0; q < n_blk; ++q) {
-        if (blk.broke[q] != 0.0) my_breaks.push_back(k0 + q);
+        if (blk.broke[q] != 0.0) events.push_back({k0 + q, break_event(k0 + q, x, step, time)});
       }
     }
     add_block(blk, first, second, k0, n_blk, hi, sums, run_i, si);
@@ -735,13 +726,8 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
     timing->ghosts += ghosts_done - busy_from;
     timing->pairs += omp_get_wtime() - ghosts_done;
   }
-  // The breaks as events, while every thread still reads this step's x.
-  auto& events = thread_events_[tid];
-  events.clear();
-  for (std::uint32_t k : my_breaks) events.push_back({k, break_event(k, x, step, time)});
   return touching;
 }
-#pragma GCC diagnostic pop
 
 BreakEvent Simulation::break_event(std::uint32_t k, const Vec3* x, std::uint64_t step,
                                    double time) const {

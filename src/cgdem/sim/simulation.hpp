@@ -180,6 +180,7 @@ class Simulation {
   // With several threads, the x, v, u that the finishing pass writes while
   // the other threads may still read this step's (advance() swaps the sets).
   std::vector<Vec3> next_x_, next_v_, next_u_;
+  void swap_next_arrays() noexcept;  // p_.position <-> next_x_, and v, u alike
   std::size_t next_arrays_limit_ = std::size_t{3} << 20;
   // What each thread hands to the others at the end of a step, two sets
   // (even and odd steps), a cache line each.
