@@ -76,12 +76,17 @@ struct Xyz8 {
   __m512d x, y, z;
 };
 
-// The Vec3s of 8 particles (at base + at[l], at[l] = 3 i) as three 8-lane
-// vectors: one masked load of the three doubles each (nothing read past
-// them), then a transpose in two-source permutes. GCC would gather each
-// component element by element (24 loads and 21 inserts).
-[[gnu::always_inline]] inline Xyz8 load_xyz8(const double* base, const std::uint64_t* at) noexcept {
-  const auto row = [base, at](int l) { return _mm256_maskz_loadu_pd(0x7, base + at[l]); };
+// The Vec3s of 8 particles (particle at[l] at base + 3 at[l]) as three
+// 8-lane vectors: one masked load of the three doubles each (nothing read
+// past them), then a transpose in two-source permutes. GCC would gather each
+// component element by element (24 loads and 21 inserts). The offsets are
+// computed from the 32-bit indices in general registers, at each load: as a
+// vector (3 i for 8 pairs at once, shared by x, v and u) they had to be moved
+// out of it one by one, which was 0.965x on the whole step.
+[[gnu::always_inline]] inline Xyz8 load_xyz8(const double* base, const std::uint32_t* at) noexcept {
+  const auto row = [base, at](int l) {
+    return _mm256_maskz_loadu_pd(0x7, base + 3 * static_cast<std::size_t>(at[l]));
+  };
   const auto two = [&row](int l) {  // [x y z 0] of particles l and l + 1
     return _mm512_insertf64x4(_mm512_castpd256_pd512(row(l)), row(l + 1), 1);
   };
@@ -107,18 +112,9 @@ struct Xyz8 {
 void gather_block(const PairKernelData& p, std::size_t k0, std::size_t m, PairBlock& out) noexcept {
   std::size_t q = 0;
 #if defined(CGDEM_KERNEL_AVX512)
-  // Where the 8 pairs' particles start in the arrays of doubles (3 i),
-  // computed once for x, v and u.
-  const auto starts = [](const std::uint32_t* idx, std::uint64_t* at) {
-    const __m512i i =
-        _mm512_cvtepu32_epi64(_mm256_loadu_si256(reinterpret_cast<const __m256i*>(idx)));
-    _mm512_store_si512(at, _mm512_add_epi64(i, _mm512_slli_epi64(i, 1)));
-  };
-  alignas(64) std::uint64_t fi[8];
-  alignas(64) std::uint64_t se[8];
   for (; q + 8 <= m; q += 8) {
-    starts(p.first + k0 + q, fi);
-    starts(p.second + k0 + q, se);
+    const std::uint32_t* fi = p.first + k0 + q;
+    const std::uint32_t* se = p.second + k0 + q;
     const auto put = [q](double* to, __m512d a) { _mm512_store_pd(to + q, a); };
     const Xyz8 xi = load_xyz8(&p.x->x, fi);
     const Xyz8 xj = load_xyz8(&p.x->x, se);
