@@ -76,19 +76,26 @@ struct Xyz8 {
   __m512d x, y, z;
 };
 
-// The Vec3s of 8 particles (particle at[l] at base + 3 at[l]) as three
-// 8-lane vectors: one masked load of the three doubles each (nothing read
-// past them), then a transpose in two-source permutes. GCC would gather each
-// component element by element (24 loads and 21 inserts). The offsets are
-// computed from the 32-bit indices in general registers, at each load: as a
-// vector (3 i for 8 pairs at once, shared by x, v and u) they had to be moved
-// out of it one by one, which was 0.965x on the whole step.
-[[gnu::always_inline]] inline Xyz8 load_xyz8(const double* base, const std::uint32_t* at) noexcept {
-  const auto row = [base, at](int l) {
+// The Vec3s of 8 pairs' first particles (particle fi[l] at base + 3 fi[l])
+// combined with those of their second particles (se[l]) by `op` (x_i - x_j,
+// or u_i + u_j), as three 8-lane vectors: one masked load of the three
+// doubles of each particle (nothing read past them), the rows combined as
+// they are, then one transpose in two-source permutes. (The transpose only
+// moves numbers, so combining before or after it gives the same bits; before,
+// it is one transpose instead of two.) GCC would gather each component
+// element by element (24 loads and 21 inserts a particle array). The offsets
+// are computed from the 32-bit indices in general registers, at each load: as
+// a vector (3 i for 8 pairs at once, shared by x, v and u) they had to be
+// moved out of it one by one, which was 0.965x on the whole step.
+template <class Op>
+[[gnu::always_inline]] inline Xyz8 load_pairs8(const double* base, const std::uint32_t* fi,
+                                               const std::uint32_t* se, Op op) noexcept {
+  const auto row = [base](const std::uint32_t* at, int l) {
     return _mm256_maskz_loadu_pd(0x7, base + 3 * static_cast<std::size_t>(at[l]));
   };
-  const auto two = [&row](int l) {  // [x y z 0] of particles l and l + 1
-    return _mm512_insertf64x4(_mm512_castpd256_pd512(row(l)), row(l + 1), 1);
+  const auto two = [&](int l) {  // [x y z 0] of pairs l and l + 1
+    return _mm512_insertf64x4(_mm512_castpd256_pd512(op(row(fi, l), row(se, l))),
+                              op(row(fi, l + 1), row(se, l + 1)), 1);
   };
   const __m512d a = two(0);
   const __m512d b = two(2);
@@ -116,21 +123,20 @@ void gather_block(const PairKernelData& p, std::size_t k0, std::size_t m, PairBl
     const std::uint32_t* fi = p.first + k0 + q;
     const std::uint32_t* se = p.second + k0 + q;
     const auto put = [q](double* to, __m512d a) { _mm512_store_pd(to + q, a); };
-    const Xyz8 xi = load_xyz8(&p.x->x, fi);
-    const Xyz8 xj = load_xyz8(&p.x->x, se);
-    put(out.dx, _mm512_sub_pd(xi.x, xj.x));
-    put(out.dy, _mm512_sub_pd(xi.y, xj.y));
-    put(out.dz, _mm512_sub_pd(xi.z, xj.z));
-    const Xyz8 vi = load_xyz8(&p.v->x, fi);
-    const Xyz8 vj = load_xyz8(&p.v->x, se);
-    put(out.wx, _mm512_sub_pd(vi.x, vj.x));
-    put(out.wy, _mm512_sub_pd(vi.y, vj.y));
-    put(out.wz, _mm512_sub_pd(vi.z, vj.z));
-    const Xyz8 ui = load_xyz8(&p.u->x, fi);
-    const Xyz8 uj = load_xyz8(&p.u->x, se);
-    put(out.ax, _mm512_add_pd(ui.x, uj.x));
-    put(out.ay, _mm512_add_pd(ui.y, uj.y));
-    put(out.az, _mm512_add_pd(ui.z, uj.z));
+    const auto minus = [](__m256d a, __m256d b) { return _mm256_sub_pd(a, b); };
+    const auto plus = [](__m256d a, __m256d b) { return _mm256_add_pd(a, b); };
+    const Xyz8 d = load_pairs8(&p.x->x, fi, se, minus);
+    put(out.dx, d.x);
+    put(out.dy, d.y);
+    put(out.dz, d.z);
+    const Xyz8 w = load_pairs8(&p.v->x, fi, se, minus);
+    put(out.wx, w.x);
+    put(out.wy, w.y);
+    put(out.wz, w.z);
+    const Xyz8 a = load_pairs8(&p.u->x, fi, se, plus);
+    put(out.ax, a.x);
+    put(out.ay, a.y);
+    put(out.az, a.z);
   }
 #endif
   gather_range(p, k0, q, m, out);
