@@ -11,6 +11,12 @@
 # cgdem runs in both particle orders (run.particle_order: the default "morton",
 # and "slabs").
 #
+# Every engine runs the same number of steps, the peers' default (20,000;
+# STEPS=N changes cgdem's): each run then spans as much of the machine's
+# drift. (With 2,000 steps, a cgdem run lasted under a second and fell into
+# one phase of its core, 2.0e7 or 3.0e7 particle-steps/s, while a LAMMPS run
+# of 22 s averaged over several.)
+#
 # Usage: bench/compare_peers.sh [ROUNDS] [PEERS...]  (default 3 rounds; lammps
 #        liggghts). Needs the peers installed (../shared/peers/setup.sh).
 set -euo pipefail
@@ -36,7 +42,7 @@ cgdem_rate() {  # particle order, threads, then the command prefix
   local order=$1 t=$2
   shift 2
   "$@" ./build/cgdem bench --set run.particle_order="\"$order\"" --sample "$sample" --threads "$t" \
-    --steps 2000 --repeat 1 | awk '/^particle_steps_per_second/ {print $2}'
+    --steps "${STEPS:-20000}" --repeat 1 | awk '/^particle_steps_per_second/ {print $2}'
 }
 for r in $(seq "$rounds"); do
   # cgdem: the default (Morton) particle order, and run.particle_order = "slabs".
