@@ -34,14 +34,6 @@ endif()
 if(CGDEM_NATIVE)
   list(APPEND CGDEM_FLAGS -march=native)
 endif()
-if(CGDEM_SANITIZE AND CGDEM_NATIVE AND CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
-  # Measured with GCC 12 on an AVX-512 machine: with UBSan's instrumentation,
-  # sim/pair_kernel.cpp gives other forces than the reference (the kernel tests
-  # fail; no report is raised), while without it, with ASan alone, or without
-  # any one of its bool, bounds or pointer-overflow checks, they agree to the bit.
-  message(WARNING "CGDEM_SANITIZE with CGDEM_NATIVE: GCC's UBSan build of the AVX-512 pair "
-                  "kernel fails its tests; configure the sanitizer build with -DCGDEM_NATIVE=OFF")
-endif()
 
 # The library: physics, state, preparation, analysis, I/O. No CLI inside.
 file(GLOB_RECURSE CGDEM_CORE_SOURCES CONFIGURE_DEPENDS src/cgdem/*.cpp)

@@ -2,8 +2,9 @@
 
 #include <cmath>
 
-// The gathers of the particle data with AVX-512 F and VL; the portable loop otherwise.
-#if defined(__AVX512F__) && defined(__AVX512VL__)
+// The gathers of the particle data and the flags of the slip lanes with AVX-512
+// F, BW and VL; the portable loops otherwise.
+#if defined(__AVX512F__) && defined(__AVX512BW__) && defined(__AVX512VL__)
 #define CGDEM_KERNEL_AVX512 1
 #include <immintrin.h>
 #endif
@@ -381,15 +382,24 @@ void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t
   // There are about two in a block of 64 on the default sample; a scan of
   // the 64 flags mispredicted its branch at each of them.
   static_assert(PairBlock::kSize <= 64);
-  std::uint64_t lanes = 0;
 #if defined(CGDEM_KERNEL_AVX512)
-  for (std::size_t g = 0; g < m; g += 8) {
-    const __mmask8 at_cap =
-        _mm512_cmpneq_pd_mask(_mm512_load_pd(out.slip + g), _mm512_setzero_pd());
-    lanes |= std::uint64_t{at_cap} << g;
-  }
+  // The 8 groups of 8 flags, joined in mask registers (all 64 flags are
+  // read; those past m are dropped below). (A word built in a
+  // general register, lanes |= mask << g, was miscompiled by GCC 12 with
+  // -fsanitize=undefined: it kept the word in memory and stored the first
+  // mask as one byte, leaving the other seven bytes unset.)
+  static_assert(PairBlock::kSize == 64);
+  const auto at_cap = [&out](std::size_t g) {
+    return _mm512_cmpneq_pd_mask(_mm512_load_pd(out.slip + g), _mm512_setzero_pd());
+  };
+  const __mmask32 low = _mm512_kunpackw(_mm512_kunpackb(at_cap(24), at_cap(16)),
+                                        _mm512_kunpackb(at_cap(8), at_cap(0)));
+  const __mmask32 high = _mm512_kunpackw(_mm512_kunpackb(at_cap(56), at_cap(48)),
+                                         _mm512_kunpackb(at_cap(40), at_cap(32)));
+  std::uint64_t lanes = _cvtmask64_u64(_mm512_kunpackd(high, low));
   if (m < 64) lanes &= (std::uint64_t{1} << m) - 1;  // flags past m are another block's
 #else
+  std::uint64_t lanes = 0;
   for (std::size_t q = 0; q < m; ++q) lanes |= std::uint64_t{out.slip[q] != 0.0} << q;
 #endif
   for (; lanes != 0; lanes &= lanes - 1) {
