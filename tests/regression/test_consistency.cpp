@@ -53,12 +53,14 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
                       const std::string& ends = "clamped", const std::string& order = "morton",
                       bool timed = false,
                       const std::function<void(const Simulation&)>& inspect = {},
-                      const std::function<void(Simulation&)>& setup = {}) {
+                      const std::function<void(Simulation&)>& setup = {},
+                      const std::vector<std::string>& sets = {}) {
   omp_set_num_threads(threads);
   // Fast loading: bonds break early.
-  const Config config =
-      test::small_config({"loading.velocity=2e-3", "loading.ends=\"" + ends + "\"",
-                          "run.particle_order=\"" + order + "\""});
+  std::vector<std::string> all = {"loading.velocity=2e-3", "loading.ends=\"" + ends + "\"",
+                                  "run.particle_order=\"" + order + "\""};
+  all.insert(all.end(), sets.begin(), sets.end());
+  const Config config = test::small_config(all);
   Simulation sim(prepare_sample(config), config);
   if (!shares.empty()) sim.set_thread_shares(shares);
   if (timed) sim.time_phases(true);
@@ -195,6 +197,42 @@ TEST(Consistency, AdvanceEqualsSingleSteps) {
       SCOPED_TRACE(::testing::Message()
                    << ends << ", " << threads << " threads, chunks of " << chunk);
       expect_same_state(steps, run_steps(threads, {}, kSteps, chunk, ends));
+    }
+  }
+}
+
+TEST(Consistency, StepsAtOnceEqualOneAfterTheOther) {
+  // On one thread, advance(n) can run several steps at once, each sweep a
+  // little behind the one before (Simulation::advance_pipelined; by default
+  // only in the slab order, here forced in both);
+  // the state and the breaks must be those of n calls of step(), with
+  // clamped layers and with platens, through breaks and rebuilds of the list,
+  // for any number of steps at once and any length of the advance() calls.
+  // A sample larger than the small one, so that a step's sweep is still
+  // under way when the next one starts (about 2,000 particles).
+  const std::vector<std::string> larger = {"sample.radius=6.0", "sample.height=16.0",
+                                           "loading.clamp_depth=2.0", "loading.velocity=5e-3"};
+  constexpr int kSteps = 2000;
+  for (const std::string ends : {"clamped", "platens"}) {
+    for (const std::string order : {"slabs", "morton"}) {
+      const EngineState steps = run_steps(1, {}, kSteps, 1, ends, order, false, {}, {}, larger);
+      // (With platens, the bonds hold for longer: those runs show the platens' pass.)
+      if (ends == "clamped") {
+        ASSERT_FALSE(steps.breaks.empty()) << order;
+      }
+      for (const auto& [at_once, chunk] :
+           std::vector<std::pair<int, int>>{{4, kSteps}, {4, 333}, {2, 97}, {8, 1000}, {3, 7}}) {
+        SCOPED_TRACE(::testing::Message() << ends << ", " << order << ", " << at_once
+                                          << " steps at once, chunks of " << chunk);
+        const auto checks = [](const Simulation& sim) {
+          EXPECT_TRUE(sim.pipelined());  // else this test compares the serial path with itself
+          EXPECT_GT(sim.pairs().builds, 2u);
+        };
+        expect_same_state(
+            steps, run_steps(
+                       1, {}, kSteps, chunk, ends, order, false, checks,
+                       [n = at_once](Simulation& sim) { sim.set_pipeline_steps(n); }, larger));
+      }
     }
   }
 }

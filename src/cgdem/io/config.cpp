@@ -252,6 +252,13 @@ const std::vector<KeySpec>& schema() {
        "\"slabs\" (faster on two threads and for large samples; the same physics with other "
        "round-off, see README).",
        {}, CGDEM_CHOICE(run.particle_order, ParticleOrder::morton, ParticleOrder::slabs)},
+      {"run.steps_at_once", Kind::integer, Dimension::dimensionless, "0",
+       "On one thread, steps run at once, each sweep over the particles a little behind the "
+       "one before, so that they share the cache; 1: one after the other; 0: 4 for large "
+       "samples in the slab order, else 1. Results do not depend on it.",
+       {0, 64, false, "must lie in [0, 64]"}, {},
+       [](Config& c, const Value& v) { c.run.steps_at_once = static_cast<int>(v.integer); },
+       [](const Config& c) { return std::to_string(c.run.steps_at_once); }},
       // [output] --------------------------------------------------------------
       {"output.series_interval", Kind::number, Dimension::dimensionless, "1e-4",
        "Strain between rows of series.csv.", {0, 1, true, "must lie in (0, 1]"}, {},

@@ -95,6 +95,7 @@ struct RunParams {
   double dt_fraction = 50.0;
   double skin = 0.1;             ///< pair-list skin
   ParticleOrder particle_order = ParticleOrder::morton;
+  int steps_at_once = 0;         ///< one thread: steps run at once; 0: automatic, 1: one by one
 };
 
 struct OutputParams {

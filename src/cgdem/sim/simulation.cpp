@@ -130,6 +130,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
 
   sort_spatially(p_, bonds_, c.run.particle_order);
+  pipeline_steps_ = c.run.steps_at_once;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     p_.position0[i] = p_.position[i];
     p_.velocity[i] = {};
@@ -230,14 +231,46 @@ void Simulation::advance(std::uint64_t n) {
   if (n == 0) return;
   const double wall_from = omp_get_wtime();
   if (bonds_edited_) rebuild_pairs();
-  load_sums();                                   // the forces of the last step, as they are now
-  const double moved2 = finish_step(kNextStep);  // the first half kick and drift only
+  load_sums();                             // the forces of the last step, as they are now
+  double moved2 = finish_step(kNextStep);  // the first half kick and drift only
   const double half_skin = 0.5 * list_.skin;
   const double rebuild_from = half_skin * half_skin;
-  if (moved2 > rebuild_from) rebuild_pairs();
+  if (moved2 > rebuild_from) {
+    rebuild_pairs();
+    moved2 = 0.0;
+  }
   const int nthreads = omp_get_max_threads();
   const auto nt = static_cast<std::size_t>(nthreads);
   ensure_partition(nthreads);
+  // Several steps at once pay where the particle data no longer fit in
+  // cache but the window of particles the steps of a group share does: a
+  // step trails the one before by max_lag_ particles, the largest index
+  // distance between partners (about a slab in the slab order; along a
+  // Morton curve, N/2). Measured on one thread in the slab order
+  // (bench/ab.sh): 1.11x at 1.1e5 particles, where the window of 4 steps
+  // is about 8 MB; 0.96x at 1.1e4, where all is in cache anyway; no gain
+  // at 1e6, where it is about 33 MB.
+  int at_once = 1;
+  if (nthreads == 1 && n > 1 && pipeline_steps_ != 1 && p_.size() > 0) {
+    at_once = pipeline_steps_;
+    if (at_once == 0) {
+      constexpr std::size_t kFromBytes = std::size_t{3} << 20;  // as thread_forces' prefetches
+      constexpr double kWindowBytes = 12.0 * (1 << 20);
+      const bool large = p_.size() * (3 * sizeof(Vec3) + sizeof(PairSums)) > kFromBytes;
+      bool fits = false;
+      if (large) {
+        update_reach();
+        // What a sweep touches per particle: its arrays, about 224 bytes,
+        // and its pairs' (84 bytes each).
+        const double per_particle =
+            224.0 + 84.0 * static_cast<double>(list_.size()) / static_cast<double>(p_.size());
+        fits = kAutoPipelineSteps * static_cast<double>(max_lag_) * per_particle <= kWindowBytes;
+      }
+      at_once = fits ? kAutoPipelineSteps : 1;
+    }
+  }
+  const bool pipelined = at_once > 1;
+  pipelined_ = pipelined;
   // The second set of arrays pays while the particle arrays stay in cache;
   // beyond, its extra traffic costs more than the barrier it saves (two
   // threads, against in place with a barrier between the forces and the
@@ -258,91 +291,95 @@ void Simulation::advance(std::uint64_t n) {
   const bool balance = nthreads > 1 && auto_balance_;
   bool flipped = false;  // x, v, u are in next_x_, next_v_, next_u_ at the end
 
+  if (pipelined) {
+    advance_pipelined(n, at_once, moved2, rebuild_from, timed ? phase_.data() : nullptr);
+  } else {
 #pragma omp parallel num_threads(nthreads)
-  {
-    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-    // This step's x, v, u, and where the finishing pass writes them.
-    Vec3* x = p_.position.data();
-    Vec3* v = p_.velocity.data();
-    Vec3* u = spin_.data();
-    Vec3* x_next = separate ? next_x_.data() : x;
-    Vec3* v_next = separate ? next_v_.data() : v;
-    Vec3* u_next = separate ? next_u_.data() : u;
-    bool flip = false;
-    int steps_since_balance = busy_steps_;  // the same count on every thread
-    double busy = busy_[tid];               // seconds busy since the last rebalance
-    for (std::uint64_t s = 0; s < n; ++s) {
-      const std::uint64_t step = step0 + s + 1;
-      const double time = static_cast<double>(step) * dt_;
-      ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
-      const double from = omp_get_wtime();
-      PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
-      mine.touching = thread_forces(tid, x, v, u, step, time, pt);
-      mine.breaks = thread_events_[tid].size();
-      if (!separate && nthreads > 1) {  // in place: every thread's pairs read first
+    {
+      const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+      // This step's x, v, u, and where the finishing pass writes them.
+      Vec3* x = p_.position.data();
+      Vec3* v = p_.velocity.data();
+      Vec3* u = spin_.data();
+      Vec3* x_next = separate ? next_x_.data() : x;
+      Vec3* v_next = separate ? next_v_.data() : v;
+      Vec3* u_next = separate ? next_u_.data() : u;
+      bool flip = false;
+      int steps_since_balance = busy_steps_;  // the same count on every thread
+      double busy = busy_[tid];               // seconds busy since the last rebalance
+      for (std::uint64_t s = 0; s < n; ++s) {
+        const std::uint64_t step = step0 + s + 1;
+        const double time = static_cast<double>(step) * dt_;
+        ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
+        const double from = omp_get_wtime();
+        PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
+        mine.touching = thread_forces(tid, x, v, u, step, time, pt);
+        mine.breaks = thread_events_[tid].size();
+        if (!separate && nthreads > 1) {  // in place: every thread's pairs read first
 #pragma omp barrier
-      }
-      const double forces_done = omp_get_wtime();
-      const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
-      mine.moved2 = thread_finish(tid, what, x, v, u, x_next, v_next, u_next, step, separate);
-      const double done = omp_get_wtime();
-      busy += done - from;
-      mine.busy = busy;
+        }
+        const double forces_done = omp_get_wtime();
+        const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
+        mine.moved2 = thread_finish(tid, what, x, v, u, x_next, v_next, u_next, step, separate);
+        const double done = omp_get_wtime();
+        busy += done - from;
+        mine.busy = busy;
 #pragma omp barrier
-      if (pt != nullptr) {
-        pt->finish += done - forces_done;
-        pt->wait += omp_get_wtime() - done;
-      }
-      if (separate) {
-        std::swap(x, x_next);
-        std::swap(v, v_next);
-        std::swap(u, u_next);
-        flip = !flip;
-      }
-      // Every thread reads the same values here (this step's slots are
-      // written again only two steps on, after the next barrier), so all
-      // take the same decisions.
-      double moved = 0.0;
-      std::size_t breaks = 0;
-      for (std::size_t t = 0; t < nt; ++t) {
-        const ThreadStep& ts = thread_step_[(s & 1) * nt + t];
-        moved = std::max(moved, ts.moved2);
-        breaks += ts.breaks;
-      }
-      const bool rebuild = s + 1 < n && moved > rebuild_from;
-      const bool rebalance_now = balance && ++steps_since_balance >= kBalanceSteps;
-      if (breaks > 0 || rebuild || rebalance_now) {
+        if (pt != nullptr) {
+          pt->finish += done - forces_done;
+          pt->wait += omp_get_wtime() - done;
+        }
+        if (separate) {
+          std::swap(x, x_next);
+          std::swap(v, v_next);
+          std::swap(u, u_next);
+          flip = !flip;
+        }
+        // Every thread reads the same values here (this step's slots are
+        // written again only two steps on, after the next barrier), so all
+        // take the same decisions.
+        double moved = 0.0;
+        std::size_t breaks = 0;
+        for (std::size_t t = 0; t < nt; ++t) {
+          const ThreadStep& ts = thread_step_[(s & 1) * nt + t];
+          moved = std::max(moved, ts.moved2);
+          breaks += ts.breaks;
+        }
+        const bool rebuild = s + 1 < n && moved > rebuild_from;
+        const bool rebalance_now = balance && ++steps_since_balance >= kBalanceSteps;
+        if (breaks > 0 || rebuild || rebalance_now) {
 #pragma omp single
-        {
-          busy_steps_ = steps_since_balance;  // (rebalance and a new split reset it)
-          for (std::size_t t = 0; t < nt; ++t) busy_[t] = thread_step_[(s & 1) * nt + t].busy;
-          if (breaks > 0) merge_breaks(nt);
-          if (rebalance_now) rebalance();
-          if (flip) swap_next_arrays();  // the current arrays back in p_ and spin_
-          if (rebuild) {
-            bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
-            rebuild_pairs();
+          {
+            busy_steps_ = steps_since_balance;  // (rebalance and a new split reset it)
+            for (std::size_t t = 0; t < nt; ++t) busy_[t] = thread_step_[(s & 1) * nt + t].busy;
+            if (breaks > 0) merge_breaks(nt);
+            if (rebalance_now) rebalance();
+            if (flip) swap_next_arrays();  // the current arrays back in p_ and spin_
+            if (rebuild) {
+              bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
+              rebuild_pairs();
+            }
+            ensure_partition(nthreads);
+          }  // (a barrier)
+          steps_since_balance = busy_steps_;
+          busy = busy_[tid];
+          if (flip) {
+            x = p_.position.data();
+            v = p_.velocity.data();
+            u = spin_.data();
+            x_next = next_x_.data();
+            v_next = next_v_.data();
+            u_next = next_u_.data();
+            flip = false;
           }
-          ensure_partition(nthreads);
-        }  // (a barrier)
-        steps_since_balance = busy_steps_;
-        busy = busy_[tid];
-        if (flip) {
-          x = p_.position.data();
-          v = p_.velocity.data();
-          u = spin_.data();
-          x_next = next_x_.data();
-          v_next = next_v_.data();
-          u_next = next_u_.data();
-          flip = false;
         }
       }
-    }
-    busy_[tid] = busy;  // (each thread its own)
+      busy_[tid] = busy;  // (each thread its own)
 #pragma omp master
-    {
-      flipped = flip;
-      busy_steps_ = steps_since_balance;
+      {
+        flipped = flip;
+        busy_steps_ = steps_since_balance;
+      }
     }
   }
   if (flipped) swap_next_arrays();
@@ -377,6 +414,13 @@ double Simulation::finish_step(unsigned what) {
 double Simulation::thread_finish(std::size_t tid, unsigned what, const Vec3* x, const Vec3* v,
                                  const Vec3* u, Vec3* x_next, Vec3* v_next, Vec3* u_next,
                                  std::uint64_t step, bool separate) {
+  return finish_particles(range_[tid], range_[tid + 1], what, x, v, u, x_next, v_next, u_next, step,
+                          separate);
+}
+
+double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned what, const Vec3* x,
+                                    const Vec3* v, const Vec3* u, Vec3* x_next, Vec3* v_next,
+                                    Vec3* u_next, std::uint64_t step, bool separate) {
   // Per particle, in this order: the torque from the lever sum and the
   // platens (kTorques), the second half kick (kSecondKick), the first half
   // kick and drift of the next step with the clamped layers following their
@@ -416,8 +460,6 @@ double Simulation::thread_finish(std::size_t tid, unsigned what, const Vec3* x, 
   arrays.x_out = flat(x_next);
   arrays.v_out = flat(v_next);
   arrays.u_out = flat(u_next);
-  const std::size_t lo = range_[tid];
-  const std::size_t hi = range_[tid + 1];
   // The platens act on the force before the kicks (a pass of their own:
   // they read only the particle's own position and velocity).
   if (torques && loading_.ends == EndRule::platens) {
@@ -603,6 +645,216 @@ inline void add_to_second(PairSums& sj, const V8& pair) noexcept {
 }
 
 }  // namespace
+
+void Simulation::set_pipeline_steps(int steps) noexcept {
+  pipeline_steps_ = std::max(0, steps);
+}
+
+void Simulation::update_reach() {
+  if (reach_build_ == list_.builds && reach_.size() == p_.size()) return;
+  const std::size_t n = p_.size();
+  reach_.resize(n);
+  max_lag_ = 0;
+  std::uint32_t r = 0;
+  for (std::uint32_t i = 0; i < n; ++i) {
+    for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k)
+      r = std::max(r, list_.second[k]);
+    r = std::max(r, i);
+    reach_[i] = r;
+    max_lag_ = std::max(max_lag_, r - i);
+  }
+  reach_build_ = list_.builds;
+}
+
+namespace {
+
+// One step of a group of steps run at once (Simulation::advance_pipelined).
+struct Level {
+  std::uint64_t step = 0;  // the step whose forces it sums
+  double time = 0.0;
+  unsigned what = 0;        // the parts of its finishing pass
+  std::uint32_t k = 0;      // its next pair
+  std::uint32_t run_i = 0;  // the first particle of its current run of pairs, summed in si
+  V8 si{};
+  bool started = false;       // si loaded
+  bool stored = false;        // its last run stored (all its pairs done)
+  std::uint32_t allowed = 0;  // its pairs may reach the runs of the particles below this
+  std::uint32_t done = 0;     // particles [0, done) finished
+  std::size_t touching = 0;
+  double moved2 = 0.0;
+  std::vector<std::pair<std::uint32_t, BreakEvent>> events;
+};
+
+}  // namespace
+
+void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, double rebuild_from,
+                                   PhaseTimes* timing) {
+  // Up to `at_once` steps at once, on one thread, in place. A step is
+  // a sweep over the pairs in their order, each particle finished (torques,
+  // kicks, drift) as soon as its sums are complete; the next step's sweep
+  // follows behind it. Why this gives the bits of one step after the other:
+  //  - the pairs come in ascending order of their first particle i, and j > i;
+  //    once a step's sweep has passed the runs of the particles below q,
+  //    the sums of those particles are complete, and no pair left in that
+  //    step reads them (its particles are all >= q), so they are finished
+  //    in place at once;
+  //  - the next step evaluates the run of particle i only once the step
+  //    before has finished every particle that the runs up to i involve
+  //    (reach_[i]): it reads the positions and velocities that step wrote,
+  //    the pair histories after that step's update, and adds to sums that
+  //    that step has finished with (and zeroed);
+  //  - so every particle sees, in every step, the additions and operations
+  //    of the serial step, in the same order. Which step is ahead, and by
+  //    how much, is a matter of time only.
+  // The list is checked between groups, not between the steps of a group:
+  // a group starts only if no particle can move more than half the skin
+  // within it (twice the distance at the fastest speed now, plus 2 % of the
+  // half skin), after a rebuild if needed (rebuilding at another step
+  // changes no bit: the extra pairs add exact zeros). That every step of a
+  // group stayed within half the skin is checked after it.
+  const std::size_t np = p_.size();
+  const auto np32 = static_cast<std::uint32_t>(np);
+  const double half_skin = std::sqrt(rebuild_from);
+  const std::uint64_t step0 = step_;
+  const auto group_max = static_cast<std::uint64_t>(at_once);
+  PairSums* sums = sums_.data();
+  Vec3* x = p_.position.data();
+  Vec3* v = p_.velocity.data();
+  Vec3* u = spin_.data();
+  const PairInteraction law = law_;
+  constexpr std::uint32_t kAll = 0xffffffffU;
+  constexpr std::uint32_t kBlock = PairBlock::kSize;
+  constexpr std::uint32_t kTurn = 16 * kBlock;  // pairs a step evaluates before the next one's turn
+  constexpr std::size_t kPrefetchFromBytes = std::size_t{3} << 20;  // as thread_forces
+  const PairSums* sums_fetch =
+      np * (3 * sizeof(Vec3) + sizeof(PairSums)) > kPrefetchFromBytes ? sums : nullptr;
+  std::vector<Level> levels(static_cast<std::size_t>(group_max));
+  PairBlock blk;
+  std::size_t last_touching = 0;
+  for (std::uint64_t s = 0; s < n;) {
+    std::uint64_t group = std::min(group_max, n - s);
+    if (group > 1) {
+      double v2 = 0.0;
+      for (std::size_t i = 0; i < np; ++i) v2 = std::max(v2, norm2(v[i]));
+      const double travel =
+          2.0 * static_cast<double>(group) * dt_ * std::sqrt(v2) + 0.02 * half_skin;
+      if (std::sqrt(moved2) + travel > half_skin) {
+        bonds_stale_ = true;
+        rebuild_pairs();
+        moved2 = 0.0;
+        if (travel > half_skin) group = 1;
+      }
+    }
+    update_reach();
+    const std::uint32_t* first = list_.first.data();
+    const std::uint32_t* second = list_.second.data();
+    const std::uint32_t* off = list_.offset.data();
+    const std::uint32_t* reach = reach_.data();
+    const std::uint32_t k_end = off[np];
+    const PairKernelData data = kernel_data(list_, x, v, u);
+    const auto nl = static_cast<std::size_t>(group);
+    for (std::size_t l = 0; l < nl; ++l) {
+      Level& lv = levels[l];
+      lv = Level{};
+      lv.step = step0 + s + l + 1;
+      lv.time = static_cast<double>(lv.step) * dt_;
+      lv.what = kTorques | kSecondKick | (s + l + 1 < n ? kNextStep : 0);
+    }
+    // Step lv's pairs [lv.k, k_to), in blocks, added to the sums in order.
+    const auto evaluate = [&](Level& lv, std::uint32_t k_to) {
+      if (!lv.started) {
+        load8(lv.si, sums[0]);
+        lv.started = true;
+      }
+      while (lv.k < k_to) {
+        const std::uint32_t k0 = lv.k;
+        const std::uint32_t n_blk = std::min(kBlock, k_to - k0);
+        const std::uint32_t next_m = k0 + n_blk < k_to ? std::min(kBlock, k_to - k0 - n_blk) : 0;
+        const std::uint32_t early = std::min(next_m, kBlock / 4);
+        if (early > 0) prefetch_block(data, k0 + n_blk, early, sums_fetch);
+        evaluate_block(law, data, k0, n_blk, kAll, blk);
+        if (next_m > early) prefetch_block(data, k0 + n_blk + early, next_m - early, sums_fetch);
+        double touches = 0.0;
+        double breaks = 0.0;
+#pragma omp simd reduction(+ : touches, breaks)
+        for (std::uint32_t q = 0; q < n_blk; ++q) {
+          touches += blk.touch[q];
+          breaks += blk.broke[q];
+        }
+        lv.touching += static_cast<std::size_t>(touches);
+        if (breaks != 0.0) {
+          for (std::uint32_t q = 0; q < n_blk; ++q) {
+            if (blk.broke[q] != 0.0)
+              lv.events.push_back({k0 + q, break_event(k0 + q, x, lv.step, lv.time)});
+          }
+        }
+        add_block(blk, first, second, k0, n_blk, np32, sums, lv.run_i, lv.si);
+        lv.k = k0 + n_blk;
+      }
+      if (lv.k == k_end && !lv.stored) {
+        store8(sums[lv.run_i], lv.si);
+        lv.stored = true;
+      }
+    };
+    for (;;) {
+      bool all_done = true;
+      for (std::size_t l = 0; l < nl; ++l) {
+        Level& lv = levels[l];
+        if (lv.done == np32) continue;
+        all_done = false;
+        const double from = timing != nullptr ? omp_get_wtime() : 0.0;
+        // How far its pairs may go: all of them for the first step; for a
+        // later one, the runs whose particles the step before has finished.
+        std::uint32_t k_to = k_end;
+        if (l > 0) {
+          const std::uint32_t ahead = levels[l - 1].done;
+          while (lv.allowed < np32 && reach[lv.allowed] < ahead) ++lv.allowed;
+          k_to = off[lv.allowed];
+        }
+        if (k_to > lv.k + kTurn) k_to = lv.k + kTurn;
+        // Whole blocks, but for the end of the list.
+        if (k_to != k_end) k_to = lv.k + (k_to - lv.k) / kBlock * kBlock;
+        if (k_to > lv.k || (k_to == k_end && !lv.stored)) evaluate(lv, k_to);
+        const double evaluated = timing != nullptr ? omp_get_wtime() : 0.0;
+        // The particles whose sums are complete: below the current run, or all.
+        std::uint32_t ready = lv.stored ? np32 : lv.run_i;
+        if (!lv.started) ready = 0;
+        if (l > 0) ready = std::min(ready, levels[l - 1].done);
+        if (ready > lv.done) {
+          lv.moved2 = std::max(lv.moved2, finish_particles(lv.done, ready, lv.what, x, v, u, x, v,
+                                                           u, lv.step, false));
+          lv.done = ready;
+        }
+        if (timing != nullptr) {
+          const double to = omp_get_wtime();
+          timing->pairs += evaluated - from;
+          timing->finish += to - evaluated;
+        }
+      }
+      if (all_done) break;
+    }
+    for (std::size_t l = 0; l < nl; ++l) {
+      const Level& lv = levels[l];
+      if (l + 1 < nl && lv.moved2 > rebuild_from) {
+        throw SimulationError(fmt::format(
+            "step {}: a particle moved more than half the skin within a group of {} steps run at "
+            "once (run.steps_at_once = 1 runs one step after the other)",
+            lv.step, nl));
+      }
+      for (const auto& e : lv.events) breaks_.push_back(e.second);
+      intact_ -= lv.events.size();
+    }
+    last_touching = levels[nl - 1].touching;
+    moved2 = levels[nl - 1].moved2;
+    s += group;
+    if (s < n && moved2 > rebuild_from) {
+      bonds_stale_ = true;
+      rebuild_pairs();
+      moved2 = 0.0;
+    }
+  }
+  thread_step_[((n - 1) & 1)].touching = last_touching;
+}
 
 void Simulation::compute_forces() {
   // The pair forces alone, outside advance's steps (the forces at rest).

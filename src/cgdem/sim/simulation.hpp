@@ -93,6 +93,17 @@ class Simulation {
   /// a second set of arrays while x, v and u take at most `bytes` together
   /// (default 3 MiB), else in place after a barrier. The same bits either way.
   void set_next_arrays_limit(std::size_t bytes) noexcept;
+  /// On one thread, advance() runs up to `steps` steps at once, each a sweep
+  /// over the particles a little behind the one before (see
+  /// advance_pipelined); 1: one step after the other; 0 (the default):
+  /// kAutoPipelineSteps where the particle data outgrow the cache and the
+  /// particle order keeps every pair's partners near enough in memory for
+  /// the steps to share it (the slab order, about 2e4 to 3e5 particles),
+  /// else one after the other. The same bits in every case.
+  void set_pipeline_steps(int steps) noexcept;
+  static constexpr int kAutoPipelineSteps = 4;
+  /// Whether the last advance() ran several steps at once.
+  [[nodiscard]] bool pipelined() const noexcept { return pipelined_; }
   /// The current share of the work of each thread.
   [[nodiscard]] const std::vector<double>& thread_shares() const noexcept { return share_; }
 
@@ -136,6 +147,16 @@ class Simulation {
   // Returns its pairs in contact; its breaks go to thread_events_[tid].
   std::size_t thread_forces(std::size_t tid, const Vec3* x, const Vec3* v, const Vec3* u,
                             std::uint64_t step, double time, PhaseTimes* timing);
+  // advance()'s n steps on one thread, several at once (see the .cpp).
+  void advance_pipelined(std::uint64_t n, int at_once, double moved2, double rebuild_from,
+                         PhaseTimes* timing);
+  // reach_ and max_lag_ for the current list.
+  void update_reach();
+  // The finishing pass (the parts `what`) of the particles [lo, hi), as
+  // thread_finish does it for a thread's range.
+  double finish_particles(std::size_t lo, std::size_t hi, unsigned what, const Vec3* x,
+                          const Vec3* v, const Vec3* u, Vec3* x_next, Vec3* v_next, Vec3* u_next,
+                          std::uint64_t step, bool separate);
   // One thread's finishing pass (the parts `what`, below) after the forces
   // of step `step`; with `separate`, reading x, v, u and writing their next
   // values to x_next, v_next, u_next, else in place.
@@ -177,6 +198,14 @@ class Simulation {
   void store_sums();  // sums_ -> p_.force, p_.torque
   // Per thread: the breaks of its pairs in the step, with their pair index.
   std::vector<std::vector<std::pair<std::uint32_t, BreakEvent>>> thread_events_;
+  // For the steps at once of advance_pipelined: reach_[i] is the highest
+  // particle that the pairs of particles 0 .. i involve (at least i), and
+  // max_lag_ the largest reach_[i] - i, for the list of build reach_build_.
+  std::vector<std::uint32_t> reach_;
+  std::uint32_t max_lag_ = 0;
+  std::uint64_t reach_build_ = ~std::uint64_t{0};
+  int pipeline_steps_ = 0;  // 0: automatic
+  bool pipelined_ = false;
   // With several threads, the x, v, u that the finishing pass writes while
   // the other threads may still read this step's (advance() swaps the sets).
   std::vector<Vec3> next_x_, next_v_, next_u_;
