@@ -19,6 +19,13 @@ namespace cgdem {
 
 namespace {
 
+/// Whether the particle arrays the pair kernel gathers from (x, v, u and the
+/// sums) outgrow the caches of one core: 3 MiB, about 23,000 particles.
+bool gathered_beyond_cache(std::size_t particles) {
+  constexpr std::size_t kCacheBytes = std::size_t{3} << 20;
+  return particles * (3 * sizeof(Vec3) + sizeof(PairSums)) > kCacheBytes;
+}
+
 /// Orders particles by cells of one diameter, so that neighbours are close in
 /// memory, and renumbers the bonds to match (i < j, sorted). Deterministic:
 /// ties keep the input order.
@@ -254,9 +261,8 @@ void Simulation::advance(std::uint64_t n) {
   if (nthreads == 1 && n > 1 && pipeline_steps_ != 1 && p_.size() > 0) {
     at_once = pipeline_steps_;
     if (at_once == 0) {
-      constexpr std::size_t kFromBytes = std::size_t{3} << 20;  // as thread_forces' prefetches
       constexpr double kWindowBytes = 12.0 * (1 << 20);
-      const bool large = p_.size() * (3 * sizeof(Vec3) + sizeof(PairSums)) > kFromBytes;
+      const bool large = gathered_beyond_cache(p_.size());
       bool fits = false;
       if (large) {
         update_reach();
@@ -644,6 +650,46 @@ inline void add_to_second(PairSums& sj, const V8& pair) noexcept {
   si = acc;
 }
 
+// One block of own pairs [k0, k0 + m) of a sweep over the pairs that ends
+// at k_end: what the next block reads asked for, the block evaluated and
+// added to the sums in order (add_block). Returns its pairs in contact and
+// calls on_break(k) for each pair k whose bond broke.
+template <class OnBreak>
+std::size_t sweep_block(const PairInteraction& law, const PairKernelData& data, std::uint32_t k0,
+                        std::uint32_t m, std::uint32_t k_end, const PairSums* sums_fetch,
+                        std::uint32_t hi, PairSums* sums, std::uint32_t& run_i, V8& si,
+                        PairBlock& blk, OnBreak&& on_break) {
+  constexpr std::uint32_t kAll = 0xffffffffU;
+  constexpr std::uint32_t kBlock = PairBlock::kSize;
+  // What the next block reads, fetched while this one is evaluated: its
+  // second partners are scattered (the hardware prefetcher does not see
+  // them coming) and its per-pair arrays are many streams at once. A
+  // quarter of the block before the kernel, the rest after it (measured
+  // against all of them before it: one thread at 1e5 particles 1.04-1.08x,
+  // two threads at 1e4 1.02x; probably because some 330 cache lines asked
+  // for at once fill the queue of misses that the kernel's loads need).
+  const std::uint32_t next_m = k0 + m < k_end ? std::min(kBlock, k_end - k0 - m) : 0;
+  const std::uint32_t early = std::min(next_m, kBlock / 4);
+  if (early > 0) prefetch_block(data, k0 + m, early, sums_fetch);
+  evaluate_block(law, data, k0, m, kAll, blk);
+  if (next_m > early) prefetch_block(data, k0 + m + early, next_m - early, sums_fetch);
+  // The flags are 0 or 1: their sums count the block's contacts and breaks.
+  double touches = 0.0;
+  double breaks = 0.0;
+#pragma omp simd reduction(+ : touches, breaks)
+  for (std::uint32_t q = 0; q < m; ++q) {
+    touches += blk.touch[q];
+    breaks += blk.broke[q];
+  }
+  if (breaks != 0.0) {
+    for (std::uint32_t q = 0; q < m; ++q) {
+      if (blk.broke[q] != 0.0) on_break(k0 + q);
+    }
+  }
+  add_block(blk, data.first, data.second, k0, m, hi, sums, run_i, si);
+  return static_cast<std::size_t>(touches);
+}
+
 }  // namespace
 
 void Simulation::set_pipeline_steps(int steps) noexcept {
@@ -722,12 +768,9 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
   Vec3* v = p_.velocity.data();
   Vec3* u = spin_.data();
   const PairInteraction law = law_;
-  constexpr std::uint32_t kAll = 0xffffffffU;
   constexpr std::uint32_t kBlock = PairBlock::kSize;
   constexpr std::uint32_t kTurn = 16 * kBlock;  // pairs a step evaluates before the next one's turn
-  constexpr std::size_t kPrefetchFromBytes = std::size_t{3} << 20;  // as thread_forces
-  const PairSums* sums_fetch =
-      np * (3 * sizeof(Vec3) + sizeof(PairSums)) > kPrefetchFromBytes ? sums : nullptr;
+  const PairSums* sums_fetch = gathered_beyond_cache(np) ? sums : nullptr;  // as thread_forces
   std::vector<Level> levels(static_cast<std::size_t>(group_max));
   PairBlock blk;
   std::size_t last_touching = 0;
@@ -746,8 +789,6 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
       }
     }
     update_reach();
-    const std::uint32_t* first = list_.first.data();
-    const std::uint32_t* second = list_.second.data();
     const std::uint32_t* off = list_.offset.data();
     const std::uint32_t* reach = reach_.data();
     const std::uint32_t k_end = off[np];
@@ -769,26 +810,10 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
       while (lv.k < k_to) {
         const std::uint32_t k0 = lv.k;
         const std::uint32_t n_blk = std::min(kBlock, k_to - k0);
-        const std::uint32_t next_m = k0 + n_blk < k_to ? std::min(kBlock, k_to - k0 - n_blk) : 0;
-        const std::uint32_t early = std::min(next_m, kBlock / 4);
-        if (early > 0) prefetch_block(data, k0 + n_blk, early, sums_fetch);
-        evaluate_block(law, data, k0, n_blk, kAll, blk);
-        if (next_m > early) prefetch_block(data, k0 + n_blk + early, next_m - early, sums_fetch);
-        double touches = 0.0;
-        double breaks = 0.0;
-#pragma omp simd reduction(+ : touches, breaks)
-        for (std::uint32_t q = 0; q < n_blk; ++q) {
-          touches += blk.touch[q];
-          breaks += blk.broke[q];
-        }
-        lv.touching += static_cast<std::size_t>(touches);
-        if (breaks != 0.0) {
-          for (std::uint32_t q = 0; q < n_blk; ++q) {
-            if (blk.broke[q] != 0.0)
-              lv.events.push_back({k0 + q, break_event(k0 + q, x, lv.step, lv.time)});
-          }
-        }
-        add_block(blk, first, second, k0, n_blk, np32, sums, lv.run_i, lv.si);
+        lv.touching += sweep_block(law, data, k0, n_blk, k_to, sums_fetch, np32, sums, lv.run_i,
+                                   lv.si, blk, [&](std::uint32_t k) {
+                                     lv.events.push_back({k, break_event(k, x, lv.step, lv.time)});
+                                   });
         lv.k = k0 + n_blk;
       }
       if (lv.k == k_end && !lv.stored) {
@@ -881,8 +906,6 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   // result is bit-identical for 1, 2, ... threads. Returns the number of
   // this thread's pairs in contact; its breaks go to thread_events_[tid].
   const std::size_t nthreads = range_.size() - 1;
-  const std::uint32_t* first = list_.first.data();
-  const std::uint32_t* second = list_.second.data();
   const std::uint32_t* off = list_.offset.data();
   PairSums* sums = sums_.data();
   const PairKernelData data = kernel_data(list_, x, v, u);
@@ -894,9 +917,7 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   // of bench/ (bench/ab.sh), without them: on one thread 1.01-1.06x at 1e4
   // particles, 1.02x at 2e4, 0.96x at 3.5e4, 0.74x at 6e4, 0.76x at 1e5; on
   // two threads 0.89x at 1e4.
-  constexpr std::size_t kPrefetchFromBytes = std::size_t{3} << 20;
-  const bool fetch_particles =
-      nthreads > 1 || p_.size() * (3 * sizeof(Vec3) + sizeof(PairSums)) > kPrefetchFromBytes;
+  const bool fetch_particles = nthreads > 1 || gathered_beyond_cache(p_.size());
   const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
   const PairInteraction law = law_;
   std::size_t touching = 0;
@@ -944,34 +965,10 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   if (lo < hi) load8(si, sums[lo]);
   for (std::uint32_t k0 = off[lo]; k0 < k_end; k0 += PairBlock::kSize) {
     const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
-    // What the next block reads, fetched while this one is evaluated: its
-    // second partners are scattered (the hardware prefetcher does not see
-    // them coming) and its per-pair arrays are many streams at once. A
-    // quarter of the block before the kernel, the rest after it (measured
-    // against all of them before it: one thread at 1e5 particles 1.04-1.08x,
-    // two threads at 1e4 1.02x; probably because some 330 cache lines asked
-    // for at once fill the queue of misses that the kernel's loads need).
-    const std::uint32_t next_m =
-        k0 + n_blk < k_end ? std::min<std::uint32_t>(PairBlock::kSize, k_end - k0 - n_blk) : 0;
-    const std::uint32_t early = std::min<std::uint32_t>(next_m, PairBlock::kSize / 4);
-    if (early > 0) prefetch_block(data, k0 + n_blk, early, sums_fetch);
-    evaluate_block(law, data, k0, n_blk, kAll, blk);
-    if (next_m > early) prefetch_block(data, k0 + n_blk + early, next_m - early, sums_fetch);
-    // The flags are 0 or 1: their sums count the block's contacts and breaks.
-    double touches = 0.0;
-    double breaks = 0.0;
-#pragma omp simd reduction(+ : touches, breaks)
-    for (std::uint32_t q = 0; q < n_blk; ++q) {
-      touches += blk.touch[q];
-      breaks += blk.broke[q];
-    }
-    touching += static_cast<std::size_t>(touches);
-    if (breaks != 0.0) {
-      for (std::uint32_t q = 0; q < n_blk; ++q) {
-        if (blk.broke[q] != 0.0) events.push_back({k0 + q, break_event(k0 + q, x, step, time)});
-      }
-    }
-    add_block(blk, first, second, k0, n_blk, hi, sums, run_i, si);
+    touching += sweep_block(law, data, k0, n_blk, k_end, sums_fetch, hi, sums, run_i, si, blk,
+                            [&](std::uint32_t k) {
+                              events.push_back({k, break_event(k, x, step, time)});
+                            });
   }
   if (lo < hi) store8(sums[run_i], si);
   if (timing != nullptr) {
