@@ -254,9 +254,10 @@ void Simulation::advance(std::uint64_t n) {
   // step trails the one before by max_lag_ particles, the largest index
   // distance between partners (about a slab in the slab order; along a
   // Morton curve, N/2). Measured on one thread in the slab order
-  // (bench/ab.sh): 1.11x at 1.1e5 particles, where the window of 4 steps
-  // is about 8 MB; 0.96x at 1.1e4, where all is in cache anyway; no gain
-  // at 1e6, where it is about 33 MB.
+  // (bench/ab.sh): 1.05x at 2.7e4 particles, 1.13x at 4e4, 1.11x at 1.1e5,
+  // where the window of 4 steps is about 8 MB; 0.96x at 1.1e4, where all
+  // is in cache anyway; 1.03 (0.94-1.10) at 3e5 (15 MB); no gain at 1e6
+  // (about 33 MB).
   int at_once = 1;
   if (nthreads == 1 && n > 1 && pipeline_steps_ != 1 && p_.size() > 0) {
     at_once = pipeline_steps_;

@@ -98,7 +98,7 @@ class Simulation {
   /// advance_pipelined); 1: one step after the other; 0 (the default):
   /// kAutoPipelineSteps where the particle data outgrow the cache and the
   /// particle order keeps every pair's partners near enough in memory for
-  /// the steps to share it (the slab order, about 2e4 to 3e5 particles),
+  /// the steps to share it (the slab order, about 2e4 to 2e5 particles),
   /// else one after the other. The same bits in every case.
   void set_pipeline_steps(int steps) noexcept;
   static constexpr int kAutoPipelineSteps = 4;
