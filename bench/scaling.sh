@@ -13,7 +13,10 @@ while [ $# -gt 0 ] && [ "$1" != "--" ]; do sizes+=("$1"); shift; done
 [ $# -gt 0 ] && shift
 sets=("$@")
 [ ${#sizes[@]} -eq 0 ] && sizes=(1e4 1e5 1e6)
-printf "%-10s %-10s %-9s %-9s %-12s %-14s %-10s %s\n" target particles radius height steps p_steps_per_s ns_per_ps bytes_per_particle
+# pairs_per_p and ns_per_pair separate the sample from the code: a larger
+# cylinder has less surface, so more pairs per particle.
+printf "%-10s %-10s %-9s %-9s %-12s %-14s %-10s %-12s %-12s %s\n" target particles radius height steps \
+  p_steps_per_s ns_per_ps pairs_per_p ns_per_pair bytes_per_particle
 for n in "${sizes[@]}"; do
   # The default cylinder (R 10.5027, H 29.4177) holds 11,289 beads; scale R and H alike.
   read -r R H steps < <(/usr/bin/python3 -c "
@@ -21,6 +24,10 @@ n=float('$n'); f=(n/11289.0)**(1/3); print(f'{10.5027*f:.4f} {29.4177*f:.4f} {ma
   out=$("${CGDEM:-./build/cgdem}" bench "${sets[@]}" --threads "$threads" --steps "$steps" --warmup 20 --repeat 3 \
         --set sample.radius="$R" --set sample.height="$H" 2>/dev/null)
   get() { awk -v k="$1:" '$1 == k {print $2}' <<<"$out"; }
-  printf "%-10s %-10s %-9s %-9s %-12s %-14s %-10s %s\n" "$n" "$(get particles)" "$R" "$H" "$steps" \
-    "$(get particle_steps_per_second)" "$(get ns_per_particle_step)" "$(get bytes_per_particle)"
+  read -r per_p per_pair < <(/usr/bin/python3 -c "
+n, k, t = $(get particles), $(get pairs_in_list), $(get ns_per_particle_step)
+print(f'{k / n:.3f} {t * n / k:.2f}')")
+  printf "%-10s %-10s %-9s %-9s %-12s %-14s %-10s %-12s %-12s %s\n" "$n" "$(get particles)" "$R" "$H" \
+    "$steps" "$(get particle_steps_per_second)" "$(get ns_per_particle_step)" "$per_p" "$per_pair" \
+    "$(get bytes_per_particle)"
 done
