@@ -228,10 +228,10 @@ TEST(Consistency, StepsAtOnceEqualOneAfterTheOther) {
           EXPECT_TRUE(sim.pipelined());  // else this test compares the serial path with itself
           EXPECT_GT(sim.pairs().builds, 2u);
         };
-        expect_same_state(
-            steps, run_steps(
-                       1, {}, kSteps, chunk, ends, order, false, checks,
-                       [n = at_once](Simulation& sim) { sim.set_pipeline_steps(n); }, larger));
+        std::vector<std::string> sets = larger;
+        sets.push_back("run.steps_at_once=" + std::to_string(at_once));
+        expect_same_state(steps,
+                          run_steps(1, {}, kSteps, chunk, ends, order, false, checks, {}, sets));
       }
     }
   }

@@ -137,7 +137,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
 
   sort_spatially(p_, bonds_, c.run.particle_order);
-  pipeline_steps_ = c.run.steps_at_once;
+  steps_at_once_ = c.run.steps_at_once;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     p_.position0[i] = p_.position[i];
     p_.velocity[i] = {};
@@ -259,8 +259,8 @@ void Simulation::advance(std::uint64_t n) {
   // is in cache anyway; 1.03 (0.94-1.10) at 3e5 (15 MB); no gain at 1e6
   // (about 33 MB).
   int at_once = 1;
-  if (nthreads == 1 && n > 1 && pipeline_steps_ != 1 && p_.size() > 0) {
-    at_once = pipeline_steps_;
+  if (nthreads == 1 && n > 1 && steps_at_once_ != 1 && p_.size() > 0) {
+    at_once = steps_at_once_;
     if (at_once == 0) {
       constexpr double kWindowBytes = 12.0 * (1 << 20);
       const bool large = gathered_beyond_cache(p_.size());
@@ -271,9 +271,9 @@ void Simulation::advance(std::uint64_t n) {
         // and its pairs' (84 bytes each).
         const double per_particle =
             224.0 + 84.0 * static_cast<double>(list_.size()) / static_cast<double>(p_.size());
-        fits = kAutoPipelineSteps * static_cast<double>(max_lag_) * per_particle <= kWindowBytes;
+        fits = kAutoStepsAtOnce * static_cast<double>(max_lag_) * per_particle <= kWindowBytes;
       }
-      at_once = fits ? kAutoPipelineSteps : 1;
+      at_once = fits ? kAutoStepsAtOnce : 1;
     }
   }
   const bool pipelined = at_once > 1;
@@ -692,10 +692,6 @@ std::size_t sweep_block(const PairInteraction& law, const PairKernelData& data, 
 }
 
 }  // namespace
-
-void Simulation::set_pipeline_steps(int steps) noexcept {
-  pipeline_steps_ = std::max(0, steps);
-}
 
 void Simulation::update_reach() {
   if (reach_build_ == list_.builds && reach_.size() == p_.size()) return;

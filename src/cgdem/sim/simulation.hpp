@@ -93,16 +93,8 @@ class Simulation {
   /// a second set of arrays while x, v and u take at most `bytes` together
   /// (default 3 MiB), else in place after a barrier. The same bits either way.
   void set_next_arrays_limit(std::size_t bytes) noexcept;
-  /// On one thread, advance() runs up to `steps` steps at once, each a sweep
-  /// over the particles a little behind the one before (see
-  /// advance_pipelined); 1: one step after the other; 0 (the default):
-  /// kAutoPipelineSteps where the particle data outgrow the cache and the
-  /// particle order keeps every pair's partners near enough in memory for
-  /// the steps to share it (the slab order, about 2e4 to 2e5 particles),
-  /// else one after the other. The same bits in every case.
-  void set_pipeline_steps(int steps) noexcept;
-  static constexpr int kAutoPipelineSteps = 4;
-  /// Whether the last advance() ran several steps at once.
+  /// Whether the last advance() ran several steps at once
+  /// (`run.steps_at_once`, see advance_pipelined).
   [[nodiscard]] bool pipelined() const noexcept { return pipelined_; }
   /// The current share of the work of each thread.
   [[nodiscard]] const std::vector<double>& thread_shares() const noexcept { return share_; }
@@ -204,7 +196,14 @@ class Simulation {
   std::vector<std::uint32_t> reach_;
   std::uint32_t max_lag_ = 0;
   std::uint64_t reach_build_ = ~std::uint64_t{0};
-  int pipeline_steps_ = 0;  // 0: automatic
+  // run.steps_at_once: on one thread, advance() runs up to this many steps
+  // at once, each a sweep over the particles a little behind the one
+  // before; 1: one step after the other; 0: kAutoStepsAtOnce where the
+  // particle data outgrow the cache and the particle order keeps every
+  // pair's partners near enough in memory for the steps to share it (the
+  // slab order, about 2e4 to 2e5 particles), else 1. The same bits in every case.
+  int steps_at_once_ = 0;
+  static constexpr int kAutoStepsAtOnce = 4;
   bool pipelined_ = false;
   // With several threads, the x, v, u that the finishing pass writes while
   // the other threads may still read this step's (advance() swaps the sets).
