@@ -461,7 +461,7 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
 }
 
 void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const PairSums* sums,
-                    bool firsts) noexcept {
+                    bool firsts, std::uint32_t sums_below) noexcept {
   const auto particle = [&p](std::uint32_t i) {  // what the kernel gathers of particle i
     __builtin_prefetch(&p.x[i]);
     __builtin_prefetch(&p.v[i]);
@@ -474,7 +474,7 @@ void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, cons
     for (std::size_t k = k0; k < k0 + m; ++k) {
       const std::uint32_t j = p.second[k];
       particle(j);
-      __builtin_prefetch(&sums[j], 1);
+      if (j < sums_below) __builtin_prefetch(&sums[j], 1);
     }
   }
   constexpr std::size_t kPerLine = 64 / sizeof(double);

@@ -91,10 +91,12 @@ void evaluate_block(const PairInteraction& law, const PairKernelData& p, std::si
 /// Asks the cache for what evaluate_block(p, k0, m) will read: the per-pair
 /// arrays and the data of the second partners (x, v, u, and the sums they
 /// are added to; not with `sums` null, for particle arrays that stay in
-/// cache), and with `firsts` the x, v, u of the first partners too. No
+/// cache, and only those below `sums_below`: the sums of another thread's
+/// particles are its own, and asking for them takes their lines from its
+/// core), and with `firsts` the x, v, u of the first partners too. No
 /// effect on any result.
 void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, const PairSums* sums,
-                    bool firsts = false) noexcept;
+                    bool firsts = false, std::uint32_t sums_below = 0xffffffffU) noexcept;
 
 /// A compact copy of some listed pairs (a thread's ghosts: the cross pairs of
 /// earlier threads), in the layout the kernel reads, so that pairs scattered

@@ -233,8 +233,11 @@ void Simulation::advance(std::uint64_t n) {
   // step. (For large samples, in place after a second barrier instead: see
   // `separate`.) What must be done by one thread (merging the breaks, moving the
   // split, rebuilding the pair list) is done after the barrier, by one
-  // thread, only in the steps that need it. On one thread the arrays are
-  // updated in place. Any thread count gives the same bits.
+  // thread, only in the steps that need it. With several threads the sets
+  // are the simulation's own (work_, next_), each with the halo of the
+  // particles that another thread reads, which their owner writes after its
+  // finishing pass; p_ and spin_ are copied in and out. On one thread the
+  // arrays are updated in place. Any thread count gives the same bits.
   if (n == 0) return;
   const double wall_from = omp_get_wtime();
   if (bonds_edited_) rebuild_pairs();
@@ -284,11 +287,8 @@ void Simulation::advance(std::uint64_t n) {
   // finishing pass, bench/ab.sh: 1.04x at 10^4 particles, 1.09x at
   // 3.4 x 10^4, 0.99x at 6 x 10^4, 0.96x at 10^5).
   const bool separate = nthreads > 1 && 3 * sizeof(Vec3) * p_.size() <= next_arrays_limit_;
-  if (separate) {
-    next_x_.resize(p_.size());
-    next_v_.resize(p_.size());
-    next_u_.resize(p_.size());
-  }
+  const bool multi = nthreads > 1;
+  if (multi) load_work(separate);
   thread_step_.assign(2 * nt, ThreadStep{});
   if (thread_events_.size() < nt) thread_events_.resize(nt);
   if (busy_.size() != nt) busy_.assign(nt, 0.0);
@@ -305,13 +305,13 @@ void Simulation::advance(std::uint64_t n) {
     {
       const auto tid = static_cast<std::size_t>(omp_get_thread_num());
       // This step's x, v, u, and where the finishing pass writes them.
-      Vec3* x = p_.position.data();
-      Vec3* v = p_.velocity.data();
-      Vec3* u = spin_.data();
+      Vec3* x = multi ? work_x_.data() : p_.position.data();
+      Vec3* v = multi ? work_v_.data() : p_.velocity.data();
+      Vec3* u = multi ? work_u_.data() : spin_.data();
       Vec3* x_next = separate ? next_x_.data() : x;
       Vec3* v_next = separate ? next_v_.data() : v;
       Vec3* u_next = separate ? next_u_.data() : u;
-      bool flip = false;
+      bool flip = false;                      // x, v, u are next_x_, next_v_, next_u_
       int steps_since_balance = busy_steps_;  // the same count on every thread
       double busy = busy_[tid];               // seconds busy since the last rebalance
       for (std::uint64_t s = 0; s < n; ++s) {
@@ -328,6 +328,7 @@ void Simulation::advance(std::uint64_t n) {
         const double forces_done = omp_get_wtime();
         const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
         mine.moved2 = thread_finish(tid, what, x, v, u, x_next, v_next, u_next, step, separate);
+        if (multi) write_halo(tid, x_next, v_next, u_next);
         const double done = omp_get_wtime();
         busy += done - from;
         mine.busy = busy;
@@ -361,23 +362,32 @@ void Simulation::advance(std::uint64_t n) {
             for (std::size_t t = 0; t < nt; ++t) busy_[t] = thread_step_[(s & 1) * nt + t].busy;
             if (breaks > 0) merge_breaks(nt);
             if (rebalance_now) rebalance();
-            if (flip) swap_next_arrays();  // the current arrays back in p_ and spin_
             if (rebuild) {
+              if (multi) store_work(x, v, u);  // the list is built from p_
               bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
               rebuild_pairs();
             }
             ensure_partition(nthreads);
+            if (multi) {  // a new split has a new halo
+              size_work(separate);
+              if (flip)
+                fill_halo(next_x_.data(), next_v_.data(), next_u_.data());
+              else
+                fill_halo(work_x_.data(), work_v_.data(), work_u_.data());
+            }
           }  // (a barrier)
           steps_since_balance = busy_steps_;
           busy = busy_[tid];
-          if (flip) {
-            x = p_.position.data();
-            v = p_.velocity.data();
-            u = spin_.data();
-            x_next = next_x_.data();
-            v_next = next_v_.data();
-            u_next = next_u_.data();
-            flip = false;
+          if (multi) {  // (the sets may have moved)
+            std::vector<Vec3>* now[] = {&work_x_, &work_v_, &work_u_};
+            std::vector<Vec3>* then[] = {&next_x_, &next_v_, &next_u_};
+            if (flip) std::swap(now, then);
+            x = now[0]->data();
+            v = now[1]->data();
+            u = now[2]->data();
+            x_next = separate ? then[0]->data() : x;
+            v_next = separate ? then[1]->data() : v;
+            u_next = separate ? then[2]->data() : u;
           }
         }
       }
@@ -389,7 +399,12 @@ void Simulation::advance(std::uint64_t n) {
       }
     }
   }
-  if (flipped) swap_next_arrays();
+  if (multi) {
+    if (flipped)
+      store_work(next_x_.data(), next_v_.data(), next_u_.data());
+    else
+      store_work(work_x_.data(), work_v_.data(), work_u_.data());
+  }
   step_ = step0 + n;
   time_ = static_cast<double>(step_) * dt_;
   std::size_t touching = 0;
@@ -538,6 +553,38 @@ void Simulation::prepare_partition(int nthreads) {
   }
   ghost_.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) ghost_[t].select(list_, ghosts[t]);
+  // The halo: a slot for every particle that another thread reads, the
+  // slots of each owner together and in particle order. The kernel reads
+  // the cross pairs' second particles and the ghosts' first particles there
+  // (index N + slot), the same values as the particles'.
+  halo_src_.clear();
+  halo_begin_.assign(nt + 1, 0);
+  halo_second_.clear();
+  if (nt > 1) {
+    std::vector<std::uint32_t> slot(n, 0);
+    constexpr std::uint32_t kRead = 1;
+    for (const auto& g : ghosts) {
+      for (const std::uint32_t k : g) slot[list_.first[k]] = slot[list_.second[k]] = kRead;
+    }
+    for (std::size_t t = 0; t < nt; ++t) {
+      halo_begin_[t] = static_cast<std::uint32_t>(halo_src_.size());
+      for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i) {
+        if (slot[i] != kRead) continue;
+        slot[i] = static_cast<std::uint32_t>(n + halo_src_.size());
+        halo_src_.push_back(i);
+      }
+    }
+    halo_begin_[nt] = static_cast<std::uint32_t>(halo_src_.size());
+    halo_second_ = list_.second;
+    for (std::size_t t = 0; t < nt; ++t) {
+      PairSubset& g = ghost_[t];
+      for (std::size_t e = 0; e < g.size(); ++e) {
+        const std::uint32_t k = ghosts[t][e];
+        halo_second_[k] = slot[list_.second[k]];
+        g.first[e] = slot[list_.first[k]];
+      }
+    }
+  }
   partition_threads_ = nthreads;
   partition_build_ = list_.builds;
   partition_stale_ = false;
@@ -573,10 +620,47 @@ void Simulation::rebalance() {
   partition_stale_ = true;
 }
 
-void Simulation::swap_next_arrays() noexcept {
-  p_.position.swap(next_x_);
-  p_.velocity.swap(next_v_);
-  spin_.swap(next_u_);
+void Simulation::size_work(bool both) {
+  const std::size_t size = p_.size() + halo_src_.size();
+  for (auto* a : {&work_x_, &work_v_, &work_u_}) a->resize(size);
+  if (both) {
+    for (auto* a : {&next_x_, &next_v_, &next_u_}) a->resize(size);
+  }
+}
+
+void Simulation::load_work(bool both) {
+  size_work(both);
+  std::copy(p_.position.begin(), p_.position.end(), work_x_.begin());
+  std::copy(p_.velocity.begin(), p_.velocity.end(), work_v_.begin());
+  std::copy(spin_.begin(), spin_.end(), work_u_.begin());
+  fill_halo(work_x_.data(), work_v_.data(), work_u_.data());
+}
+
+void Simulation::store_work(const Vec3* x, const Vec3* v, const Vec3* u) {
+  const std::size_t n = p_.size();
+  std::copy(x, x + n, p_.position.begin());
+  std::copy(v, v + n, p_.velocity.begin());
+  std::copy(u, u + n, spin_.begin());
+}
+
+void Simulation::fill_halo(Vec3* x, Vec3* v, Vec3* u) const noexcept {
+  const std::size_t n = p_.size();
+  for (std::size_t s = 0; s < halo_src_.size(); ++s) {
+    const std::uint32_t i = halo_src_[s];
+    x[n + s] = x[i];
+    v[n + s] = v[i];
+    u[n + s] = u[i];
+  }
+}
+
+void Simulation::write_halo(std::size_t tid, Vec3* x, Vec3* v, Vec3* u) const noexcept {
+  const std::size_t n = p_.size();
+  for (std::size_t s = halo_begin_[tid]; s < halo_begin_[tid + 1]; ++s) {
+    const std::uint32_t i = halo_src_[s];
+    x[n + s] = x[i];
+    v[n + s] = v[i];
+    u[n + s] = u[i];
+  }
 }
 
 void Simulation::set_next_arrays_limit(std::size_t bytes) noexcept {
@@ -671,9 +755,9 @@ std::size_t sweep_block(const PairInteraction& law, const PairKernelData& data, 
   // for at once fill the queue of misses that the kernel's loads need).
   const std::uint32_t next_m = k0 + m < k_end ? std::min(kBlock, k_end - k0 - m) : 0;
   const std::uint32_t early = std::min(next_m, kBlock / 4);
-  if (early > 0) prefetch_block(data, k0 + m, early, sums_fetch);
+  if (early > 0) prefetch_block(data, k0 + m, early, sums_fetch, false, hi);
   evaluate_block(law, data, k0, m, kAll, blk);
-  if (next_m > early) prefetch_block(data, k0 + m + early, next_m - early, sums_fetch);
+  if (next_m > early) prefetch_block(data, k0 + m + early, next_m - early, sums_fetch, false, hi);
   // The flags are 0 or 1: their sums count the block's contacts and breaks.
   double touches = 0.0;
   double breaks = 0.0;
@@ -884,9 +968,11 @@ void Simulation::compute_forces() {
   ensure_partition(nthreads);
   if (thread_events_.size() < static_cast<std::size_t>(nthreads))
     thread_events_.resize(static_cast<std::size_t>(nthreads));
-  const Vec3* x = p_.position.data();
-  const Vec3* v = p_.velocity.data();
-  const Vec3* u = spin_.data();
+  const bool multi = nthreads > 1;
+  if (multi) load_work(false);  // (thread_forces reads the halo)
+  const Vec3* x = multi ? work_x_.data() : p_.position.data();
+  const Vec3* v = multi ? work_v_.data() : p_.velocity.data();
+  const Vec3* u = multi ? work_u_.data() : spin_.data();
   std::size_t touching = 0;
 #pragma omp parallel num_threads(nthreads) reduction(+ : touching)
   touching +=
@@ -905,7 +991,9 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   const std::size_t nthreads = range_.size() - 1;
   const std::uint32_t* off = list_.offset.data();
   PairSums* sums = sums_.data();
-  const PairKernelData data = kernel_data(list_, x, v, u);
+  PairKernelData data = kernel_data(list_, x, v, u);
+  // (With several threads, the cross pairs' second particles from the halo.)
+  if (nthreads > 1) data.second = halo_second_.data();
   // The second partners' data are prefetched when the arrays the kernel
   // gathers from (x, v, u and the sums) outgrow the caches, or with several threads
   // (some second partners are then particles of another thread, which its

@@ -205,11 +205,32 @@ class Simulation {
   int steps_at_once_ = 0;
   static constexpr int kAutoStepsAtOnce = 4;
   bool pipelined_ = false;
-  // With several threads, the x, v, u that the finishing pass writes while
-  // the other threads may still read this step's (advance() swaps the sets).
+  // With several threads, advance() works on two sets of x, v, u of their
+  // own (work_ and next_): the finishing pass writes the next step's to the
+  // other set while the other threads may still read this step's, and the
+  // sets swap at the barrier (or, beyond next_arrays_limit_, on work_ in
+  // place). Each set holds the N particles and after them the halo: a copy
+  // of every particle that another thread reads (the partners of the cross
+  // pairs and of the ghosts), gathered by owner. Its owner writes the copy
+  // after its finishing pass, and the other threads read the copies instead
+  // of the particles themselves: the lines that move between cores each step
+  // are those of the compact halo, not those of particles scattered over the
+  // arrays, which their owner then had to take back to write them.
+  std::vector<Vec3> work_x_, work_v_, work_u_;
   std::vector<Vec3> next_x_, next_v_, next_u_;
-  void swap_next_arrays() noexcept;  // p_.position <-> next_x_, and v, u alike
   std::size_t next_arrays_limit_ = std::size_t{3} << 20;
+  std::vector<std::uint32_t> halo_src_;     // halo slot s is a copy of particle halo_src_[s]
+  std::vector<std::uint32_t> halo_begin_;   // thread t writes the slots [halo_begin_[t], [t + 1])
+  std::vector<std::uint32_t> halo_second_;  // list_.second, the cross pairs' as N + slot
+  // p_.position, p_.velocity and spin_ into work_ (and next_, with `both`,
+  // sized alike) with the halo; and back.
+  void load_work(bool both);
+  void size_work(bool both);
+  void store_work(const Vec3* x, const Vec3* v, const Vec3* u);
+  // The halo slots of all threads (fill_halo) or of thread tid (write_halo)
+  // from the particles of the set x, v, u.
+  void fill_halo(Vec3* x, Vec3* v, Vec3* u) const noexcept;
+  void write_halo(std::size_t tid, Vec3* x, Vec3* v, Vec3* u) const noexcept;
   // What each thread hands to the others at the end of a step, two sets
   // (even and odd steps), a cache line each.
   struct alignas(64) ThreadStep {
