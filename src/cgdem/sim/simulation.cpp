@@ -541,12 +541,27 @@ void Simulation::prepare_partition(int nthreads) {
   for (std::size_t t = 0; t < nt; ++t) work_[t] = work_to(range_[t + 1]) - work_to(range_[t]);
   busy_.assign(nt, 0.0);
   busy_steps_ = 0;
-  std::vector<std::uint32_t> owner(n);
+  // (The scratch arrays are kept: a split comes every few hundred steps, and
+  // fresh memory costs a page fault per page.)
+  std::vector<std::uint32_t>& owner = partition_scratch_;
+  owner.resize(n);
   for (std::size_t t = 0; t < nt; ++t) {
     for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i)
       owner[i] = static_cast<std::uint32_t>(t);
   }
-  std::vector<std::vector<std::uint32_t>> ghosts(nt);
+  std::vector<std::vector<std::uint32_t>>& ghosts = ghost_pairs_;
+  // halo_second_ is list_.second again where the last split's cross pairs
+  // were (a new list: all of it).
+  if (halo_list_build_ == list_.builds && halo_second_.size() == list_.size()) {
+    for (const auto& g : ghosts) {
+      for (const std::uint32_t k : g) halo_second_[k] = list_.second[k];
+    }
+  } else {
+    halo_second_ = list_.second;
+    halo_list_build_ = list_.builds;
+  }
+  ghosts.resize(nt);
+  for (auto& g : ghosts) g.clear();
   for (std::uint32_t k = 0; k < list_.size(); ++k) {  // ascending pair order
     const std::uint32_t t = owner[list_.second[k]];
     if (t != owner[list_.first[k]]) ghosts[t].push_back(k);
@@ -559,9 +574,9 @@ void Simulation::prepare_partition(int nthreads) {
   // (index N + slot), the same values as the particles'.
   halo_src_.clear();
   halo_begin_.assign(nt + 1, 0);
-  halo_second_.clear();
   if (nt > 1) {
-    std::vector<std::uint32_t> slot(n, 0);
+    std::vector<std::uint32_t>& slot = partition_scratch_;  // (owner is done)
+    std::fill(slot.begin(), slot.end(), 0);
     constexpr std::uint32_t kRead = 1;
     for (const auto& g : ghosts) {
       for (const std::uint32_t k : g) slot[list_.first[k]] = slot[list_.second[k]] = kRead;
@@ -575,7 +590,6 @@ void Simulation::prepare_partition(int nthreads) {
       }
     }
     halo_begin_[nt] = static_cast<std::uint32_t>(halo_src_.size());
-    halo_second_ = list_.second;
     for (std::size_t t = 0; t < nt; ++t) {
       PairSubset& g = ghost_[t];
       for (std::size_t e = 0; e < g.size(); ++e) {

@@ -222,6 +222,9 @@ class Simulation {
   std::vector<std::uint32_t> halo_src_;     // halo slot s is a copy of particle halo_src_[s]
   std::vector<std::uint32_t> halo_begin_;   // thread t writes the slots [halo_begin_[t], [t + 1])
   std::vector<std::uint32_t> halo_second_;  // list_.second, the cross pairs' as N + slot
+  std::uint64_t halo_list_build_ = ~std::uint64_t{0};    // the list halo_second_ is of
+  std::vector<std::uint32_t> partition_scratch_;         // (prepare_partition's)
+  std::vector<std::vector<std::uint32_t>> ghost_pairs_;  // (prepare_partition's)
   // p_.position, p_.velocity and spin_ into work_ (and next_, with `both`,
   // sized alike) with the halo; and back.
   void load_work(bool both);
