@@ -162,24 +162,22 @@ TEST(Consistency, SlabOrderIsAlsoThreadIndependent) {
   }
 }
 
-TEST(Consistency, NextArraysInPlaceOrApartGiveTheSameBits) {
-  // With several threads the finishing pass writes the next x, v, u to a
-  // second set of arrays (small samples) or in place after a barrier (large
-  // ones); both must give the one-thread state, with breaks and rebuilds of
-  // the pair list inside an advance() call.
+TEST(Consistency, ThreadsReadingEachOthersCopiesGiveTheSameBits) {
+  // With several threads the particle arrays are updated in place, and a
+  // thread reads the particles of other threads only in their copies (the
+  // halo, one for the steps of even number and one for the odd), which
+  // their owners write after their finishing pass. That must give the
+  // one-thread state, with breaks (whose positions are read in the halo)
+  // and rebuilds of the pair list and new splits inside an advance() call,
+  // for two threads and for three (whose middle thread both reads and is read).
   constexpr int kSteps = 3000;
   for (const std::string ends : {"clamped", "platens"}) {
     const EngineState one = run_steps(1, {}, kSteps, 1000, ends);
     ASSERT_FALSE(one.breaks.empty()) << ends;
     for (int threads : {2, 3}) {
-      for (std::size_t limit : {std::size_t{0}, std::size_t{1} << 30}) {
-        SCOPED_TRACE(::testing::Message()
-                     << ends << ", " << threads << " threads, limit " << limit);
-        const auto rebuilt = [](const Simulation& sim) { EXPECT_GT(sim.pairs().builds, 2u); };
-        expect_same_state(
-            one, run_steps(threads, {}, kSteps, 1000, ends, "morton", false, rebuilt,
-                           [limit](Simulation& sim) { sim.set_next_arrays_limit(limit); }));
-      }
+      SCOPED_TRACE(::testing::Message() << ends << ", " << threads << " threads");
+      const auto rebuilt = [](const Simulation& sim) { EXPECT_GT(sim.pairs().builds, 2u); };
+      expect_same_state(one, run_steps(threads, {}, kSteps, 1000, ends, "morton", false, rebuilt));
     }
   }
 }

@@ -2,8 +2,7 @@
 // full pass against the portable loop, bit for bit, over random particles of
 // every family (blocks of free particles only and blocks with clamped ones)
 // and ranges of every length and start (vector body and remainder); and the
-// portable pass against the kick-drift-kick formulas for each family; and
-// every pass writing x, v, u to separate arrays against the same pass in place.
+// portable pass against the kick-drift-kick formulas for each family.
 
 #include <gtest/gtest.h>
 
@@ -142,54 +141,6 @@ TEST(FinishPass, FullPassIsKickKickDrift) {
     }
     EXPECT_EQ(moved2, expect_moved2);
   }
-}
-
-TEST(FinishPass, SeparateOutputsGetTheBitsOfThePassInPlaceAndLeaveTheInputs) {
-  // With `separate` (the arrays of the next step, while other threads still
-  // read this step's), every pass writes x, v and u of every particle to
-  // x_out, v_out, u_out: the values the pass in place leaves in x, v, u.
-  constexpr double h = 0.0222, dt = 0.0444, lift = 3.1e-4, v_load = 1e-4;
-  std::mt19937_64 rng(13);
-  int cases = 0;
-  for (int which = 0; which < 8; ++which) {
-    for (bool simd : {false, true}) {
-      for (std::size_t hi : {std::size_t{0}, std::size_t{5}, std::size_t{8}, std::size_t{29}}) {
-        SCOPED_TRACE(::testing::Message()
-                     << "parts " << which << ", simd " << simd << ", [2, " << hi + 2 << ")");
-        const bool torques = (which & 1) != 0, kick = (which & 2) != 0, next = (which & 4) != 0;
-        Arrays in_place = random_arrays(32, rng, true);
-        Arrays sep = in_place;
-        const Arrays before = in_place;
-        std::vector<double> x_out(3 * 32, -7.0), v_out(3 * 32, -7.0), u_out(3 * 32, -7.0);
-        FinishArrays view = sep.view();
-        view.x_out = x_out.data();
-        view.v_out = v_out.data();
-        view.u_out = u_out.data();
-        const double m_in = finish_function(torques, kick, next, simd)(in_place.view(), 2, hi + 2,
-                                                                       h, dt, lift, v_load);
-        const double m_sep =
-            finish_function(torques, kick, next, simd, true)(view, 2, hi + 2, h, dt, lift, v_load);
-        ASSERT_EQ(std::bit_cast<std::uint64_t>(m_in), std::bit_cast<std::uint64_t>(m_sep));
-        ASSERT_TRUE(same_bits(sep.x, before.x));  // the inputs as they were
-        ASSERT_TRUE(same_bits(sep.v, before.v));
-        ASSERT_TRUE(same_bits(sep.u, before.u));
-        ASSERT_TRUE(same_bits(sep.w, in_place.w));  // w is the pass's own: in place
-        for (std::size_t k = 0; k < 3 * 32; ++k) {
-          const bool in_range = k >= 6 && k < 3 * (hi + 2);
-          // Outside the range, the output arrays are not touched.
-          const double ex = in_range ? in_place.x[k] : -7.0;
-          const double ev = in_range ? in_place.v[k] : -7.0;
-          const double eu = in_range ? in_place.u[k] : -7.0;
-          ASSERT_EQ(std::bit_cast<std::uint64_t>(x_out[k]), std::bit_cast<std::uint64_t>(ex)) << k;
-          ASSERT_EQ(std::bit_cast<std::uint64_t>(v_out[k]), std::bit_cast<std::uint64_t>(ev)) << k;
-          ASSERT_EQ(std::bit_cast<std::uint64_t>(u_out[k]), std::bit_cast<std::uint64_t>(eu)) << k;
-        }
-        ASSERT_TRUE(same_sums(sep.s, in_place.s));
-        ++cases;
-      }
-    }
-  }
-  EXPECT_EQ(cases, 8 * 2 * 4);
 }
 
 }  // namespace

@@ -26,9 +26,7 @@ namespace {
 /// condition, stays scalar, which is faster than GCC's vector version with
 /// the loads made unconditional: 0.90x on the whole step, bench/ab.sh.)
 /// Returns the largest squared move since the list was built (kNext), else 0.
-/// With kSeparate, x, v and u of every particle are written to x_out, v_out
-/// and u_out (copied where the pass does not change them), not in place.
-template <bool kTorques, bool kKick, bool kNext, bool kSeparate>
+template <bool kTorques, bool kKick, bool kNext>
 double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, double h, double dt,
                     double lift, double v_load) noexcept {
   double* __restrict x = a.x;
@@ -37,9 +35,6 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
   double* __restrict f = a.s;      // force at 8i .. 8i+2
   double* __restrict t = a.s + 3;  // lever, then torque, at 8i+3 .. 8i+5
   double* __restrict u = a.u;
-  double* __restrict x_out = a.x_out;  // (kSeparate only)
-  double* __restrict v_out = a.v_out;
-  double* __restrict u_out = a.u_out;
   const double* __restrict x0 = a.x0;
   const double* __restrict ref = a.ref;
   const double* __restrict m = a.m;
@@ -94,8 +89,8 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       const double xy = free ? x[3 * i + 1] + dt * vy : x0[3 * i + 1];
       const double xz =
           free ? x[3 * i + 2] + dt * vz : (bottom ? x0[3 * i + 2] + lift : x0[3 * i + 2]);
-      put3(kSeparate ? x_out : x, i, xx, xy, xz);
-      put3(kSeparate ? u_out : u, i, wx * hd, wy * hd, wz * hd);
+      put3(x, i, xx, xy, xz);
+      put3(u, i, wx * hd, wy * hd, wz * hd);
       // The forces of the next step start from zero.
       f[8 * i + 0] = 0.0;
       f[8 * i + 1] = 0.0;
@@ -113,17 +108,7 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       t[8 * i + 1] = ty;
       t[8 * i + 2] = tz;
     }
-    if constexpr (kSeparate) {
-      put3(v_out, i, vx, vy, vz);
-      if constexpr (!kNext) {
-        for (std::size_t c = 3 * i; c < 3 * i + 3; ++c) {
-          x_out[c] = x[c];
-          u_out[c] = u[c];
-        }
-      }
-    } else if constexpr (kKick || kNext) {
-      put3(v, i, vx, vy, vz);
-    }
+    if constexpr (kKick || kNext) put3(v, i, vx, vy, vz);
     if constexpr (kKick || kNext) put3(w, i, wx, wy, wz);
   }
   return moved2;
@@ -170,12 +155,8 @@ struct Xyz {
 // value: their headers start from _mm512_undefined_pd.)
 #pragma GCC diagnostic push
 #pragma GCC diagnostic ignored "-Wmaybe-uninitialized"
-template <bool kSeparate>
 double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double h, double dt,
                    double lift, double v_load) noexcept {
-  double* const x_out = kSeparate ? a.x_out : a.x;
-  double* const v_out = kSeparate ? a.v_out : a.v;
-  double* const u_out = kSeparate ? a.u_out : a.u;
   const __m512d vh = _mm512_set1_pd(h);
   const __m512d vdt = _mm512_set1_pd(dt);
   const __m512d vlift = _mm512_set1_pd(lift);
@@ -245,10 +226,10 @@ double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double
                  _mm512_mask_add_pd(p0.y, free, p.y, _mm512_mul_pd(vdt, v.y)),
                  _mm512_mask_blend_pd(free, _mm512_mask_add_pd(p0.z, bottom, p0.z, vlift),
                                       _mm512_add_pd(p.z, _mm512_mul_pd(vdt, v.z)))};
-    store_xyz(x_out + 3 * i, xn);
-    store_xyz(u_out + 3 * i,
+    store_xyz(a.x + 3 * i, xn);
+    store_xyz(a.u + 3 * i,
               {_mm512_mul_pd(w.x, hd), _mm512_mul_pd(w.y, hd), _mm512_mul_pd(w.z, hd)});
-    store_xyz(v_out + 3 * i, v);
+    store_xyz(a.v + 3 * i, v);
     store_xyz(a.w + 3 * i, w);
     const Xyz ref = load_xyz(a.ref + 3 * i);
     const __m512d dx = _mm512_sub_pd(xn.x, ref.x);
@@ -261,7 +242,7 @@ double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double
   }
   alignas(64) double lanes[8];
   _mm512_store_pd(lanes, moved2);
-  double result = finish_range<true, true, true, kSeparate>(a, i, hi, h, dt, lift, v_load);
+  double result = finish_range<true, true, true>(a, i, hi, h, dt, lift, v_load);
   for (double m : lanes) result = result < m ? m : result;
   return result;
 }
@@ -270,24 +251,19 @@ double finish_full(const FinishArrays& a, std::size_t lo, std::size_t hi, double
 
 }  // namespace
 
-FinishFunction finish_function(bool torques, bool kick, bool next, bool simd,
-                               bool separate) noexcept {
-  static constexpr FinishFunction kPortable[16] = {
-      finish_range<false, false, false, false>, finish_range<true, false, false, false>,
-      finish_range<false, true, false, false>,  finish_range<true, true, false, false>,
-      finish_range<false, false, true, false>,  finish_range<true, false, true, false>,
-      finish_range<false, true, true, false>,   finish_range<true, true, true, false>,
-      finish_range<false, false, false, true>,  finish_range<true, false, false, true>,
-      finish_range<false, true, false, true>,   finish_range<true, true, false, true>,
-      finish_range<false, false, true, true>,   finish_range<true, false, true, true>,
-      finish_range<false, true, true, true>,    finish_range<true, true, true, true>};
+FinishFunction finish_function(bool torques, bool kick, bool next, bool simd) noexcept {
+  static constexpr FinishFunction kPortable[8] = {
+      finish_range<false, false, false>, finish_range<true, false, false>,
+      finish_range<false, true, false>,  finish_range<true, true, false>,
+      finish_range<false, false, true>,  finish_range<true, false, true>,
+      finish_range<false, true, true>,   finish_range<true, true, true>};
   const int which = (torques ? 1 : 0) | (kick ? 2 : 0) | (next ? 4 : 0);
 #if defined(CGDEM_FINISH_AVX512)
-  if (simd && which == 7) return separate ? finish_full<true> : finish_full<false>;
+  if (simd && which == 7) return finish_full;
 #else
   (void)simd;
 #endif
-  return kPortable[which | (separate ? 8 : 0)];
+  return kPortable[which];
 }
 
 }  // namespace cgdem

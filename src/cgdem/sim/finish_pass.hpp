@@ -17,10 +17,6 @@ struct FinishArrays {
   double *x, *v, *w, *s, *u;  // s: the PairSums of each particle, 8 doubles apart
   const double *x0, *ref, *m, *I, *d;
   const Family* fam;
-  /// Where a pass made by `finish_function(..., separate = true)` writes x,
-  /// v and u (every particle's, changed or not), leaving x, v and u as they
-  /// were: other threads may still be reading them. Unused otherwise.
-  double *x_out = nullptr, *v_out = nullptr, *u_out = nullptr;
 };
 
 /// The pass over particles [lo, hi): with `torques`, the torque from the
@@ -34,9 +30,7 @@ using FinishFunction = double (*)(const FinishArrays&, std::size_t lo, std::size
 /// The pass for a combination of its parts. With `simd` (the default), the
 /// full pass (all three) is the AVX-512 version where the build has one; it
 /// gives the same bits as the portable loop (tests/unit/test_finish_pass.cpp).
-/// With `separate`, the pass writes x, v and u to x_out, v_out and u_out
-/// instead of in place (the same values).
-[[nodiscard]] FinishFunction finish_function(bool torques, bool kick, bool next, bool simd = true,
-                                             bool separate = false) noexcept;
+[[nodiscard]] FinishFunction finish_function(bool torques, bool kick, bool next,
+                                             bool simd = true) noexcept;
 
 }  // namespace cgdem

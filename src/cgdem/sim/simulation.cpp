@@ -225,19 +225,15 @@ void Simulation::time_phases(bool on) {
 
 void Simulation::advance(std::uint64_t n) {
   // One parallel region for the n steps. A step is, on each thread: its pair
-  // forces (ghosts, then its own pairs), then its finishing pass, then one
-  // barrier. With several threads the finishing pass writes x, v and u to
-  // the other of two sets of arrays (the other threads may still be reading
-  // this step's), and the sets swap at the barrier; so no thread waits
-  // between its forces and its finishing pass, and the threads meet once a
-  // step. (For large samples, in place after a second barrier instead: see
-  // `separate`.) What must be done by one thread (merging the breaks, moving the
-  // split, rebuilding the pair list) is done after the barrier, by one
-  // thread, only in the steps that need it. With several threads the sets
-  // are the simulation's own (work_, next_), each with the halo of the
-  // particles that another thread reads, which their owner writes after its
-  // finishing pass; p_ and spin_ are copied in and out. On one thread the
-  // arrays are updated in place. Any thread count gives the same bits.
+  // forces (ghosts, then its own pairs), then its finishing pass, in place,
+  // then one barrier. With several threads the arrays are the simulation's
+  // own (work_, with p_ and spin_ copied in and out), and a thread reads the
+  // particles of the others only in their copies in the halo of the step
+  // (see work_): so no thread waits for another between its forces and its
+  // finishing pass, and the threads meet once a step. What must be done by
+  // one thread (merging the breaks, moving the split, rebuilding the pair
+  // list) is done after the barrier, by one thread, only in the steps that
+  // need it. Any thread count gives the same bits.
   if (n == 0) return;
   const double wall_from = omp_get_wtime();
   if (bonds_edited_) rebuild_pairs();
@@ -281,14 +277,8 @@ void Simulation::advance(std::uint64_t n) {
   }
   const bool pipelined = at_once > 1;
   pipelined_ = pipelined;
-  // The second set of arrays pays while the particle arrays stay in cache;
-  // beyond, its extra traffic costs more than the barrier it saves (two
-  // threads, against in place with a barrier between the forces and the
-  // finishing pass, bench/ab.sh: 1.04x at 10^4 particles, 1.09x at
-  // 3.4 x 10^4, 0.99x at 6 x 10^4, 0.96x at 10^5).
-  const bool separate = nthreads > 1 && 3 * sizeof(Vec3) * p_.size() <= next_arrays_limit_;
   const bool multi = nthreads > 1;
-  if (multi) load_work(separate);
+  if (multi) load_work();
   thread_step_.assign(2 * nt, ThreadStep{});
   if (thread_events_.size() < nt) thread_events_.resize(nt);
   if (busy_.size() != nt) busy_.assign(nt, 0.0);
@@ -296,7 +286,6 @@ void Simulation::advance(std::uint64_t n) {
   const std::uint64_t step0 = step_;
   constexpr int kBalanceSteps = 100;
   const bool balance = nthreads > 1 && auto_balance_;
-  bool flipped = false;  // x, v, u are in next_x_, next_v_, next_u_ at the end
 
   if (pipelined) {
     advance_pipelined(n, at_once, moved2, rebuild_from, timed ? phase_.data() : nullptr);
@@ -304,14 +293,9 @@ void Simulation::advance(std::uint64_t n) {
 #pragma omp parallel num_threads(nthreads)
     {
       const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-      // This step's x, v, u, and where the finishing pass writes them.
       Vec3* x = multi ? work_x_.data() : p_.position.data();
       Vec3* v = multi ? work_v_.data() : p_.velocity.data();
       Vec3* u = multi ? work_u_.data() : spin_.data();
-      Vec3* x_next = separate ? next_x_.data() : x;
-      Vec3* v_next = separate ? next_v_.data() : v;
-      Vec3* u_next = separate ? next_u_.data() : u;
-      bool flip = false;                      // x, v, u are next_x_, next_v_, next_u_
       int steps_since_balance = busy_steps_;  // the same count on every thread
       double busy = busy_[tid];               // seconds busy since the last rebalance
       for (std::uint64_t s = 0; s < n; ++s) {
@@ -322,13 +306,10 @@ void Simulation::advance(std::uint64_t n) {
         PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
         mine.touching = thread_forces(tid, x, v, u, step, time, pt);
         mine.breaks = thread_events_[tid].size();
-        if (!separate && nthreads > 1) {  // in place: every thread's pairs read first
-#pragma omp barrier
-        }
         const double forces_done = omp_get_wtime();
         const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
-        mine.moved2 = thread_finish(tid, what, x, v, u, x_next, v_next, u_next, step, separate);
-        if (multi) write_halo(tid, x_next, v_next, u_next);
+        mine.moved2 = thread_finish(tid, what, x, v, u, step);
+        if (multi) write_halo(tid, step + 1, x, v, u);
         const double done = omp_get_wtime();
         busy += done - from;
         mine.busy = busy;
@@ -336,12 +317,6 @@ void Simulation::advance(std::uint64_t n) {
         if (pt != nullptr) {
           pt->finish += done - forces_done;
           pt->wait += omp_get_wtime() - done;
-        }
-        if (separate) {
-          std::swap(x, x_next);
-          std::swap(v, v_next);
-          std::swap(u, u_next);
-          flip = !flip;
         }
         // Every thread reads the same values here (this step's slots are
         // written again only two steps on, after the next barrier), so all
@@ -363,48 +338,32 @@ void Simulation::advance(std::uint64_t n) {
             if (breaks > 0) merge_breaks(nt);
             if (rebalance_now) rebalance();
             if (rebuild) {
-              if (multi) store_work(x, v, u);  // the list is built from p_
-              bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
+              if (multi) store_work();  // the list is built from p_
+              bonds_stale_ = true;      // the steps since the last build advanced the list's bonds
               rebuild_pairs();
             }
+            const bool new_split = partition_due(nthreads);
             ensure_partition(nthreads);
-            if (multi) {  // a new split has a new halo
-              size_work(separate);
-              if (flip)
-                fill_halo(next_x_.data(), next_v_.data(), next_u_.data());
-              else
-                fill_halo(work_x_.data(), work_v_.data(), work_u_.data());
+            if (multi && new_split) {  // a new halo
+              size_work();
+              fill_halo();
             }
           }  // (a barrier)
           steps_since_balance = busy_steps_;
           busy = busy_[tid];
-          if (multi) {  // (the sets may have moved)
-            std::vector<Vec3>* now[] = {&work_x_, &work_v_, &work_u_};
-            std::vector<Vec3>* then[] = {&next_x_, &next_v_, &next_u_};
-            if (flip) std::swap(now, then);
-            x = now[0]->data();
-            v = now[1]->data();
-            u = now[2]->data();
-            x_next = separate ? then[0]->data() : x;
-            v_next = separate ? then[1]->data() : v;
-            u_next = separate ? then[2]->data() : u;
+          if (multi) {  // (the arrays may have moved)
+            x = work_x_.data();
+            v = work_v_.data();
+            u = work_u_.data();
           }
         }
       }
       busy_[tid] = busy;  // (each thread its own)
 #pragma omp master
-      {
-        flipped = flip;
-        busy_steps_ = steps_since_balance;
-      }
+      busy_steps_ = steps_since_balance;
     }
   }
-  if (multi) {
-    if (flipped)
-      store_work(next_x_.data(), next_v_.data(), next_u_.data());
-    else
-      store_work(work_x_.data(), work_v_.data(), work_u_.data());
-  }
+  if (multi) store_work();
   step_ = step0 + n;
   time_ = static_cast<double>(step_) * dt_;
   std::size_t touching = 0;
@@ -427,22 +386,18 @@ double Simulation::finish_step(unsigned what) {
   Vec3* u = spin_.data();
   double moved2 = 0.0;
 #pragma omp parallel num_threads(nthreads) reduction(max : moved2)
-  moved2 = thread_finish(static_cast<std::size_t>(omp_get_thread_num()), what, x, v, u, x, v, u,
-                         step_, false);
+  moved2 = thread_finish(static_cast<std::size_t>(omp_get_thread_num()), what, x, v, u, step_);
   if ((what & kNextStep) == 0) store_sums();  // the step's forces and torques, for observers
   return moved2;
 }
 
-double Simulation::thread_finish(std::size_t tid, unsigned what, const Vec3* x, const Vec3* v,
-                                 const Vec3* u, Vec3* x_next, Vec3* v_next, Vec3* u_next,
-                                 std::uint64_t step, bool separate) {
-  return finish_particles(range_[tid], range_[tid + 1], what, x, v, u, x_next, v_next, u_next, step,
-                          separate);
+double Simulation::thread_finish(std::size_t tid, unsigned what, Vec3* x, Vec3* v, Vec3* u,
+                                 std::uint64_t step) {
+  return finish_particles(range_[tid], range_[tid + 1], what, x, v, u, step);
 }
 
-double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned what, const Vec3* x,
-                                    const Vec3* v, const Vec3* u, Vec3* x_next, Vec3* v_next,
-                                    Vec3* u_next, std::uint64_t step, bool separate) {
+double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned what, Vec3* x, Vec3* v,
+                                    Vec3* u, std::uint64_t step) {
   // Per particle, in this order: the torque from the lever sum and the
   // platens (kTorques), the second half kick (kSecondKick), the first half
   // kick and drift of the next step with the clamped layers following their
@@ -452,8 +407,7 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
   // core's cache. The operations of each particle are those of separate
   // passes, in the same order, in one loop (sim/finish_pass.hpp) with the
   // platens' forces, when there are platens, in a pass before it. `step` is
-  // the step whose forces are in the sums. With `separate`, x, v, u are read
-  // from the first three arrays and written to the last three.
+  // the step whose forces are in the sums.
   const bool torques = (what & kTorques) != 0;
   const bool kick = (what & kSecondKick) != 0;
   const bool next = (what & kNextStep) != 0;
@@ -466,22 +420,17 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
                                  const double*, double*>;
     return reinterpret_cast<D>(vec3s);
   };
-  // (The pass writes x, v, u only through the x_out, v_out, u_out of
-  // `separate`; in place they are the same arrays.)
-  FinishArrays arrays{const_cast<double*>(flat(x)),
-                      const_cast<double*>(flat(v)),
+  FinishArrays arrays{flat(x),
+                      flat(v),
                       flat(p_.omega.data()),
                       &sums_.data()->v[0],
-                      const_cast<double*>(flat(u)),
+                      flat(u),
                       flat(std::as_const(p_.position0).data()),
                       flat(std::as_const(list_.reference).data()),
                       p_.mass.data(),
                       p_.inertia.data(),
                       p_.diameter.data(),
                       p_.family.data()};
-  arrays.x_out = flat(x_next);
-  arrays.v_out = flat(v_next);
-  arrays.u_out = flat(u_next);
   // The platens act on the force before the kicks (a pass of their own:
   // they read only the particle's own position and velocity).
   if (torques && loading_.ends == EndRule::platens) {
@@ -496,14 +445,16 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
       s[2] = f.z;
     }
   }
-  const FinishFunction fn = finish_function(torques, kick, next, true, separate);
+  const FinishFunction fn = finish_function(torques, kick, next);
   return fn(arrays, lo, hi, h, dt_, lift, v_load);
 }
 
+bool Simulation::partition_due(int nthreads) const noexcept {
+  return partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_;
+}
+
 void Simulation::ensure_partition(int nthreads) {
-  if (partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_) {
-    prepare_partition(nthreads);
-  }
+  if (partition_due(nthreads)) prepare_partition(nthreads);
 }
 
 void Simulation::prepare_partition(int nthreads) {
@@ -552,14 +503,16 @@ void Simulation::prepare_partition(int nthreads) {
   std::vector<std::vector<std::uint32_t>>& ghosts = ghost_pairs_;
   // halo_second_ is list_.second again where the last split's cross pairs
   // were (a new list: all of it).
-  if (halo_list_build_ == list_.builds && halo_second_.size() == list_.size()) {
-    for (const auto& g : ghosts) {
-      for (const std::uint32_t k : g) halo_second_[k] = list_.second[k];
+  for (auto& second : halo_second_) {
+    if (halo_list_build_ == list_.builds && second.size() == list_.size()) {
+      for (const auto& g : ghosts) {
+        for (const std::uint32_t k : g) second[k] = list_.second[k];
+      }
+    } else {
+      second = list_.second;
     }
-  } else {
-    halo_second_ = list_.second;
-    halo_list_build_ = list_.builds;
   }
+  halo_list_build_ = list_.builds;
   ghosts.resize(nt);
   for (auto& g : ghosts) g.clear();
   for (std::uint32_t k = 0; k < list_.size(); ++k) {  // ascending pair order
@@ -569,11 +522,13 @@ void Simulation::prepare_partition(int nthreads) {
   ghost_.resize(nt);
   for (std::size_t t = 0; t < nt; ++t) ghost_[t].select(list_, ghosts[t]);
   // The halo: a slot for every particle that another thread reads, the
-  // slots of each owner together and in particle order. The kernel reads
-  // the cross pairs' second particles and the ghosts' first particles there
-  // (index N + slot), the same values as the particles'.
+  // slots of each owner together and in particle order, twice: the copies
+  // of the steps of even number at N + slot, of odd number at N + H + slot
+  // (H slots). The kernel reads the cross pairs' second particles and the
+  // ghosts' first particles there, the same values as the particles'.
   halo_src_.clear();
   halo_begin_.assign(nt + 1, 0);
+  ghost_first_.resize(nt);
   if (nt > 1) {
     std::vector<std::uint32_t>& slot = partition_scratch_;  // (owner is done)
     std::fill(slot.begin(), slot.end(), 0);
@@ -590,12 +545,18 @@ void Simulation::prepare_partition(int nthreads) {
       }
     }
     halo_begin_[nt] = static_cast<std::uint32_t>(halo_src_.size());
+    const auto h = static_cast<std::uint32_t>(halo_src_.size());
     for (std::size_t t = 0; t < nt; ++t) {
-      PairSubset& g = ghost_[t];
+      const std::vector<std::uint32_t>& g = ghosts[t];
+      for (std::size_t p = 0; p < 2; ++p) ghost_first_[t][p].resize(g.size());
       for (std::size_t e = 0; e < g.size(); ++e) {
-        const std::uint32_t k = ghosts[t][e];
-        halo_second_[k] = slot[list_.second[k]];
-        g.first[e] = slot[list_.first[k]];
+        const std::uint32_t k = g[e];
+        const std::uint32_t j = slot[list_.second[k]];
+        const std::uint32_t i = slot[list_.first[k]];
+        halo_second_[0][k] = j;
+        halo_second_[1][k] = j + h;
+        ghost_first_[t][0][e] = i;
+        ghost_first_[t][1][e] = i + h;
       }
     }
   }
@@ -634,51 +595,43 @@ void Simulation::rebalance() {
   partition_stale_ = true;
 }
 
-void Simulation::size_work(bool both) {
-  const std::size_t size = p_.size() + halo_src_.size();
+void Simulation::size_work() {
+  const std::size_t size = p_.size() + 2 * halo_src_.size();
   for (auto* a : {&work_x_, &work_v_, &work_u_}) a->resize(size);
-  if (both) {
-    for (auto* a : {&next_x_, &next_v_, &next_u_}) a->resize(size);
-  }
 }
 
-void Simulation::load_work(bool both) {
-  size_work(both);
+void Simulation::load_work() {
+  size_work();
   std::copy(p_.position.begin(), p_.position.end(), work_x_.begin());
   std::copy(p_.velocity.begin(), p_.velocity.end(), work_v_.begin());
   std::copy(spin_.begin(), spin_.end(), work_u_.begin());
-  fill_halo(work_x_.data(), work_v_.data(), work_u_.data());
+  fill_halo();
 }
 
-void Simulation::store_work(const Vec3* x, const Vec3* v, const Vec3* u) {
+void Simulation::store_work() {
   const std::size_t n = p_.size();
-  std::copy(x, x + n, p_.position.begin());
-  std::copy(v, v + n, p_.velocity.begin());
-  std::copy(u, u + n, spin_.begin());
+  std::copy(work_x_.begin(), work_x_.begin() + static_cast<std::ptrdiff_t>(n), p_.position.begin());
+  std::copy(work_v_.begin(), work_v_.begin() + static_cast<std::ptrdiff_t>(n), p_.velocity.begin());
+  std::copy(work_u_.begin(), work_u_.begin() + static_cast<std::ptrdiff_t>(n), spin_.begin());
 }
 
-void Simulation::fill_halo(Vec3* x, Vec3* v, Vec3* u) const noexcept {
-  const std::size_t n = p_.size();
-  for (std::size_t s = 0; s < halo_src_.size(); ++s) {
-    const std::uint32_t i = halo_src_[s];
-    x[n + s] = x[i];
-    v[n + s] = v[i];
-    u[n + s] = u[i];
+void Simulation::fill_halo() noexcept {
+  for (std::size_t t = 0; t + 1 < halo_begin_.size(); ++t) {
+    write_halo(t, 0, work_x_.data(), work_v_.data(), work_u_.data());
+    write_halo(t, 1, work_x_.data(), work_v_.data(), work_u_.data());
   }
 }
 
-void Simulation::write_halo(std::size_t tid, Vec3* x, Vec3* v, Vec3* u) const noexcept {
-  const std::size_t n = p_.size();
+void Simulation::write_halo(std::size_t tid, std::uint64_t step, Vec3* x, Vec3* v,
+                            Vec3* u) const noexcept {
+  const std::size_t h = halo_src_.size();
+  const std::size_t base = p_.size() + (step & 1) * h;
   for (std::size_t s = halo_begin_[tid]; s < halo_begin_[tid + 1]; ++s) {
     const std::uint32_t i = halo_src_[s];
-    x[n + s] = x[i];
-    v[n + s] = v[i];
-    u[n + s] = u[i];
+    x[base + s] = x[i];
+    v[base + s] = v[i];
+    u[base + s] = u[i];
   }
-}
-
-void Simulation::set_next_arrays_limit(std::size_t bytes) noexcept {
-  next_arrays_limit_ = bytes;
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {
@@ -905,10 +858,11 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
       while (lv.k < k_to) {
         const std::uint32_t k0 = lv.k;
         const std::uint32_t n_blk = std::min(kBlock, k_to - k0);
-        lv.touching += sweep_block(law, data, k0, n_blk, k_to, sums_fetch, np32, sums, lv.run_i,
-                                   lv.si, blk, [&](std::uint32_t k) {
-                                     lv.events.push_back({k, break_event(k, x, lv.step, lv.time)});
-                                   });
+        lv.touching += sweep_block(
+            law, data, k0, n_blk, k_to, sums_fetch, np32, sums, lv.run_i, lv.si, blk,
+            [&](std::uint32_t k) {
+              lv.events.push_back({k, break_event(k, x, list_.second[k], lv.step, lv.time)});
+            });
         lv.k = k0 + n_blk;
       }
       if (lv.k == k_end && !lv.stored) {
@@ -941,8 +895,8 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
         if (!lv.started) ready = 0;
         if (l > 0) ready = std::min(ready, levels[l - 1].done);
         if (ready > lv.done) {
-          lv.moved2 = std::max(lv.moved2, finish_particles(lv.done, ready, lv.what, x, v, u, x, v,
-                                                           u, lv.step, false));
+          lv.moved2 =
+              std::max(lv.moved2, finish_particles(lv.done, ready, lv.what, x, v, u, lv.step));
           lv.done = ready;
         }
         if (timing != nullptr) {
@@ -983,7 +937,7 @@ void Simulation::compute_forces() {
   if (thread_events_.size() < static_cast<std::size_t>(nthreads))
     thread_events_.resize(static_cast<std::size_t>(nthreads));
   const bool multi = nthreads > 1;
-  if (multi) load_work(false);  // (thread_forces reads the halo)
+  if (multi) load_work();  // (thread_forces reads the halo)
   const Vec3* x = multi ? work_x_.data() : p_.position.data();
   const Vec3* v = multi ? work_v_.data() : p_.velocity.data();
   const Vec3* u = multi ? work_u_.data() : spin_.data();
@@ -1006,8 +960,10 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   const std::uint32_t* off = list_.offset.data();
   PairSums* sums = sums_.data();
   PairKernelData data = kernel_data(list_, x, v, u);
-  // (With several threads, the cross pairs' second particles from the halo.)
-  if (nthreads > 1) data.second = halo_second_.data();
+  // (With several threads, the cross pairs' second particles from the
+  // halo of this step.)
+  const std::size_t parity = step & 1;
+  if (nthreads > 1) data.second = halo_second_[parity].data();
   // The second partners' data are prefetched when the arrays the kernel
   // gathers from (x, v, u and the sums) outgrow the caches, or with several threads
   // (some second partners are then particles of another thread, which its
@@ -1031,7 +987,8 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   //    threads (they come first in pair order), applied to the second
   //    particle only; their breaks and contacts are counted by their owner.
   PairSubset& ghost = ghost_[tid];
-  const PairKernelData ghost_data = ghost.data(x, v, u);
+  PairKernelData ghost_data = ghost.data(x, v, u);
+  if (ghost.size() > 0) ghost_data.first = ghost_first_[tid][parity].data();  // in the halo
   // Their first particles belong to another thread, whose core wrote them
   // in the last finishing pass: each is a miss, so they are prefetched too,
   // from the first block on (cgdem bench --phases, 1e4 particles on two
@@ -1066,7 +1023,7 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
     const std::uint32_t n_blk = std::min<std::uint32_t>(PairBlock::kSize, k_end - k0);
     touching += sweep_block(law, data, k0, n_blk, k_end, sums_fetch, hi, sums, run_i, si, blk,
                             [&](std::uint32_t k) {
-                              events.push_back({k, break_event(k, x, step, time)});
+                              events.push_back({k, break_event(k, x, data.second[k], step, time)});
                             });
   }
   if (lo < hi) store8(sums[run_i], si);
@@ -1077,14 +1034,14 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   return touching;
 }
 
-BreakEvent Simulation::break_event(std::uint32_t k, const Vec3* x, std::uint64_t step,
-                                   double time) const {
+BreakEvent Simulation::break_event(std::uint32_t k, const Vec3* x, std::uint32_t j_at,
+                                   std::uint64_t step, double time) const {
   const std::uint32_t i = list_.first[k];
   const std::uint32_t j = list_.second[k];
   const double* d = p_.diameter.data();
   const Bond& bd = bonds_[static_cast<std::size_t>(list_.bond[k])];
   const Vec3 s_b = list_.s_b(k);
-  const double gap = norm(x[i] - x[j]) - 0.5 * (d[i] + d[j]);
+  const double gap = norm(x[i] - x[j_at]) - 0.5 * (d[i] + d[j]);
   const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(s_b));
   BreakEvent ev;
   ev.step = step;
@@ -1092,7 +1049,7 @@ BreakEvent Simulation::break_event(std::uint32_t k, const Vec3* x, std::uint64_t
   ev.strain = loading_.strain(time);
   ev.id_i = p_.id[i];
   ev.id_j = p_.id[j];
-  ev.midpoint = 0.5 * (x[i] + x[j]);
+  ev.midpoint = 0.5 * (x[i] + x[j_at]);
   ev.rest_gap = bd.rest_gap;
   ev.normal_energy = e.normal;
   ev.tangential_energy = e.tangential;

@@ -4,6 +4,7 @@
 /// rotation, the pair list with a skin, the pair interaction of law/, the
 /// loading of boundary/, and the Griffith break events.
 
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -89,10 +90,6 @@ class Simulation {
   /// instead of balancing them by their measured speed. The result does not
   /// depend on the split; tests use this to show it.
   void set_thread_shares(std::vector<double> shares);
-  /// With several threads, the finishing pass writes the next x, v and u to
-  /// a second set of arrays while x, v and u take at most `bytes` together
-  /// (default 3 MiB), else in place after a barrier. The same bits either way.
-  void set_next_arrays_limit(std::size_t bytes) noexcept;
   /// Whether the last advance() ran several steps at once
   /// (`run.steps_at_once`, see advance_pipelined).
   [[nodiscard]] bool pipelined() const noexcept { return pipelined_; }
@@ -131,6 +128,7 @@ class Simulation {
   void sync_bonds() const noexcept;
   void update_spin();
   void ensure_partition(int nthreads);  // the split, if the threads or the list changed
+  [[nodiscard]] bool partition_due(int nthreads) const noexcept;
   void prepare_partition(int nthreads);
   void rebalance();
   void compute_forces();
@@ -146,14 +144,12 @@ class Simulation {
   void update_reach();
   // The finishing pass (the parts `what`) of the particles [lo, hi), as
   // thread_finish does it for a thread's range.
-  double finish_particles(std::size_t lo, std::size_t hi, unsigned what, const Vec3* x,
-                          const Vec3* v, const Vec3* u, Vec3* x_next, Vec3* v_next, Vec3* u_next,
-                          std::uint64_t step, bool separate);
+  double finish_particles(std::size_t lo, std::size_t hi, unsigned what, Vec3* x, Vec3* v, Vec3* u,
+                          std::uint64_t step);
   // One thread's finishing pass (the parts `what`, below) after the forces
-  // of step `step`; with `separate`, reading x, v, u and writing their next
-  // values to x_next, v_next, u_next, else in place.
-  double thread_finish(std::size_t tid, unsigned what, const Vec3* x, const Vec3* v, const Vec3* u,
-                       Vec3* x_next, Vec3* v_next, Vec3* u_next, std::uint64_t step, bool separate);
+  // of step `step`, in place on the arrays x, v, u.
+  double thread_finish(std::size_t tid, unsigned what, Vec3* x, Vec3* v, Vec3* u,
+                       std::uint64_t step);
   // The passes over the particles around the pair forces, any of them in one
   // loop: kTorques (torques, platens), kSecondKick (second half kick),
   // kNextStep (first half kick and drift of the next step). Returns the
@@ -162,8 +158,9 @@ class Simulation {
   static constexpr unsigned kSecondKick = 2;
   static constexpr unsigned kNextStep = 4;
   double finish_step(unsigned what);
-  [[nodiscard]] BreakEvent break_event(std::uint32_t k, const Vec3* x, std::uint64_t step,
-                                       double time) const;
+  // The break of pair k, its second particle's position read at x[j_at].
+  [[nodiscard]] BreakEvent break_event(std::uint32_t k, const Vec3* x, std::uint32_t j_at,
+                                       std::uint64_t step, double time) const;
   void merge_breaks(std::size_t nthreads);  // thread_events_ -> breaks_, in pair order
   void platen_forces(std::size_t i, const Vec3& x, const Vec3& v, double time, Vec3& f);
   [[nodiscard]] double platen_stress() const;
@@ -205,35 +202,34 @@ class Simulation {
   int steps_at_once_ = 0;
   static constexpr int kAutoStepsAtOnce = 4;
   bool pipelined_ = false;
-  // With several threads, advance() works on two sets of x, v, u of their
-  // own (work_ and next_): the finishing pass writes the next step's to the
-  // other set while the other threads may still read this step's, and the
-  // sets swap at the barrier (or, beyond next_arrays_limit_, on work_ in
-  // place). Each set holds the N particles and after them the halo: a copy
-  // of every particle that another thread reads (the partners of the cross
-  // pairs and of the ghosts), gathered by owner. Its owner writes the copy
-  // after its finishing pass, and the other threads read the copies instead
-  // of the particles themselves: the lines that move between cores each step
-  // are those of the compact halo, not those of particles scattered over the
-  // arrays, which their owner then had to take back to write them.
+  // With several threads, advance() works on x, v, u of its own (work_),
+  // in place: the N particles and after them the halo, a copy of every
+  // particle that another thread reads (the partners of the cross pairs and
+  // of the ghosts), gathered by owner, twice (for steps of even and of odd
+  // number). A thread reads other threads' particles only in the halo of
+  // the step, and writes its own particles' copies in the halo of the next
+  // step after its finishing pass. So no thread waits for another between
+  // its forces and its finishing pass, the threads meet once a step, and
+  // the lines that move between cores each step are those of the compact
+  // halo, not those of particles scattered over the arrays.
   std::vector<Vec3> work_x_, work_v_, work_u_;
-  std::vector<Vec3> next_x_, next_v_, next_u_;
-  std::size_t next_arrays_limit_ = std::size_t{3} << 20;
-  std::vector<std::uint32_t> halo_src_;     // halo slot s is a copy of particle halo_src_[s]
-  std::vector<std::uint32_t> halo_begin_;   // thread t writes the slots [halo_begin_[t], [t + 1])
-  std::vector<std::uint32_t> halo_second_;  // list_.second, the cross pairs' as N + slot
+  std::vector<std::uint32_t> halo_src_;    // halo slot s is a copy of particle halo_src_[s]
+  std::vector<std::uint32_t> halo_begin_;  // thread t writes the slots [halo_begin_[t], [t + 1])
+  // list_.second with the cross pairs' second particles in the halo, and
+  // each thread's ghosts' first particles there, for the two halves.
+  std::vector<std::uint32_t> halo_second_[2];
+  std::vector<std::array<std::vector<std::uint32_t>, 2>> ghost_first_;
   std::uint64_t halo_list_build_ = ~std::uint64_t{0};    // the list halo_second_ is of
   std::vector<std::uint32_t> partition_scratch_;         // (prepare_partition's)
   std::vector<std::vector<std::uint32_t>> ghost_pairs_;  // (prepare_partition's)
-  // p_.position, p_.velocity and spin_ into work_ (and next_, with `both`,
-  // sized alike) with the halo; and back.
-  void load_work(bool both);
-  void size_work(bool both);
-  void store_work(const Vec3* x, const Vec3* v, const Vec3* u);
-  // The halo slots of all threads (fill_halo) or of thread tid (write_halo)
-  // from the particles of the set x, v, u.
-  void fill_halo(Vec3* x, Vec3* v, Vec3* u) const noexcept;
-  void write_halo(std::size_t tid, Vec3* x, Vec3* v, Vec3* u) const noexcept;
+  // p_.position, p_.velocity and spin_ into work_ with the halo; and back.
+  void load_work();
+  void size_work();
+  void store_work();
+  // The halo slots of all threads, both halves (fill_halo), or of thread
+  // tid for step `step` (write_halo), from the particles in x, v, u.
+  void fill_halo() noexcept;
+  void write_halo(std::size_t tid, std::uint64_t step, Vec3* x, Vec3* v, Vec3* u) const noexcept;
   // What each thread hands to the others at the end of a step, two sets
   // (even and odd steps), a cache line each.
   struct alignas(64) ThreadStep {
