@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <array>
+#include <bit>
 #include <cmath>
 #include <cstring>
 #include <numbers>
@@ -14,6 +15,10 @@
 #include "cgdem/core/error.hpp"
 #include "cgdem/sim/finish_pass.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
+
+#if defined(__x86_64__)
+#include <immintrin.h>
+#endif
 
 namespace cgdem {
 
@@ -622,16 +627,42 @@ void Simulation::fill_halo() noexcept {
   }
 }
 
+namespace {
+
+// `to` = `from`, with non-temporal stores where the machine has them.
+inline void stream_copy(Vec3& to, const Vec3& from) noexcept {
+#if defined(__x86_64__)
+  auto* out = reinterpret_cast<long long*>(&to.x);
+  _mm_stream_si64(out, std::bit_cast<long long>(from.x));
+  _mm_stream_si64(out + 1, std::bit_cast<long long>(from.y));
+  _mm_stream_si64(out + 2, std::bit_cast<long long>(from.z));
+#else
+  to = from;
+#endif
+}
+
+}  // namespace
+
 void Simulation::write_halo(std::size_t tid, std::uint64_t step, Vec3* x, Vec3* v,
                             Vec3* u) const noexcept {
+  // The copies are written with non-temporal stores: the other core holds
+  // these lines from two steps ago (the same half of the halo), and such a
+  // store neither reads the line first nor waits for it to come over; the
+  // other thread then reads the copies from memory. (cgdem bench --phases,
+  // 1e4 particles on two threads: the finishing pass with the copies took
+  // 34-36 us a step with plain stores, 28-32 with these.) The fence orders
+  // them before the barrier that ends the step.
   const std::size_t h = halo_src_.size();
   const std::size_t base = p_.size() + (step & 1) * h;
   for (std::size_t s = halo_begin_[tid]; s < halo_begin_[tid + 1]; ++s) {
     const std::uint32_t i = halo_src_[s];
-    x[base + s] = x[i];
-    v[base + s] = v[i];
-    u[base + s] = u[i];
+    stream_copy(x[base + s], x[i]);
+    stream_copy(v[base + s], v[i]);
+    stream_copy(u[base + s], u[i]);
   }
+#if defined(__x86_64__)
+  _mm_sfence();
+#endif
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {
