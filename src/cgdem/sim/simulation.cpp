@@ -996,14 +996,16 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   const std::size_t parity = step & 1;
   if (nthreads > 1) data.second = halo_second_[parity].data();
   // The second partners' data are prefetched when the arrays the kernel
-  // gathers from (x, v, u and the sums) outgrow the caches, or with several threads
-  // (some second partners are then particles of another thread, which its
-  // core writes every step: a miss each time). On one thread while they fit,
-  // the prefetches cost more than they save. Measured on the 2-core machine
-  // of bench/ (bench/ab.sh), without them: on one thread 1.01-1.06x at 1e4
-  // particles, 1.02x at 2e4, 0.96x at 3.5e4, 0.74x at 6e4, 0.76x at 1e5; on
-  // two threads 0.89x at 1e4.
-  const bool fetch_particles = nthreads > 1 || gathered_beyond_cache(p_.size());
+  // gathers from (x, v, u and the sums) outgrow the caches. While they fit,
+  // the prefetches cost more than they save, on any number of threads (the
+  // other threads' particles are read in the halo, a few per cent of the
+  // pairs). Measured on the 2-core machine of bench/ (bench/ab.sh), without
+  // them: on one thread 1.01-1.06x at 1e4 particles, 1.02x at 2e4, 0.96x at
+  // 3.5e4, 0.74x at 6e4, 0.76x at 1e5; on two threads 1.052 (1.029-1.078)
+  // at 1e4 and 1.086 (1.028-1.100) at 2e4. (Before the halo, when threads
+  // read each other's particles where their owners wrote them, two threads
+  // without them ran 0.89x at 1e4.)
+  const bool fetch_particles = gathered_beyond_cache(p_.size());
   const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
   const PairInteraction law = law_;
   std::size_t touching = 0;
