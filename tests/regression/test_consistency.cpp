@@ -53,7 +53,6 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
                       const std::string& ends = "clamped", const std::string& order = "morton",
                       bool timed = false,
                       const std::function<void(const Simulation&)>& inspect = {},
-                      const std::function<void(Simulation&)>& setup = {},
                       const std::vector<std::string>& sets = {}) {
   omp_set_num_threads(threads);
   // Fast loading: bonds break early.
@@ -64,7 +63,6 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
   Simulation sim(prepare_sample(config), config);
   if (!shares.empty()) sim.set_thread_shares(shares);
   if (timed) sim.time_phases(true);
-  if (setup) setup(sim);
   std::vector<BreakEvent> breaks;
   for (int k = 0; k < steps; k += chunk) {
     if (chunk == 1) {
@@ -213,7 +211,7 @@ TEST(Consistency, StepsAtOnceEqualOneAfterTheOther) {
   constexpr int kSteps = 2000;
   for (const std::string ends : {"clamped", "platens"}) {
     for (const std::string order : {"slabs", "morton"}) {
-      const EngineState steps = run_steps(1, {}, kSteps, 1, ends, order, false, {}, {}, larger);
+      const EngineState steps = run_steps(1, {}, kSteps, 1, ends, order, false, {}, larger);
       // (With platens, the bonds hold for longer: those runs show the platens' pass.)
       if (ends == "clamped") {
         ASSERT_FALSE(steps.breaks.empty()) << order;
@@ -228,8 +226,7 @@ TEST(Consistency, StepsAtOnceEqualOneAfterTheOther) {
         };
         std::vector<std::string> sets = larger;
         sets.push_back("run.steps_at_once=" + std::to_string(at_once));
-        expect_same_state(steps,
-                          run_steps(1, {}, kSteps, chunk, ends, order, false, checks, {}, sets));
+        expect_same_state(steps, run_steps(1, {}, kSteps, chunk, ends, order, false, checks, sets));
       }
     }
   }
