@@ -506,10 +506,12 @@ void Simulation::prepare_partition(int nthreads) {
       owner[i] = static_cast<std::uint32_t>(t);
   }
   std::vector<std::vector<std::uint32_t>>& ghosts = ghost_pairs_;
-  // halo_second_ is list_.second again where the last split's cross pairs
-  // were (a new list: all of it).
+  // With several threads, halo_second_ is list_.second again where the last
+  // split's cross pairs were (a new list: all of it); one thread has none.
   for (auto& second : halo_second_) {
-    if (halo_list_build_ == list_.builds && second.size() == list_.size()) {
+    if (nt == 1) {
+      second.clear();
+    } else if (halo_list_build_ == list_.builds && second.size() == list_.size()) {
       for (const auto& g : ghosts) {
         for (const std::uint32_t k : g) second[k] = list_.second[k];
       }
