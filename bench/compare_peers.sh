@@ -26,8 +26,22 @@ shift || true
 peers=("$@")
 [ ${#peers[@]} -eq 0 ] && peers=(lammps liggghts)
 work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+# Every peer must run here: a peer that is not installed or fails stops the
+# script (the copy's results/ starts empty, so no number from elsewhere, such
+# as the results shipped with ../shared/peers, can stand in for a run).
+for p in "${peers[@]}"; do
+  exe=$p
+  [ "$p" = lammps ] && exe=lmp
+  command -v "$exe" >/dev/null || {
+    echo "compare_peers.sh: $p is not installed ($exe not on PATH): run ../shared/peers/setup.sh" >&2
+    exit 1
+  }
+done
 cp -r ../shared/peers "$work/peers"
 chmod -R u+w "$work/peers"
+rm -rf "$work/peers/results"
+mkdir "$work/peers/results"
 ( cd "$work/peers" && ./bench.py pack >/dev/null )
 sample=$work/sample
 ./build/cgdem pack --out "$sample" >/dev/null 2>&1
@@ -35,8 +49,13 @@ log=$work/log
 peer_rate() {  # config, then the command prefix (taskset or nothing)
   local cfg=$1
   shift
-  ( cd "$work/peers" && "$@" ./bench.py "$cfg" --repeat 1 >/dev/null 2>&1 ) || true
-  /usr/bin/python3 -c "import json; d=json.load(open('$work/peers/results/$cfg.json')); print(d['median']['particle_steps_per_s'])" 2>/dev/null || true
+  rm -f "$work/peers/results/$cfg.json"
+  ( cd "$work/peers" && "$@" ./bench.py "$cfg" --repeat 1 >"$work/$cfg.out" 2>&1 ) || true
+  /usr/bin/python3 -c "import json; d=json.load(open('$work/peers/results/$cfg.json')); print(d['median']['particle_steps_per_s'])" 2>/dev/null || {
+    echo "compare_peers.sh: $cfg gave no result; its output:" >&2
+    cat "$work/$cfg.out" >&2
+    return 1
+  }
 }
 cgdem_rate() {  # particle order, threads, then the command prefix
   local order=$1 t=$2
@@ -57,11 +76,11 @@ for r in $(seq "$rounds"); do
   for p in "${peers[@]}"; do
     for c in 0 1; do
       v=$(peer_rate "$p-1rank" taskset -c $c)
-      [ -n "$v" ] && echo "$p-1@core$c $v" >> "$log"
+      echo "$p-1@core$c $v" >> "$log"
     done
     if [ "$p" = lammps ]; then
       v=$(peer_rate "$p-2rank" env)
-      [ -n "$v" ] && echo "$p-2 $v" >> "$log"
+      echo "$p-2 $v" >> "$log"
     fi
   done
 done
