@@ -189,6 +189,19 @@ void add_analyze_command(CLI::App& app, int& status) {
     const double t_all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     fmt::print("analysis of {} ({}): {} breaks\n", dir.string(), run.status, report.n_breaks);
+    if (run.sample.known) {
+      const auto& st = run.sample;
+      fmt::print("  sample: {} particles, phi {:.4f}, Z = {:.3f}", st.n_particles,
+                 st.packing_fraction, st.mean_bonds_per_particle);
+      if (st.has_contacts) {
+        fmt::print("; {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
+                   "particle, median rest gap {:.4f} D{}",
+                   100.0 * st.bonds_in_contact_fraction, st.contact_gap, st.contacts_per_particle,
+                   st.median_rest_gap,
+                   st.protocol.empty() ? std::string{} : ", protocol " + st.protocol);
+      }
+      fmt::print("\n");
+    }
     if (report.fit.ok) {
       fmt::print("  E = {:.5g} MPa (+- {:.2g}) over strain [{:.4g}, {:.4g}]\n", report.modulus_mpa,
                  report.modulus_stderr_mpa, report.fit.strain_lo, report.fit.strain_hi);

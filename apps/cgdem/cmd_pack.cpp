@@ -46,6 +46,10 @@ void add_pack_command(CLI::App& app, int& status) {
                st.n_particles, st.packing_fraction, sample.target_packing_fraction, st.n_bonds,
                st.mean_bonds_per_particle, st.std_bonds_per_particle, sample.bond_cutoff, seconds,
                opts->out);
+    fmt::print("        {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
+               "particle, median rest gap {:.4f} D\n",
+               100.0 * st.bonds_in_contact_fraction, SampleStats::kContactGap,
+               st.contacts_per_particle, st.median_rest_gap);
     status = kOk;
   });
 }

@@ -2,6 +2,7 @@
 // particle, the step and the strain).
 
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <limits>
@@ -26,26 +27,84 @@ TEST(Blowup, NonFiniteStateIsCaught) {
   }
 }
 
-TEST(Blowup, ParticlesFlyingApartAreCaught) {
+TEST(Blowup, BeadFasterThanTheStepAllowsIsCaught) {
   const Config c = test::small_config();
   Simulation sim(prepare_sample(c), c);
-  // A free particle shot out at 10 D per unit time leaves the sample within 20 steps of ~0.044.
+  // 10 D per unit time is 0.44 D per step of 0.044: far beyond any stable step.
   for (std::size_t i = 0; i < sim.particles().size(); ++i) {
     if (sim.particles().family[i] == Family::free) {
       sim.particles().velocity[i] = {10.0, 0.0, 0.0};
       break;
     }
   }
-  bool caught = false;
-  for (int k = 0; k < 2000 && !caught; ++k) {
-    sim.step();
-    try {
-      sim.check_health();
-    } catch (const SimulationError& e) {
-      caught = std::string(e.what()).find("flying apart") != std::string::npos;
+  sim.step();
+  try {
+    sim.check_health();
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("unstable"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("run.dt_fraction"), std::string::npos) << e.what();
+  }
+}
+
+/// Index of the free bead farthest from the axis (on the side surface).
+std::size_t outermost_free_bead(const Particles& p) {
+  std::size_t best = 0;
+  double best_rho = -1.0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const double rho = std::hypot(p.position[i].x, p.position[i].y);
+    if (p.family[i] == Family::free && rho > best_rho) {
+      best_rho = rho;
+      best = i;
     }
   }
-  EXPECT_TRUE(caught);
+  return best;
+}
+
+TEST(Blowup, AFreedBeadDriftingAwayIsNotAFailure) {
+  // A bead that the failure frees leaves the unconfined sample at a small
+  // velocity and drifts on (no gravity): physics, not a blow-up. Here a
+  // surface bead loses its bonds and drifts outward at 0.05 D per unit time
+  // (0.002 D per step) until it is 40 D out, farther than the cylinder's own
+  // size; the run stays healthy and counts it as escaped.
+  // One thread: the drift rebuilds the pair list every ~25 steps, and on a
+  // loaded machine every rebuild's barriers would cost a time slice.
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(1);
+  const Config c = test::small_config();
+  Simulation sim(prepare_sample(c), c);
+  const std::size_t i = outermost_free_bead(sim.particles());
+  for (Bond& b : sim.bonds()) {
+    if (b.i == i || b.j == i) b.intact = false;
+  }
+  const Vec3 r0 = sim.particles().position[i];
+  const double rho = std::hypot(r0.x, r0.y);
+  EXPECT_EQ(sim.escaped_particles(), 0u);
+  sim.particles().velocity[i] = Vec3{r0.x / rho, r0.y / rho, 0.0} * 0.05;
+  const std::uint64_t steps = static_cast<std::uint64_t>(40.0 / 0.05 / sim.dt());
+  for (std::uint64_t k = 0; k < steps; k += 1000) {
+    sim.advance(1000);
+    ASSERT_NO_THROW(sim.check_health()) << "step " << sim.step_count();
+  }
+  const Vec3 r = sim.particles().position[i];
+  EXPECT_GT(std::hypot(r.x, r.y) - rho, 39.0);
+  EXPECT_EQ(sim.escaped_particles(), 1u);
+  omp_set_num_threads(threads);
+}
+
+TEST(Blowup, ABeadFarAwayDoesNotBreakThePairList) {
+  // The cell grid covers the sample with a margin: a bead at 1e10 D sits in a
+  // boundary cell instead of asking for 1e10 cells.
+  const Config c = test::small_config();
+  Simulation sim(prepare_sample(c), c);
+  const std::size_t i = outermost_free_bead(sim.particles());
+  for (Bond& b : sim.bonds()) {
+    if (b.i == i || b.j == i) b.intact = false;
+  }
+  sim.particles().position[i].x = 1e10;
+  EXPECT_NO_THROW(sim.advance(100));
+  EXPECT_NO_THROW(sim.check_health());
+  EXPECT_EQ(sim.escaped_particles(), 1u);
 }
 
 }  // namespace

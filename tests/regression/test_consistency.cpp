@@ -55,8 +55,10 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
                       const std::function<void(const Simulation&)>& inspect = {},
                       const std::vector<std::string>& sets = {}) {
   omp_set_num_threads(threads);
-  // Fast loading: bonds break early.
-  std::vector<std::string> all = {"loading.velocity=2e-3", "loading.ends=\"" + ends + "\"",
+  // Fast loading: bonds break early; the "grow" packing starts with pairs in
+  // contact, so that contacts, slip and breaks are all exercised from the start.
+  std::vector<std::string> all = {"loading.velocity=2e-3", "sample.protocol=\"grow\"",
+                                  "loading.ends=\"" + ends + "\"",
                                   "run.particle_order=\"" + order + "\""};
   all.insert(all.end(), sets.begin(), sets.end());
   const Config config = test::small_config(all);

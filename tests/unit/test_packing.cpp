@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/io/config.hpp"
 #include "cgdem/io/params.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/bonding.hpp"
@@ -108,12 +109,15 @@ TEST(Packing, ParticlesForIsPhiTimesVolumeOverMeanBeadVolume) {
 
 TEST(Packing, NoOverlapBeyondToleranceAndBeadsInsideTheWalls) {
   const PackingBox box{8.0, 9.0, 10.0};
+  for (const auto protocol : {PackingProtocol::compress_expand, PackingProtocol::grow})
   for (const double phi : {0.35, 0.50, 0.60}) {
     for (const double tol : {1e-4, 1e-6}) {
+      SCOPED_TRACE(::testing::Message() << option_name(protocol) << ", tolerance " << tol);
       PackingOptions o;
       o.phi = phi;
       o.seed = 7;
       o.overlap_tolerance = tol;
+      o.protocol = protocol;
       const Particles p = grow_packing(box, o);
       ASSERT_EQ(p.size(), particles_for(box, phi, o.polydispersity));
       // The contract is the tolerance itself, plus 1e-12 for rounding: the
@@ -137,6 +141,73 @@ TEST(Packing, NoOverlapBeyondToleranceAndBeadsInsideTheWalls) {
                        box_phi_tolerance(p.size(), o.polydispersity)));
     }
   }
+}
+
+/// Smallest surface gap between two beads of a packing in `box` (brute force,
+/// minimum image in x and y), and the number of pairs closer than `contact`.
+std::pair<double, std::size_t> brute_force_min_gap(const Particles& p, const PackingBox& box,
+                                                   double contact) {
+  double lowest = 1e300;
+  std::size_t touching = 0;
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    for (std::size_t j = i + 1; j < p.size(); ++j) {
+      Vec3 d = p.position[i] - p.position[j];
+      d.x -= box.lx * std::round(d.x / box.lx);
+      d.y -= box.ly * std::round(d.y / box.ly);
+      const double gap = norm(d) - 0.5 * (p.diameter[i] + p.diameter[j]);
+      lowest = std::min(lowest, gap);
+      touching += gap < contact ? 1 : 0;
+    }
+  }
+  return {lowest, touching};
+}
+
+TEST(Packing, CompressExpandOpensEveryGapAndGrowLeavesPairsTouching) {
+  // compress-expand relaxes at s = (1 + x)^(1/3) to the overlap tolerance and
+  // returns the drawn diameters: every gap is at least (s - 1) h - tol, with
+  // h = (D_i + D_j)/2 >= its smallest value. grow relaxes at s = 1, and the
+  // relaxed pairs end (nearly) touching: many pairs within 1e-3 D.
+  const PackingBox box{8.0, 9.0, 10.0};
+  for (const double phi : {0.40, 0.58}) {
+    for (const double x : {0.01, 0.03, 0.06}) {
+      PackingOptions o;
+      o.phi = phi;
+      o.seed = 3;
+      o.expansion = x;
+      const Particles p = grow_packing(box, o);
+      const double d_min = *std::min_element(p.diameter.begin(), p.diameter.end());
+      const double bound = (std::cbrt(1.0 + x) - 1.0) * d_min - o.overlap_tolerance;
+      const auto [gap, touching] = brute_force_min_gap(p, box, 1e-3);
+      EXPECT_GE(gap, bound - 1e-12) << "phi " << phi << ", expansion " << x;
+      EXPECT_EQ(touching, 0u);
+      EXPECT_TRUE(near(total_volume(p) / (box.lx * box.ly * box.lz), phi,
+                       box_phi_tolerance(p.size(), o.polydispersity)));
+    }
+    PackingOptions o;
+    o.phi = phi;
+    o.seed = 3;
+    o.protocol = PackingProtocol::grow;
+    const Particles p = grow_packing(box, o);
+    const auto [gap, touching] = brute_force_min_gap(p, box, 1e-3);
+    EXPECT_GE(gap, -o.overlap_tolerance - 1e-12);
+    // At least a tenth of a contact per bead (the default box has 0.9 at 0.35, 4.3 at 0.58).
+    EXPECT_GT(static_cast<double>(touching), 0.1 * static_cast<double>(p.size())) << "phi " << phi;
+  }
+}
+
+TEST(Packing, CompressExpandNearJammingExpandsAsFarAsItCan) {
+  // 0.60 (1 + 0.1) = 0.66 lies beyond jamming: the growth stalls on the way,
+  // and the drawn diameters, relaxed at s = 1, still fit without overlap.
+  const PackingBox box{7.0, 7.0, 7.0};
+  PackingOptions o;
+  o.phi = 0.60;
+  o.seed = 5;
+  o.expansion = 0.1;
+  const Particles p = grow_packing(box, o);
+  EXPECT_LE(brute_force_max_overlap(p, box), o.overlap_tolerance + 1e-12);
+  // A packing beyond jamming is refused as before.
+  o.phi = 0.68;
+  EXPECT_THROW((void)grow_packing(box, o), SimulationError);
 }
 
 TEST(Packing, DefaultBoxAtPhi060HasNoOverlap) {

@@ -271,6 +271,20 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
     j["entropy_min_window"] = {{"strain_lo", w.strain_lo}, {"strain_hi", w.strain_hi}, {"n_breaks", w.n_breaks}};
   }
   j["n_breaks"] = a.n_breaks;
+  if (run.sample.known) {
+    const SampleStructure& st = run.sample;
+    json sj = {{"n_particles", st.n_particles},
+               {"packing_fraction", st.packing_fraction},
+               {"mean_bonds_per_particle", st.mean_bonds_per_particle}};
+    if (st.has_contacts) {
+      sj["protocol"] = st.protocol;
+      sj["contact_gap"] = st.contact_gap;
+      sj["bonds_in_contact_fraction"] = st.bonds_in_contact_fraction;
+      sj["contacts_per_particle"] = st.contacts_per_particle;
+      sj["median_rest_gap"] = st.median_rest_gap;
+    }
+    j["sample"] = sj;
+  }
   j["stress_drops"] = {{"threshold_over_peak", o.failure.drop_step},
                        {"drops", a.drops.drops},
                        {"recovered", a.drops.recovered},

@@ -250,6 +250,19 @@ RunData read_run(const fs::path& dir) {
       if (j.contains("radius") && j.contains("height")) {
         run.cylinder = Cylinder{j["radius"].get<double>(), j["height"].get<double>()};
       }
+      SampleStructure& st = run.sample;
+      st.n_particles = j.at("n_particles").get<std::size_t>();
+      st.packing_fraction = j.at("packing_fraction").get<double>();
+      st.mean_bonds_per_particle = j.at("mean_bonds_per_particle").get<double>();
+      st.known = true;
+      if (j.contains("bonds_in_contact_fraction")) {
+        st.protocol = j.value("protocol", std::string{});
+        st.contact_gap = j.at("contact_gap").get<double>();
+        st.bonds_in_contact_fraction = j.at("bonds_in_contact_fraction").get<double>();
+        st.contacts_per_particle = j.at("contacts_per_particle").get<double>();
+        st.median_rest_gap = j.at("median_rest_gap").get<double>();
+        st.has_contacts = true;
+      }
     } catch (const std::exception& e) {
       run.notes.push_back(std::string("sample/sample.json could not be read: ") + e.what());
     }

@@ -24,6 +24,9 @@ std::string_view option_name(CapHeightRule r) {
   return r == CapHeightRule::mean_diameter ? "mean-diameter" : "pair-mean";
 }
 std::string_view option_name(SelectRule r) { return r == SelectRule::centre ? "centre" : "entire"; }
+std::string_view option_name(PackingProtocol r) {
+  return r == PackingProtocol::compress_expand ? "compress-expand" : "grow";
+}
 std::string_view option_name(EndRule r) { return r == EndRule::clamped ? "clamped" : "platens"; }
 std::string_view option_name(ParticleOrder r) {
   return r == ParticleOrder::morton ? "morton" : "slabs";
@@ -186,6 +189,16 @@ const std::vector<KeySpec>& schema() {
        {0, 9.2e18, false, "must be a non-negative integer"}, {},
        [](Config& c, const Value& v) { c.sample.seed = static_cast<std::uint64_t>(v.integer); },
        [](const Config& c) { return std::to_string(c.sample.seed); }},
+      {"sample.protocol", Kind::choice, Dimension::dimensionless, "\"compress-expand\"",
+       "How the packing is grown (docs/model.md, Sample preparation): \"compress-expand\" (exact "
+       "projections to phi (1 + sample.expansion), then every diameter scaled back: no pair left "
+       "in contact; reproduces the published Z and modulus best) or \"grow\" (over-relaxed "
+       "projections to phi itself: about 60 % of the bonds at phi = 0.58 start in contact).",
+       {}, CGDEM_CHOICE(sample.protocol, PackingProtocol::compress_expand, PackingProtocol::grow)},
+      {"sample.expansion", Kind::number, Dimension::dimensionless, "0.03",
+       "compress-expand: the packing is grown to phi (1 + expansion) and its diameters scaled back "
+       "by (1 + expansion)^(-1/3), which opens every gap by about expansion / 3 bead diameters.",
+       {0, 0.2, false, "must lie in [0, 0.2]"}, {}, CGDEM_NUMBER(sample.expansion)},
       {"sample.radius", Kind::number, Dimension::length, "\"2.11 mm\"",
        "Radius R of the cylinder.", {0, kInf, true, "must be positive"}, {},
        CGDEM_NUMBER(sample.radius)},

@@ -54,9 +54,23 @@ enum class SelectRule {
   entire,  ///< sphere entirely inside
 };
 
+/// How the packing is grown (docs/model.md, "Sample preparation"): the
+/// protocol sets how many pairs start in exact contact, and so the modulus.
+enum class PackingProtocol {
+  /// Growth to the target with over-relaxed projections; the final
+  /// relaxation leaves many pairs touching (gap below the overlap tolerance).
+  grow,
+  /// Growth with exact projections to phi (1 + expansion), then every
+  /// diameter scaled back by (1 + expansion)^(-1/3): no pair is left in
+  /// contact, every gap is at least ~ expansion / 3 D (the default).
+  compress_expand,
+};
+
 struct SampleParams {
   double phi = 0.58;            ///< target packing fraction
   std::uint64_t seed = 1;
+  PackingProtocol protocol = PackingProtocol::compress_expand;
+  double expansion = 0.03;      ///< compress_expand: relative overshoot of phi
   double radius = 10.5027;      ///< R
   double height = 29.4177;      ///< H
   double bond_cutoff = 0.1;     ///< bond every pair with initial gap below this

@@ -41,6 +41,29 @@ SampleStats sample_stats(const Sample& s) {
     ++z[b.j];
     st.max_overlap = std::max(st.max_overlap, -b.rest_gap);
   }
+  constexpr std::size_t n_bins = std::size(SampleStats::kGapEdges) - 1;
+  st.rest_gap_counts.assign(n_bins, 0);
+  std::vector<double> gaps;
+  gaps.reserve(s.bonds.size());
+  for (const auto& b : s.bonds) {
+    gaps.push_back(b.rest_gap);
+    if (b.rest_gap < SampleStats::kContactGap) ++st.bonds_in_contact;
+    const auto* e = std::upper_bound(std::begin(SampleStats::kGapEdges),
+                                     std::end(SampleStats::kGapEdges), b.rest_gap);
+    const auto k = static_cast<std::size_t>(e - std::begin(SampleStats::kGapEdges));
+    // Below the first edge or at or beyond the last: the outer bins take them.
+    ++st.rest_gap_counts[std::clamp<std::size_t>(k, 1, n_bins) - 1];
+  }
+  if (!gaps.empty()) {
+    std::sort(gaps.begin(), gaps.end());
+    st.min_rest_gap = gaps.front();
+    const std::size_t m = gaps.size() / 2;
+    st.median_rest_gap = gaps.size() % 2 ? gaps[m] : 0.5 * (gaps[m - 1] + gaps[m]);
+    st.bonds_in_contact_fraction =
+        static_cast<double>(st.bonds_in_contact) / static_cast<double>(gaps.size());
+  }
+  st.contacts_per_particle =
+      2.0 * static_cast<double>(st.bonds_in_contact) / static_cast<double>(p.size());
   double mean = 0.0;
   for (int v : z) mean += v;
   mean /= static_cast<double>(p.size());
@@ -94,6 +117,18 @@ void write_sample(const std::filesystem::path& dir, const Sample& s, const Confi
   j["mean_diameter"] = st.mean_diameter;
   j["std_diameter"] = st.std_diameter;
   j["max_overlap"] = st.max_overlap;
+  // The packing protocol made the sample; an imported packing has none.
+  j["protocol"] = s.target_packing_fraction > 0.0 ? option_name(config.sample.protocol) : "imported";
+  j["contact_gap"] = SampleStats::kContactGap;
+  j["bonds_in_contact"] = st.bonds_in_contact;
+  j["bonds_in_contact_fraction"] = st.bonds_in_contact_fraction;
+  j["contacts_per_particle"] = st.contacts_per_particle;
+  j["min_rest_gap"] = st.min_rest_gap;
+  j["median_rest_gap"] = st.median_rest_gap;
+  j["rest_gap_histogram"] = {
+      {"edges", std::vector<double>(std::begin(SampleStats::kGapEdges),
+                                    std::end(SampleStats::kGapEdges))},
+      {"counts", st.rest_gap_counts}};
   const auto extra = nlohmann::ordered_json::parse(extra_json);
   for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
   j["config"] = nlohmann::ordered_json::parse(resolved_json(config));

@@ -38,7 +38,7 @@ struct CellGrid {
 
   [[nodiscard]] int index(int cx, int cy, int cz) const { return (cz * ny + cy) * nx + cx; }
 
-  void build(const Particles& p, double range) {
+  void build(const Particles& p, double range, const Vec3& dom_lo, const Vec3& dom_hi) {
     const std::size_t n = p.size();
     Vec3 hi{-1e300, -1e300, -1e300};
     lo = {1e300, 1e300, 1e300};
@@ -46,6 +46,9 @@ struct CellGrid {
       lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
       hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
     }
+    lo = {std::max(lo.x, dom_lo.x), std::max(lo.y, dom_lo.y), std::max(lo.z, dom_lo.z)};
+    hi = {std::min(hi.x, dom_hi.x), std::min(hi.y, dom_hi.y), std::min(hi.z, dom_hi.z)};
+    hi = {std::max(hi.x, lo.x), std::max(hi.y, lo.y), std::max(hi.z, lo.z)};
     inv_size = 1.0 / range;
     auto cells = [&](double a, double b) {
       return std::max(1, static_cast<int>(std::floor((b - a) * inv_size)) + 1);
@@ -56,11 +59,17 @@ struct CellGrid {
     const std::size_t nc = static_cast<std::size_t>(nx) * ny * nz;
     start.assign(nc + 1, 0);
     cell_of.resize(n);
+    // The cell index along one axis, clamped to [0, cells - 1] in floating
+    // point first (a far or non-finite coordinate never overflows the cast).
+    const auto cell = [this](double x, double x0, int cells) {
+      const double c = (x - x0) * inv_size;
+      return c >= 1.0 ? std::min(cells - 1, static_cast<int>(std::min(c, 1e9))) : 0;
+    };
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& r = p.position[i];
-      const int cx = std::min(nx - 1, static_cast<int>((r.x - lo.x) * inv_size));
-      const int cy = std::min(ny - 1, static_cast<int>((r.y - lo.y) * inv_size));
-      const int cz = std::min(nz - 1, static_cast<int>((r.z - lo.z) * inv_size));
+      const int cx = cell(r.x, lo.x, nx);
+      const int cy = cell(r.y, lo.y, ny);
+      const int cz = cell(r.z, lo.z, nz);
       cell_of[i] = index(cx, cy, cz);
       ++start[cell_of[i] + 1];
     }
@@ -86,7 +95,7 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
   double dmax = 0.0;
   for (double d : p.diameter) dmax = std::max(dmax, d);
   CellGrid grid;
-  grid.build(p, dmax + opt.skin);
+  grid.build(p, dmax + opt.skin, opt.domain_lo, opt.domain_hi);
 
   const int nthreads = omp_get_max_threads();
   struct Chunk {

@@ -57,6 +57,13 @@ struct PairList {
 struct PairListOptions {
   double skin = 0.1;
   bool skip_clamped_pairs = true;
+  /// The region the cell grid covers at most (default: everything). A particle
+  /// outside it, e.g. one that has left the sample and drifts away, is binned
+  /// in the nearest boundary cell: still found by every neighbour (clamping
+  /// keeps cell indices of particles within range at most one apart), while
+  /// the grid's memory stays bounded wherever particles go.
+  Vec3 domain_lo{-1e300, -1e300, -1e300};
+  Vec3 domain_hi{1e300, 1e300, 1e300};
 };
 
 /// Builds (or rebuilds) `list` from the particles with a cell list, keeping

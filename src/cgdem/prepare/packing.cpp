@@ -46,12 +46,19 @@ constexpr double kMinGrowth = 1e-7;
 /// sweeps spent on it; over-relaxation factors of the growth and the final
 /// sweeps, and how many final sweeps use the latter. Tuned on the default box
 /// (phi 0.35 to 0.62): larger step overlaps or factors gain little, smaller
-/// ones cost many more sweeps; the packings' Z and fabric barely depend on them.
+/// ones cost many more sweeps; Z barely depends on the schedule (0.58: 7.16 to
+/// 7.18 over 10x slower growth), but exact projections raise it at low phi.
 constexpr double kFirstGrowth = 0.02;
 constexpr double kMaxGrowth = 0.05;
 constexpr double kStepOverlap = 0.03;
 constexpr int kStepSweeps = 30;
 constexpr double kGrowthOmega = 1.6;
+/// Exact projections (compress_expand): each relaxed pair ends touching, as
+/// in Jodrey-Tory; the pairs stay clustered, which raises Z at low phi. A
+/// growth step that needs more than kExactSweeps sweeps (near jamming, where
+/// exact projections converge slowly) goes on over-relaxed.
+constexpr double kExactOmega = 1.0;
+constexpr int kExactSweeps = 8;
 constexpr double kFinalOmega = 1.9;
 constexpr long kFinalSorSweeps = 5000;
 
@@ -323,6 +330,10 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   if (!(options.polydispersity >= 0.0 && options.polydispersity <= 0.3)) {
     throw ConfigError("packing: the polydispersity must lie in [0, 0.3]");
   }
+  const bool expand = options.protocol == PackingProtocol::compress_expand;
+  if (expand && !(options.expansion >= 0.0 && options.expansion <= 0.2)) {
+    throw ConfigError("packing: the expansion must lie in [0, 0.2]");
+  }
   if (!(options.overlap_tolerance > 0.0)) {
     throw ConfigError("packing: the overlap tolerance must be positive");
   }
@@ -346,7 +357,9 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   const double phi_full = volume / (box.lx * box.ly * box.lz);
   const auto phi_at = [&](double s) { return phi_full * s * s * s; };
 
-  g.s = std::min(1.0, std::cbrt(kStartPhi / phi_full));
+  // The growth ends at s_end: the drawn size, or beyond it by the expansion.
+  const double s_end = expand ? std::cbrt(1.0 + options.expansion) : 1.0;
+  g.s = std::min(s_end, std::cbrt(kStartPhi / phi_full));
   g.build();
 
   double last_report = 0.0;
@@ -360,8 +373,9 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   const auto give_up = [&](double max_overlap) {
     throw SimulationError(fmt::format(
         "packing: cannot reach phi = {:.4f}: stuck at {:.4f} with overlaps of {:.2e} D after {} "
-        "sweeps (the packing has jammed; try a lower phi)",
-        phi_full, phi_at(g.s), max_overlap, g.sweeps));
+        "sweeps (the packing has jammed; try a lower phi{})",
+        phi_at(s_end), phi_at(g.s), max_overlap, g.sweeps,
+        expand ? " or a smaller sample.expansion" : ""));
   };
 
   // Growth: grow all diameters by the factor (1 + growth), then relax by
@@ -375,21 +389,28 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   for (;;) {
     int k = 0;
     do {
-      max_overlap = g.sweep(kGrowthOmega, backwards);
+      max_overlap = g.sweep(expand && k < kExactSweeps ? kExactOmega : kGrowthOmega, backwards);
       backwards = !backwards;
       ++k;
     } while (max_overlap > kStepOverlap && k < kStepSweeps);
     report(max_overlap, false);
-    if (g.sweeps > kMaxGrowthSweeps) give_up(max_overlap);
-    if (g.s >= 1.0) break;
+    if (g.s >= s_end) break;
     if (k <= 2) growth = std::min(growth * 1.5, kMaxGrowth);
     else if (k >= kStepSweeps) growth *= 0.5;
     else if (k > 8) growth *= 0.8;
-    if (growth < kMinGrowth) give_up(max_overlap);
-    g.s = std::min(1.0, g.s * (1.0 + growth));
+    if (g.sweeps > kMaxGrowthSweeps || growth < kMinGrowth) {
+      // Jammed. Beyond the drawn size (compress_expand) the expansion simply
+      // starts from here: relaxed at s = 1, the drawn diameters fit.
+      if (expand && g.s > 1.0) {
+        g.s = 1.0;
+        break;
+      }
+      give_up(max_overlap);
+    }
+    g.s = std::min(s_end, g.s * (1.0 + growth));
   }
 
-  // Final relaxation at full size, until the largest overlap is within the
+  // Final relaxation at the final size, until the largest overlap is within the
   // tolerance (checked over all pairs, not only as met during a sweep).
   // Strong over-relaxation converges fastest; should it ever cycle, plain
   // projection (omega = 1) takes over.
@@ -402,10 +423,21 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
       if (max_overlap <= tol) break;
     }
     report(max_overlap, false);
-    if (k >= kMaxFinalSweeps) give_up(max_overlap);
+    if (k >= kMaxFinalSweeps) {
+      if (expand && g.s > 1.0) {  // as for a jammed growth: relax at s = 1 instead
+        g.s = 1.0;
+        k = -1;
+        continue;
+      }
+      give_up(max_overlap);
+    }
   }
-  report(max_overlap, true);
+  // The final state, at the drawn size.
+  g.s = 1.0;
+  report(g.max_overlap(), true);
 
+  // The drawn diameters (for compress_expand a uniform shrink from s_end,
+  // which only opens gaps).
   Particles out;
   for (std::size_t i = 0; i < n; ++i) {
     Vec3 p = g.r[i];

@@ -9,6 +9,7 @@
 #include <cstdint>
 #include <functional>
 
+#include "cgdem/io/params.hpp"
 #include "cgdem/state/particles.hpp"
 
 namespace cgdem {
@@ -30,6 +31,8 @@ struct PackingProgress {
 
 struct PackingOptions {
   double phi = 0.58;              ///< target packing fraction of the box
+  PackingProtocol protocol = PackingProtocol::compress_expand;
+  double expansion = 0.03;        ///< compress_expand: relative overshoot of phi
   double polydispersity = 0.01;   ///< std/mean of the Gaussian diameters
   std::uint64_t seed = 1;
   double overlap_tolerance = 1e-4;  ///< largest overlap left at the end (D)
@@ -42,7 +45,7 @@ struct PackingOptions {
 [[nodiscard]] std::size_t particles_for(const PackingBox& box, double phi, double polydispersity);
 
 /// Grows a random, isotropic, overlap-free packing of particles_for() beads
-/// (MODEL.md section 5, step 1; a Clarke-Wiley / Jodrey-Tory growth):
+/// (docs/model.md, "Sample preparation"; a Clarke-Wiley / Jodrey-Tory growth):
 ///  1. diameters D_i ~ Gaussian(1, polydispersity), redrawn beyond 5 sigma
 ///     (and below 0.1), then random centres, stratified over cells of ~2 D
 ///     (a fixed count per cell, uniform inside) so that the packing fraction
@@ -53,8 +56,12 @@ struct PackingOptions {
 ///     of centres, over-relaxed) and the wall constraint
 ///     D_i/2 <= z_i <= lz - D_i/2; g adapts to the sweeps a step needs, so the
 ///     growth slows down as the packing approaches the target;
-///  3. at full size, sweeps until the largest overlap (over all pairs, minimum
-///     image in x and y) is at most options.overlap_tolerance.
+///  3. at the final size, sweeps until the largest overlap (over all pairs,
+///     minimum image in x and y) is at most options.overlap_tolerance.
+/// `grow` stops the growth at the drawn diameters (s = 1) and over-relaxes
+/// the projections (factor 1.6); `compress_expand` projects exactly (factor 1)
+/// and grows on to s = (1 + expansion)^(1/3), then returns the drawn
+/// diameters, which opens every gap by (s - 1) (D_i + D_j)/2.
 /// Positions are returned wrapped into the box, ids 0..N-1 in creation order.
 /// Single-threaded and deterministic: the same options give the same bytes
 /// (progress reports, timed by the clock, change nothing). Reaches phi = 0.62

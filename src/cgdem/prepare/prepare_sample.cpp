@@ -22,6 +22,8 @@ Sample prepare_sample(const Config& config,
     options.phi = sp.phi;
     options.polydispersity = config.material.polydispersity;
     options.seed = sp.seed;
+    options.protocol = sp.protocol;
+    options.expansion = sp.expansion;
     options.overlap_tolerance = sp.overlap_tolerance;
     options.progress = progress;
     sample.particles = grow_packing(box, options);

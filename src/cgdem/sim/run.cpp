@@ -94,6 +94,7 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s, const 
   j["peak_stress_mpa"] = c.units.to_si(s.peak_stress, Dimension::stress) / 1e6;
   j["peak_strain"] = s.peak_strain;
   j["broken_bonds"] = s.broken_bonds;
+  j["escaped_particles"] = s.escaped_particles;
   j["bond_modulus"] = option_name(c.bond.modulus_rule);
   j["ends"] = option_name(c.loading.ends);
   j["seed"] = c.sample.seed;
@@ -134,6 +135,7 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     s.peak_stress = d.peak_stress;
     s.peak_strain = d.peak_strain;
     s.broken_bonds = d.n_breaks;
+    s.escaped_particles = sim.escaped_particles();
     s.wall_seconds = d.wall_seconds + session;
     s.particle_steps_per_second =
         session > 0 ? n * static_cast<double>(sim.step_count() - start_step) / session : 0.0;

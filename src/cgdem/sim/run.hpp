@@ -51,6 +51,7 @@ struct RunSummary {
   double peak_stress = 0.0;
   double peak_strain = 0.0;
   std::uint64_t broken_bonds = 0;
+  std::size_t escaped_particles = 0;  ///< beads that left the sample (Simulation::escaped_particles)
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;
   int threads = 1;

@@ -140,6 +140,15 @@ Simulation::Simulation(Sample sample, const Config& c)
   law_.bond_shear_in_contact = c.bond.shear_in_contact;
   list_options_.skin = c.run.skin;
   list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
+  {
+    // The cell grid covers the sample with a wide margin; a bead that the
+    // failure frees and that drifts away (no gravity brings it back) stays in
+    // the boundary cells, so memory does not grow with its distance.
+    const double margin = 0.5 * std::max(cylinder_.radius, cylinder_.height) + 5.0;
+    const double r = cylinder_.radius + margin;
+    list_options_.domain_lo = {-r, -r, -margin};
+    list_options_.domain_hi = {r, r, cylinder_.height + margin};
+  }
 
   sort_spatially(p_, bonds_, c.run.particle_order);
   steps_at_once_ = c.run.steps_at_once;
@@ -1190,21 +1199,45 @@ std::vector<BreakEvent> Simulation::take_breaks() {
 }
 
 void Simulation::check_health() const {
-  const double limit = 4.0 * std::max(cylinder_.radius, cylinder_.height);
+  // A blow-up shows as non-finite values or as beads that move a large part
+  // of a diameter per step: no stable step does that (glass overlaps stay
+  // below 1e-2 D, and a bead freed by the failure drifts at about the loading
+  // velocity). Beads that have simply left the sample are not failures.
+  const double v_max = kMaxStepDisplacement / dt_;
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (!is_finite(p_.position[i]) || !is_finite(p_.velocity[i]) || !is_finite(p_.force[i])) {
+    if (!is_finite(p_.position[i]) || !is_finite(p_.velocity[i]) || !is_finite(p_.force[i]) ||
+        !is_finite(p_.omega[i])) {
       throw SimulationError(fmt::format(
           "non-finite state of particle {} at step {} (strain {:.5f}): the run blew up; check the "
-          "time step and the stiffnesses",
+          "time step (run.dt_fraction, run.timestep) and the stiffnesses",
           p_.id[i], step_, strain()));
     }
-    if (norm(p_.position[i] - p_.position0[i]) > limit) {
+    const double v = norm(p_.velocity[i]);
+    if (v > v_max) {
       throw SimulationError(fmt::format(
-          "particle {} moved {:.3g} D from its start at step {} (strain {:.5f}): particles are "
-          "flying apart; check the time step and the loading velocity",
-          p_.id[i], norm(p_.position[i] - p_.position0[i]), step_, strain()));
+          "particle {} moves {:.3g} D per step at step {} (strain {:.5f}), more than {} D: the run "
+          "is unstable; use a smaller time step (run.dt_fraction, run.timestep) or a smaller "
+          "loading.velocity",
+          p_.id[i], v * dt_, step_, strain(), kMaxStepDisplacement));
     }
   }
+}
+
+std::size_t Simulation::escaped_particles() const {
+  const double margin = kEscapeMargin;
+  const double r_out = cylinder_.radius + margin;
+  std::vector<char> bonded(p_.size(), 0);
+  for (const auto& b : bonds()) {
+    if (b.intact) bonded[b.i] = bonded[b.j] = 1;
+  }
+  std::size_t n = 0;
+  for (std::size_t i = 0; i < p_.size(); ++i) {
+    const Vec3& r = p_.position[i];
+    const bool outside = r.x * r.x + r.y * r.y > r_out * r_out || r.z < -margin ||
+                         r.z > cylinder_.height + margin;
+    n += p_.family[i] == Family::free && !bonded[i] && outside ? 1 : 0;
+  }
+  return n;
 }
 
 void Simulation::restore(std::uint64_t step, double time,

@@ -65,8 +65,21 @@ class Simulation {
   /// The breaks since the last call, in a fixed order (by pair).
   [[nodiscard]] std::vector<BreakEvent> take_breaks();
 
-  /// Throws SimulationError if a value is not finite or particles fly apart.
+  /// A bead moving more than this per step (in D) means the run is unstable.
+  static constexpr double kMaxStepDisplacement = 0.05;
+  /// How far outside the initial cylinder (in D) an unbonded free bead counts
+  /// as having left the sample (escaped_particles).
+  static constexpr double kEscapeMargin = 2.0;
+
+  /// Throws SimulationError if a value is not finite or a bead moves more
+  /// than kMaxStepDisplacement per step (a blow-up). Beads that the failure
+  /// frees and that drift away are not failures: they are kept, and counted
+  /// by escaped_particles().
   void check_health() const;
+
+  /// Free beads without an intact bond whose centre lies more than
+  /// kEscapeMargin outside the initial cylinder: they have left the sample.
+  [[nodiscard]] std::size_t escaped_particles() const;
 
   [[nodiscard]] const Particles& particles() const noexcept { return p_; }
   [[nodiscard]] Particles& particles() noexcept { return p_; }
