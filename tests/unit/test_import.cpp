@@ -1,4 +1,4 @@
-// A user's own packing, MODEL.md section 5 step 4: the CSV reader with its
+// A user's own packing (docs/model.md, "Sample preparation"): the CSV reader with its
 // unit header, the exact round trip, errors naming file:line, and the
 // placement of an imported packing in its cylinder.
 
@@ -13,6 +13,7 @@
 #include "cgdem/core/error.hpp"
 #include "cgdem/core/units.hpp"
 #include "cgdem/io/params.hpp"
+#include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/import.hpp"
 #include "cgdem/prepare/packing.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
@@ -146,43 +147,123 @@ TEST(Import, BadFilesNameTheFileAndLine) {
 }
 
 TEST(Import, PlaceImportedCentresThePackingOnTheAxisOnTheFloor) {
-  Particles p;
-  p.add(0, {10.0, 20.0, 5.0}, 1.0);
-  p.add(1, {14.0, 20.0, 5.0}, 1.0);
-  p.add(2, {12.0, 23.0, 9.0}, 2.0);
-  const Cylinder c = place_imported(p);
-  // Bounding box of the spheres: x in [9.5, 14.5], y in [19.5, 24], z from 4.5.
-  EXPECT_EQ(p.position[0], (Vec3{-2.0, -1.75, 0.5}));
-  EXPECT_EQ(p.position[2], (Vec3{0.0, 1.25, 4.5}));
-  EXPECT_TRUE(near(c.radius, std::hypot(2.0, 1.75) + 0.5, 1e-15));
-  EXPECT_TRUE(near(c.height, 5.5, 1e-15));
+  const auto beads = [] {
+    Particles p;
+    p.add(0, {10.0, 20.0, 5.0}, 1.0);
+    p.add(1, {14.0, 20.0, 5.0}, 1.0);
+    p.add(2, {12.0, 23.0, 9.0}, 2.0);
+    return p;
+  };
+  Particles p = beads();
+  const Cylinder c = place_imported(p, SelectRule::centre);
+  // The centres (10, 20), (14, 20), (12, 23) lie on the circle of centre
+  // (12, 21.8333) and radius 2.7083 (the circumcircle: the triangle is acute).
+  const double yc = 20.0 + (9.0 - 4.0) / 6.0;
+  const double rc = std::hypot(2.0, yc - 20.0);
+  EXPECT_TRUE(near(p.position[0].x, -2.0, 1e-12));
+  EXPECT_TRUE(near(p.position[0].y, 20.0 - yc, 1e-12));
+  EXPECT_TRUE(near(p.position[0].z, 0.5, 1e-15));  // the lowest surface at z = 0
+  EXPECT_TRUE(near(p.position[2].z, 4.5, 1e-15));
+  EXPECT_TRUE(near(c.radius, rc, 1e-12));   // every centre inside
+  EXPECT_TRUE(near(c.height, 5.5, 1e-15));  // the highest surface
+  Particles q = beads();
+  const Cylinder e = place_imported(q, SelectRule::entire);
+  EXPECT_TRUE(near(e.radius, rc + 1.0, 1e-12));  // the farthest surface: bead 2, radius 1
+  EXPECT_TRUE(near(e.height, 5.5, 1e-15));
 }
 
-TEST(Import, PrepareSampleFromAFileKeepsEveryBeadInItsOwnCylinder) {
-  PackingOptions o;
-  o.phi = 0.55;
-  o.seed = 2;
-  const Particles packing = grow_packing({8.0, 8.0, 8.0}, o);
-  const auto path = scratch_dir() / "user.csv";
-  write_packing_csv(path, packing);
+/// A generated sample (R = 5, H = 10, phi = 0.578) and the configuration of
+/// its import from `path` (written as a user's packing).
+struct Reimport {
+  Sample original;
+  Config config;
+};
+Reimport reimport(const std::filesystem::path& path, const Vec3& shift) {
+  Reimport r;
+  Config gen;
+  gen.sample.radius = 5.0;
+  gen.sample.height = 10.0;
+  gen.sample.phi = 0.578;
+  gen.sample.seed = 4;
+  r.original = prepare_sample(gen);
+  Particles moved = r.original.particles;
+  for (auto& x : moved.position) x += shift;
+  write_packing_csv(path, moved);
+  r.config.sample.from = path.string();
+  return r;
+}
+
+TEST(Import, ReimportedSampleHasItsPackingFractionBack) {
+  // The inferred cylinder is defined as a generated one is, so the packing
+  // fraction comes back but for the gaps between the outermost centre and
+  // the cut (~0.01 D over the side) and between the beads and the walls
+  // (~0.005 D at each face of a compress-expand sample): ~1e-3 in all.
+  const Reimport r = reimport(scratch_dir() / "user.csv", {3.0, -2.0, 7.0});
+  const Sample s = prepare_sample(r.config);
+  const SampleStats a = sample_stats(r.original);
+  const SampleStats b = sample_stats(s);
+  EXPECT_EQ(b.n_particles, a.n_particles);
+  EXPECT_EQ(b.n_bonds, a.n_bonds);
+  EXPECT_NEAR(b.packing_fraction, a.packing_fraction, 3e-3);
+  EXPECT_GE(b.packing_fraction, a.packing_fraction);  // the inferred cylinder lies inside
+  EXPECT_LE(s.cylinder.radius, r.original.cylinder.radius);
+  EXPECT_GT(s.cylinder.radius, r.original.cylinder.radius - 0.05);
+  EXPECT_LE(s.cylinder.height, r.original.cylinder.height);
+  EXPECT_GT(s.cylinder.height, r.original.cylinder.height - 0.02);
+  EXPECT_EQ(s.target_packing_fraction, 0.0);
+}
+
+TEST(Import, ConfiguredCylinderAndOriginAreKept) {
+  const Vec3 shift{3.0, -2.0, 7.0};
+  Reimport r = reimport(scratch_dir() / "user.csv", shift);
+  r.config.sample.from_cylinder = ImportCylinder::config;
+  r.config.sample.radius = 5.0;
+  r.config.sample.height = 10.0;
+  r.config.sample.from_origin = {shift.x, shift.y, shift.z};
+  const Sample s = prepare_sample(r.config);
+  EXPECT_EQ(s.cylinder.radius, 5.0);
+  EXPECT_EQ(s.cylinder.height, 10.0);
+  ASSERT_EQ(s.particles.size(), r.original.particles.size());
+  for (std::size_t i = 0; i < s.particles.size(); ++i) {
+    const Vec3 d = s.particles.position[i] - r.original.particles.position[i];
+    EXPECT_LT(norm(d), 1e-12);
+  }
+  EXPECT_DOUBLE_EQ(sample_stats(s).packing_fraction, sample_stats(r.original).packing_fraction);
+  // A smaller configured cylinder leaves the outer beads out, by the select rule.
+  r.config.sample.radius = 3.0;
+  const Sample small = prepare_sample(r.config);
+  EXPECT_LT(small.particles.size(), s.particles.size());
+  for (const Vec3& x : small.particles.position) EXPECT_LE(std::hypot(x.x, x.y), 3.0);
+}
+
+TEST(Import, OverlapsBeyondTheToleranceNameThePairUnlessAccepted) {
+  const auto path = write_text("overlap.csv",
+                               "x,y,z,diameter\n0,0,0,1\n5,0,0,1\n5.9,0,0,1\n");
   Config config;
   config.sample.from = path.string();
-  const Sample s = prepare_sample(config);
-  EXPECT_EQ(s.particles.size(), packing.size());  // no cut
-  EXPECT_EQ(s.target_packing_fraction, 0.0);
-  EXPECT_EQ(s.bond_cutoff, config.sample.bond_cutoff);
-  EXPECT_GT(s.bonds.size(), packing.size());
-  for (std::size_t i = 0; i < s.particles.size(); ++i) {
-    const Vec3& r = s.particles.position[i];
-    const double a = 0.5 * s.particles.diameter[i];
-    // Entirely inside the inferred cylinder (up to the rounding of the shift).
-    EXPECT_LE(std::hypot(r.x, r.y) + a, s.cylinder.radius + 1e-12);
-    EXPECT_GE(r.z - a, -1e-12);
-    EXPECT_LE(r.z + a, s.cylinder.height + 1e-12);
+  try {
+    (void)prepare_sample(config);
+    ADD_FAILURE() << "no error for beads overlapping by 0.1 D";
+  } catch (const InputError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("data rows 2 and 3"), std::string::npos) << m;
+    EXPECT_NE(m.find("sample.from_overlap"), std::string::npos) << m;
+    EXPECT_NE(m.find("overlap.csv"), std::string::npos) << m;
   }
-  // The packing lay between walls 8 D apart, with beads against both.
-  EXPECT_LE(s.cylinder.height, 8.0 + 1e-12);
-  EXPECT_GT(s.cylinder.height, 7.9);
+  config.sample.from_overlap = ImportOverlap::accept;
+  const Sample s = prepare_sample(config);
+  ASSERT_EQ(s.bonds.size(), 1u);
+  EXPECT_NEAR(s.bonds[0].rest_gap, -0.1, 1e-12);
+}
+
+TEST(Import, ARadiusColumnIsHalfTheDiameter) {
+  const auto path = write_text("radius.csv", "x [mm],y [mm],z [mm],radius [mm]\n0,0,0,0.1\n1,0,0,0.2\n");
+  const UnitSystem units;
+  const Particles p = read_packing_csv(path, units);
+  ASSERT_EQ(p.size(), 2u);
+  EXPECT_TRUE(near(p.diameter[0], 0.2e-3 / units.length_m, 1e-12));
+  EXPECT_TRUE(near(p.diameter[1], 0.4e-3 / units.length_m, 1e-12));
+  EXPECT_NE(error_of("x,y,z,radius,diameter\n0,0,0,1,1\n").find("not both"), std::string::npos);
 }
 
 }  // namespace

@@ -27,6 +27,12 @@ std::string_view option_name(SelectRule r) { return r == SelectRule::centre ? "c
 std::string_view option_name(PackingProtocol r) {
   return r == PackingProtocol::compress_expand ? "compress-expand" : "grow";
 }
+std::string_view option_name(ImportCylinder r) {
+  return r == ImportCylinder::infer ? "infer" : "config";
+}
+std::string_view option_name(ImportOverlap r) {
+  return r == ImportOverlap::error ? "error" : "accept";
+}
 std::string_view option_name(EndRule r) { return r == EndRule::clamped ? "clamped" : "platens"; }
 std::string_view option_name(ParticleOrder r) {
   return r == ParticleOrder::morton ? "morton" : "slabs";
@@ -223,6 +229,24 @@ const std::vector<KeySpec>& schema() {
        "one; empty: generate.",
        {}, {}, [](Config& c, const Value& v) { c.sample.from = v.text; },
        [](const Config& c) { return toml_string(c.sample.from); }},
+      {"sample.from_cylinder", Kind::choice, Dimension::dimensionless, "\"infer\"",
+       "The cylinder of an imported packing: \"infer\" (axis at the centre of the beads' x-y "
+       "extent; radius the farthest centre from it (sample.select = \"centre\") or the farthest "
+       "bead surface (\"entire\"); faces at the lowest and highest bead surfaces) or \"config\" "
+       "(sample.radius and sample.height, axis and bottom face at sample.from_origin; beads "
+       "outside by sample.select are left out). Either way the packing fraction is that of a "
+       "generated sample: bead volume over pi R^2 H.",
+       {}, CGDEM_CHOICE(sample.from_cylinder, ImportCylinder::infer, ImportCylinder::config)},
+      {"sample.from_origin", Kind::number_list, Dimension::dimensionless, "[0.0, 0.0, 0.0]",
+       "sample.from_cylinder = \"config\": x and y of the cylinder's axis and z of its bottom "
+       "face, in the file's frame (bead diameters, after the file's units are applied).",
+       {}, {},
+       [](Config& c, const Value& v) { c.sample.from_origin = v.list; },
+       [](const Config& c) { return list_text(c.sample.from_origin); }},
+      {"sample.from_overlap", Kind::choice, Dimension::dimensionless, "\"error\"",
+       "Overlaps of an imported packing beyond sample.overlap_tolerance: \"error\" (refuse the "
+       "file, naming the pair) or \"accept\" (keep them: those pairs start pre-compressed).",
+       {}, CGDEM_CHOICE(sample.from_overlap, ImportOverlap::error, ImportOverlap::accept)},
       {"sample.target_z", Kind::number, Dimension::dimensionless, "0.0",
        "If positive, choose the bond cutoff that yields this mean number of bonds per particle.",
        {0, 30, false, "must lie in [0, 30]"}, {}, CGDEM_NUMBER(sample.target_z)},
@@ -539,6 +563,9 @@ void validate(const Config& c) {
                      c.loading.clamp_depth, c.sample.height));
   }
   if (c.sample.radius < 1.0) fail(o, "sample.radius", "must be at least one bead diameter");
+  if (c.sample.from_origin.size() != 3) {
+    fail(o, "sample.from_origin", "must hold three numbers: x, y, z");
+  }
   if (c.sample.height < 2.0) fail(o, "sample.height", "must be at least two bead diameters");
   if (!c.output.snapshots.empty()) {
     for (std::size_t i = 1; i < c.output.snapshots.size(); ++i) {

@@ -66,6 +66,18 @@ enum class PackingProtocol {
   compress_expand,
 };
 
+/// The cylinder of an imported packing (sample.from).
+enum class ImportCylinder {
+  infer,   ///< from the beads: axis at the centre of their x-y extent, faces touching the beads
+  config,  ///< sample.radius and sample.height, axis and bottom face at sample.from_origin
+};
+
+/// What an imported packing's overlaps beyond sample.overlap_tolerance mean.
+enum class ImportOverlap {
+  error,   ///< refuse the file, naming the pair
+  accept,  ///< keep them: those pairs start pre-compressed (negative rest gaps)
+};
+
 struct SampleParams {
   double phi = 0.58;            ///< target packing fraction
   std::uint64_t seed = 1;
@@ -78,6 +90,9 @@ struct SampleParams {
   double box_margin = 1.0;      ///< packing box side = 2 R + 2 margin
   double overlap_tolerance = 1e-4;  ///< largest overlap left by the packing (in D)
   std::string from;             ///< a user's packing file instead of a generated one
+  ImportCylinder from_cylinder = ImportCylinder::infer;
+  std::vector<double> from_origin{0.0, 0.0, 0.0};  ///< config: axis x, y and bottom z in the file
+  ImportOverlap from_overlap = ImportOverlap::error;
   double target_z = 0.0;        ///< >0: choose the cutoff that yields this mean Z
 };
 

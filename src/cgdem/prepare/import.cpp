@@ -16,6 +16,7 @@
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/prepare/cylinder.hpp"
 
 namespace cgdem {
 
@@ -51,6 +52,7 @@ std::string lower(std::string_view s) {
 struct Column {
   std::size_t quantity = 0;
   std::optional<double> unit_m;
+  bool radius = false;  ///< a "radius" column, in place of "diameter"
 };
 
 /// Parses the header "x,y,z,diameter", each name optionally followed by a
@@ -83,22 +85,27 @@ std::vector<Column> parse_header(std::string_view line, const std::string& where
       unit_m = q.value_si;
     }
     const std::string key = lower(name);
-    const auto it = std::find(kColumns.begin(), kColumns.end(), key);
+    const bool radius = key == "radius";
+    const auto it = std::find(kColumns.begin(), kColumns.end(), radius ? "diameter" : key);
     if (it == kColumns.end()) {
       throw InputError(fmt::format("{}: unknown column '{}' (expected the header "
-                                   "'x,y,z,diameter', optionally with units: 'x [mm],...')",
+                                   "'x,y,z,diameter' or 'x,y,z,radius', optionally with units: "
+                                   "'x [mm],...')",
                                    where, name));
     }
     const auto q = static_cast<std::size_t>(it - kColumns.begin());
-    if (seen[q]) throw InputError(fmt::format("{}: column '{}' given twice", where, name));
+    if (seen[q]) {
+      throw InputError(fmt::format("{}: column '{}' given twice{}", where, name,
+                                   q == 3 ? " (give a diameter or a radius, not both)" : ""));
+    }
     seen[q] = true;
-    cols.push_back({q, unit_m});
+    cols.push_back({q, unit_m, radius});
   }
   for (std::size_t q = 0; q < kColumns.size(); ++q) {
     if (!seen[q]) {
       throw InputError(fmt::format("{}: missing column '{}' (expected the header "
-                                   "'x,y,z,diameter')",
-                                   where, kColumns[q]));
+                                   "'x,y,z,diameter' or 'x,y,z,radius')",
+                                   where, q == 3 ? "diameter' or 'radius" : kColumns[q]));
     }
   }
   // A unit on one column only applies to all; otherwise every column needs one.
@@ -124,6 +131,56 @@ double parse_number(std::string_view field, std::string_view column, const std::
     throw InputError(fmt::format("{}: {} '{}' is not a finite number", where, column, field));
   }
   return v;
+}
+
+/// A circle of the x-y plane.
+struct Circle {
+  double x = 0.0;
+  double y = 0.0;
+  double r = 0.0;
+  [[nodiscard]] bool holds(const Vec3& p) const {
+    return std::hypot(p.x - x, p.y - y) <= r * (1.0 + 1e-12) + 1e-12;
+  }
+};
+
+Circle circle_of(const Vec3& a, const Vec3& b) {
+  return {0.5 * (a.x + b.x), 0.5 * (a.y + b.y), 0.5 * std::hypot(a.x - b.x, a.y - b.y)};
+}
+
+/// The circle through three points; for (nearly) collinear ones, the circle
+/// on the farthest two.
+Circle circle_of(const Vec3& a, const Vec3& b, const Vec3& c) {
+  const double bx = b.x - a.x, by = b.y - a.y, cx = c.x - a.x, cy = c.y - a.y;
+  const double d = 2.0 * (bx * cy - by * cx);
+  const double b2 = bx * bx + by * by, c2 = cx * cx + cy * cy;
+  if (std::abs(d) < 1e-12 * std::max({b2, c2, 1e-300})) {
+    Circle best = circle_of(a, b);
+    for (const Circle& o : {circle_of(a, c), circle_of(b, c)}) {
+      if (o.r > best.r) best = o;
+    }
+    return best;
+  }
+  const double ux = (cy * b2 - by * c2) / d;
+  const double uy = (bx * c2 - cx * b2) / d;
+  return {a.x + ux, a.y + uy, std::hypot(ux, uy)};
+}
+
+/// The smallest circle holding every centre's x-y position (Welzl's
+/// incremental algorithm; expected O(N) for points in no particular order).
+Circle enclosing_circle(const std::vector<Vec3>& p) {
+  Circle c{p[0].x, p[0].y, 0.0};
+  for (std::size_t i = 1; i < p.size(); ++i) {
+    if (c.holds(p[i])) continue;
+    c = {p[i].x, p[i].y, 0.0};
+    for (std::size_t j = 0; j < i; ++j) {
+      if (c.holds(p[j])) continue;
+      c = circle_of(p[i], p[j]);
+      for (std::size_t k = 0; k < j; ++k) {
+        if (!c.holds(p[k])) c = circle_of(p[i], p[j], p[k]);
+      }
+    }
+  }
+  return c;
 }
 
 }  // namespace
@@ -154,6 +211,7 @@ Particles read_packing_csv(const std::filesystem::path& path, const UnitSystem& 
     for (std::size_t c = 0; c < cols.size(); ++c) {
       double value = parse_number(fields[c], kColumns[cols[c].quantity], where);
       if (cols[c].unit_m) value = units.to_scaled(value * *cols[c].unit_m, Dimension::length);
+      if (cols[c].radius) value *= 2.0;
       v[cols[c].quantity] = value;
       raw[cols[c].quantity] = fields[c];
     }
@@ -184,26 +242,33 @@ void write_packing_csv(const std::filesystem::path& path, const Particles& parti
   write_file_atomic(path, csv);
 }
 
-Cylinder place_imported(Particles& particles) {
+Cylinder place_imported(Particles& particles, SelectRule rule) {
   if (particles.size() == 0) throw InputError("an imported packing without beads");
-  Vec3 lo = particles.position[0];
-  Vec3 hi = particles.position[0];
+  const Circle axis = enclosing_circle(particles.position);
+  double bottom = particles.position[0].z;
   for (std::size_t i = 0; i < particles.size(); ++i) {
-    const Vec3& r = particles.position[i];
-    const double a = 0.5 * particles.diameter[i];
-    lo = {std::min(lo.x, r.x - a), std::min(lo.y, r.y - a), std::min(lo.z, r.z - a)};
-    hi = {std::max(hi.x, r.x + a), std::max(hi.y, r.y + a), std::max(hi.z, r.z + a)};
+    bottom = std::min(bottom, particles.position[i].z - 0.5 * particles.diameter[i]);
   }
-  const Vec3 shift{-0.5 * (lo.x + hi.x), -0.5 * (lo.y + hi.y), -lo.z};
-  Cylinder c{0.0, 0.0};
+  const Vec3 shift{-axis.x, -axis.y, -bottom};
+  Cylinder c{rule == SelectRule::centre ? axis.r : 0.0, 0.0};
   for (std::size_t i = 0; i < particles.size(); ++i) {
     Vec3& r = particles.position[i];
     r += shift;
     const double a = 0.5 * particles.diameter[i];
-    c.radius = std::max(c.radius, std::sqrt(r.x * r.x + r.y * r.y) + a);
+    if (rule == SelectRule::entire) c.radius = std::max(c.radius, std::hypot(r.x, r.y) + a);
     c.height = std::max(c.height, r.z + a);
   }
+  // A single bead, or beads on the axis: no radius from the centres.
+  if (c.radius <= 0.0) c.radius = 0.5 * particles.diameter[0];
   return c;
+}
+
+std::size_t place_in_cylinder(Particles& particles, const Cylinder& cylinder, const Vec3& origin,
+                              SelectRule rule) {
+  for (auto& r : particles.position) r -= origin;
+  const std::size_t before = particles.size();
+  cut_cylinder(particles, cylinder, rule);
+  return before - particles.size();
 }
 
 }  // namespace cgdem

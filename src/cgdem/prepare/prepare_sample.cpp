@@ -1,10 +1,39 @@
 #include "cgdem/prepare/prepare_sample.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
+
+#include "cgdem/core/error.hpp"
+
 #include "cgdem/prepare/bonding.hpp"
 #include "cgdem/prepare/cylinder.hpp"
 #include "cgdem/prepare/import.hpp"
 
 namespace cgdem {
+
+namespace {
+
+/// Refuses an imported packing whose beads overlap by more than the packing
+/// tolerance (unless sample.from_overlap = "accept"), naming the worst pair
+/// by its data rows (ids are the rows, counted from 0, until the cut).
+void check_overlaps(const Particles& p, const SampleParams& sp, const Config& config) {
+  if (sp.from_overlap == ImportOverlap::accept) return;
+  const Bonds overlapping = bond_pairs(p, -sp.overlap_tolerance, config.material.bond_diameter,
+                                       config.bond.cap_height);
+  if (overlapping.empty()) return;
+  const auto worst = std::min_element(
+      overlapping.begin(), overlapping.end(),
+      [](const Bond& a, const Bond& b) { return a.rest_gap < b.rest_gap; });
+  throw InputError(fmt::format(
+      "{}: {} pair(s) of beads overlap by more than sample.overlap_tolerance = {:g} D; the worst, "
+      "the beads of data rows {} and {}, by {:.4g} D. Correct the file, or set "
+      "sample.from_overlap = \"accept\" to start those pairs pre-compressed",
+      sp.from, overlapping.size(), sp.overlap_tolerance, p.id[worst->i] + 1, p.id[worst->j] + 1,
+      -worst->rest_gap));
+}
+
+}  // namespace
 
 Sample prepare_sample(const Config& config,
                       const std::function<void(const PackingProgress&)>& progress) {
@@ -33,9 +62,22 @@ Sample prepare_sample(const Config& config,
     sample.target_packing_fraction = sp.phi;
     sample.seed = sp.seed;
   } else {
-    // Step 4: a user's packing, in its own (smallest enclosing) cylinder.
+    // Step 4: a user's packing, in the configured cylinder or its own.
     sample.particles = read_packing_csv(sp.from, config.units);
-    sample.cylinder = place_imported(sample.particles);
+    check_overlaps(sample.particles, sp, config);
+    if (sp.from_cylinder == ImportCylinder::config) {
+      sample.cylinder = Cylinder{sp.radius, sp.height};
+      const Vec3 origin{sp.from_origin.at(0), sp.from_origin.at(1), sp.from_origin.at(2)};
+      (void)place_in_cylinder(sample.particles, sample.cylinder, origin, sp.select);
+      if (sample.particles.size() == 0) {
+        throw InputError(fmt::format(
+            "{}: no bead lies in the configured cylinder (sample.radius, sample.height, "
+            "sample.from_origin); use sample.from_cylinder = \"infer\" to take the packing's own",
+            sp.from));
+      }
+    } else {
+      sample.cylinder = place_imported(sample.particles, sp.select);
+    }
     sample.target_packing_fraction = 0.0;
     sample.seed = 0;
   }
