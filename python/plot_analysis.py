@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures of one analysed run (MODEL.md section 7, item 9).
+"""Figures of one analysed run (docs/model.md section 7, item 9).
 
     /usr/bin/python3 plot_analysis.py RUN_DIR/analysis
 

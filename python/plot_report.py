@@ -1,5 +1,5 @@
 #!/usr/bin/python3
-"""Figures and the HTML page of a study report (MODEL.md section 7, items 8 and 9).
+"""Figures and the HTML page of a study report (docs/model.md section 7, items 8 and 9).
 
     /usr/bin/python3 plot_report.py SWEEP_DIR
 
@@ -61,6 +61,16 @@ def read_series(path):
 
 def val(x):
     return np.nan if x is None else float(x)
+
+
+def error_bars(stds):
+    """Error bars from standard deviations that may be missing (one seed per phi):
+    none where unknown, and no bars at all when none is known (matplotlib cannot
+    draw all-NaN error bars)."""
+    e = [val(s) for s in stds]
+    if all(np.isnan(v) for v in e):
+        return None
+    return [0.0 if np.isnan(v) else v for v in e]
 
 
 def phi_colours(phis):
@@ -141,7 +151,7 @@ def plot_dilatancy(summary, ax=None):
                label="cases")
     g = summary["by_phi"]
     ax.errorbar([x["phi"] for x in g], [val(x["dilatancy_change"]["mean"]) for x in g],
-                yerr=[val(x["dilatancy_change"]["std"]) for x in g], fmt="o-", color="k", capsize=3, label="mean")
+                yerr=error_bars(x["dilatancy_change"]["std"] for x in g), fmt="o-", color="k", capsize=3, label="mean")
     ax.axhline(0, color="k", lw=0.5)
     for p in summary["dilatancy_sign_changes"]:
         ax.axvline(p, color="tab:red", ls="--", lw=0.8, label=f"sign change, phi = {p:.3f}")
@@ -158,7 +168,7 @@ def plot_n_z(summary, axes=None):
     g = summary["by_phi"]
     phi = [x["phi"] for x in g]
     for ax, key, label in ((axes[0], "n_particles", "N"), (axes[1], "z", "Z (bonds per particle)")):
-        ax.errorbar(phi, [val(x[key]["mean"]) for x in g], yerr=[val(x[key]["std"]) for x in g], fmt="o-",
+        ax.errorbar(phi, [val(x[key]["mean"]) for x in g], yerr=error_bars(x[key]["std"] for x in g), fmt="o-",
                     capsize=3)
         ax.set_xlabel("phi")
         ax.set_ylabel(label)

@@ -1,4 +1,4 @@
-/// `cgdem analyze DIR`: the measurements of MODEL.md section 7 for one run,
+/// `cgdem analyze DIR`: the measurements of docs/model.md section 7 for one run,
 /// as DIR/analysis/summary.json, CSV files and figures (python/plot_analysis.py).
 
 #include <fmt/core.h>
@@ -116,7 +116,7 @@ void add_analyze_command(CLI::App& app, int& status) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("analyze", "Measure a run: modulus, peak, activity, entropy, local packing, "
-                                            "profiles, damage correlation, failure mode (MODEL.md section 7)");
+                                            "profiles, damage correlation, failure mode (docs/model.md section 7)");
   cmd->add_option("dir", o->dir, "Run directory of `cgdem run`")->required()->check(CLI::ExistingDirectory);
   cmd->add_option("--fit-range", o->fit_range, "Strain window a,b of the modulus fit (default: automatic, 10 % "
                                                "to 50 % of the peak stress before the peak)")

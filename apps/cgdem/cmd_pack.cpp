@@ -1,4 +1,4 @@
-/// `cgdem pack`: prepare a sample (MODEL.md section 5) into a directory.
+/// `cgdem pack`: prepare a sample (docs/model.md section 5) into a directory.
 
 #include <fmt/core.h>
 
@@ -20,7 +20,7 @@ void add_pack_command(CLI::App& app, int& status) {
     double target_z = 0.0;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("pack", "Prepare a bonded cylindrical sample (MODEL.md section 5)");
+  auto* cmd = app.add_subcommand("pack", "Prepare a bonded cylindrical sample (docs/model.md section 5)");
   add_config_options(cmd, opts->config);
   cmd->add_option("--out", opts->out, "Output directory")->required();
   cmd->add_option("--from", opts->from,

@@ -1,4 +1,4 @@
-/// `cgdem report DIR`: the study report of a sweep directory (MODEL.md
+/// `cgdem report DIR`: the study report of a sweep directory (docs/model.md
 /// section 7, item 8) into DIR/report/.
 
 #include <fmt/core.h>

@@ -1,4 +1,4 @@
-/// `cgdem run`: compress a sample to failure (MODEL.md section 6).
+/// `cgdem run`: compress a sample to failure (docs/model.md section 6).
 
 #include <fmt/core.h>
 
@@ -55,7 +55,7 @@ void add_run_command(CLI::App& app, int& status) {
     bool overwrite = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("run", "Compress a bonded sample to failure (MODEL.md section 6)");
+  auto* cmd = app.add_subcommand("run", "Compress a bonded sample to failure (docs/model.md section 6)");
   add_config_options(cmd, opts->config);
   auto* out = cmd->add_option("--out", opts->out, "Run directory");
   cmd->add_option("--sample", opts->sample, "Use the sample of `cgdem pack --out DIR`");

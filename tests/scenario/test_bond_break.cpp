@@ -1,4 +1,4 @@
-// MODEL.md section 8: a bond stretched slowly breaks at exactly the critical
+// docs/model.md section 8: a bond stretched slowly breaks at exactly the critical
 // stretch of section 4 (to within one step's increment of the stretch), in pure
 // shear at sqrt(12) times that; the BreakEvent records the pair, the rest gap
 // and energies that add up to U_s = (pi d^2 / 4) G (within one step's overshoot).
@@ -51,7 +51,7 @@ double gap_of(const Particles& p, std::size_t i, std::size_t j) {
 struct Rule {
   BondModulusRule rule;
   double delta_0;
-  double model_md;  ///< the critical stretch MODEL.md prints
+  double model_md;  ///< the critical stretch docs/model.md prints
   double digits;    ///< half a unit of its last printed digit
 };
 
@@ -140,7 +140,7 @@ TEST_P(HeavyRig, TensionBreaksAtTheCriticalStretch) {
   const double increment = rate * h.dt;
   EXPECT_TRUE(near(h.at - h.before, increment, 1e-9, 1e-15));
   EXPECT_TRUE(near(h.at, dr_c, 0.0, increment));
-  // And MODEL.md's printed values (their 2-3 significant digits).
+  // And docs/model.md's printed values (their 2-3 significant digits).
   EXPECT_TRUE(near(h.at, r.model_md, 0.0, r.digits + increment));
   // The event names the two beads by id (in the engine's internal order).
   EXPECT_EQ(std::minmax(h.ev.id_i, h.ev.id_j), std::minmax(17u, 42u));

@@ -1,4 +1,4 @@
-// MODEL.md section 8: a head-on collision of two unbonded beads (D = 1, m = 1)
+// docs/model.md section 8: a head-on collision of two unbonded beads (D = 1, m = 1)
 // has the restitution coefficient of the linear spring-dashpot,
 //   e = exp(-pi gamma / omega_d), gamma = zeta / (2 m_eff),
 //   omega_d = sqrt(k_n^glass / m_eff - gamma^2),
@@ -72,7 +72,7 @@ double theory(const Config& cfg) {
 
 TEST(HeadOnCollision, DefaultDampingGivesRestitutionAbout030) {
   const Config cfg = default_config();
-  // MODEL.md section 6 says "about 0.30" (2 digits): +-0.01. The formula gives 0.305.
+  // docs/model.md section 6 says "about 0.30" (2 digits): +-0.01. The formula gives 0.305.
   EXPECT_TRUE(near(theory(cfg), 0.30, 0.0, 0.01));
 }
 

@@ -1,4 +1,4 @@
-// MODEL.md section 8: a simple cubic lattice of bonded beads (spacing a, no
+// docs/model.md section 8: a simple cubic lattice of bonded beads (spacing a, no
 // contacts) compressed uniaxially has Young's modulus k_n^bond / a, with zero
 // lateral contraction, through the real Simulation and its loading.
 //

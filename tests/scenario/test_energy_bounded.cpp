@@ -1,4 +1,4 @@
-// MODEL.md section 8: with zeta = 0 and no breaking, the total energy (kinetic +
+// docs/model.md section 8: with zeta = 0 and no breaking, the total energy (kinetic +
 // elastic, from Simulation::observe) stays bounded over 10^6 steps.
 //
 // A bonded tetrahedron (rest gaps 0.03) with random velocities and spins; fast
@@ -8,7 +8,7 @@
 //
 // Also a two-bead case for the bond's tangential spring across a contact. s_b
 // integrates v_t since the bond was made; were its spring silent while the beads
-// overlap (bond.shear_in_contact = "none", MODEL.md section 3 as written), the
+// overlap (bond.shear_in_contact = "none", docs/model.md section 3 as written), the
 // 1/2 k_t^bond (|s_open|^2 - |s_close|^2) gained in contact would appear from
 // nothing at the opening (measured +3.2 % for the pair below, and x 2000 in
 // 2 10^5 steps for the tetrahedron). With the spring acting ("spring", the

@@ -1,4 +1,4 @@
-// MODEL.md section 8: a sliding contact of an isolated, unbonded pair through the
+// docs/model.md section 8: a sliding contact of an isolated, unbonded pair through the
 // real Simulation: |F_t| never exceeds mu |F_n|; the spheres spin up so as to
 // reduce the slip; linear momentum is conserved; angular momentum (r x p about a
 // fixed origin plus I w) is conserved up to the one term the model itself leaves

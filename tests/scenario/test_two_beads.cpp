@@ -1,4 +1,4 @@
-// MODEL.md section 8: two bonded beads pulled apart (no overlap) and released
+// docs/model.md section 8: two bonded beads pulled apart (no overlap) and released
 // oscillate with angular frequency sqrt(k_n^bond / m_eff), undamped (the bond's
 // normal spring has no dashpot: dissipation acts only while overlapping).
 // Run through the real Simulation (velocity Verlet, pair list, laws).

@@ -1,4 +1,4 @@
-// Damage correlation (MODEL.md section 7, item 6): pairs in a 45 degree plane
+// Damage correlation (docs/model.md section 7, item 6): pairs in a 45 degree plane
 // peak at theta = pi/4 and 3 pi/4, pairs in a horizontal plane at pi/2, and
 // random points give a normalised map near 1.
 

@@ -1,4 +1,4 @@
-// Configuration entropy of the breaks (MODEL.md section 7, item 3): S = 1 for
+// Configuration entropy of the breaks (docs/model.md section 7, item 3): S = 1 for
 // uniformly random breaks, S = 0 for breaks in one cell, and the exact S_0.
 
 #include <gtest/gtest.h>

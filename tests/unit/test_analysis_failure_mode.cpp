@@ -1,4 +1,4 @@
-// The failure-mode rule (MODEL.md section 7, item 7): synthetic signatures of
+// The failure-mode rule (docs/model.md section 7, item 7): synthetic signatures of
 // each mode, first as evidence, then end to end from synthetic runs (stress
 // curve, breaks and snapshots) through analyze_run.
 

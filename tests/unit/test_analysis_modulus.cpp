@@ -1,4 +1,4 @@
-// Young's modulus and peak (MODEL.md section 7, item 1) and the microcrack
+// Young's modulus and peak (docs/model.md section 7, item 1) and the microcrack
 // activity (item 2) on synthetic curves.
 
 #include <gtest/gtest.h>

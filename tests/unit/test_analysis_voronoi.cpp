@@ -1,4 +1,4 @@
-// Local packing fraction by the radical Voronoi tessellation (MODEL.md
+// Local packing fraction by the radical Voronoi tessellation (docs/model.md
 // section 7, item 4): volumes fill the container, the exclusion rule, and a
 // dilated lattice gives a falling median.
 

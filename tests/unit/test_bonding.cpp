@@ -1,4 +1,4 @@
-// Bonding, MODEL.md sections 4 and 5 step 3: every pair within the cutoff
+// Bonding, docs/model.md sections 4 and 5 step 3: every pair within the cutoff
 // gap, by a cell list that must agree exactly with the O(N^2) search, and
 // the cutoff that yields a given mean Z.
 
@@ -62,7 +62,7 @@ TEST(Bonding, TwoBeadsGetOneBondWithRestGapAndPillarLength) {
   EXPECT_EQ(b[0].i, 0u);
   EXPECT_EQ(b[0].j, 1u);
   EXPECT_TRUE(near(b[0].rest_gap, 0.05, 1e-12));
-  // l = 2 w + delta_0 with w = 0.036551 (MODEL.md section 4, 5 digits).
+  // l = 2 w + delta_0 with w = 0.036551 (docs/model.md section 4, 5 digits).
   EXPECT_TRUE(near(b[0].length, 2.0 * 0.036551 + 0.05, 1e-4));
   EXPECT_EQ(b[0].s_b, Vec3{});
   EXPECT_TRUE(b[0].intact);

@@ -1,4 +1,4 @@
-// Configuration: defaults from MODEL.md, SI and scaled values, overrides, and
+// Configuration: defaults from docs/model.md, SI and scaled values, overrides, and
 // a clear error naming the key for every kind of bad input.
 
 #include <gtest/gtest.h>
@@ -25,7 +25,7 @@ std::string error_of(std::string_view text, const std::vector<std::string>& sets
 
 TEST(Config, DefaultsAreTheMaterialTableOfModelMd) {
   const Config c = default_config();
-  // MODEL.md section 1 gives the scaled values to 5 significant digits.
+  // docs/model.md section 1 gives the scaled values to 5 significant digits.
   EXPECT_TRUE(near(c.sample.radius, 21.005 / 2, 1e-4));
   EXPECT_TRUE(near(c.sample.height, 29.418, 1e-4));
   EXPECT_TRUE(near(c.material.bond_diameter, 0.37531, 1e-4));
@@ -141,7 +141,7 @@ TEST(Config, BadSetIsAnError) {
 
 TEST(Units, DerivedUnitsOfModelMd) {
   const UnitSystem u;
-  // MODEL.md section 1 quotes them to 5 significant digits.
+  // docs/model.md section 1 quotes them to 5 significant digits.
   EXPECT_TRUE(near(u.unit(Dimension::time), 4.330e-7, 1e-3));
   EXPECT_TRUE(near(u.unit(Dimension::velocity), 463.96, 1e-4));
   EXPECT_TRUE(near(u.unit(Dimension::stress), 286.71e6, 1e-4));

@@ -96,7 +96,7 @@ TEST(FinishPass, VectorVersionGivesTheBitsOfThePortableLoop) {
 }
 
 TEST(FinishPass, FullPassIsKickKickDrift) {
-  // Particle by particle, the formulas of MODEL.md's velocity Verlet with the
+  // Particle by particle, the formulas of docs/model.md's velocity Verlet with the
   // clamped layers: free particles get two half kicks from the same force
   // (the second of this step and the first of the next) and drift; the bottom
   // layer sits at x0 + lift moving at v_load, the top layer at x0 at rest.

@@ -1,4 +1,4 @@
-// The bond springs (MODEL.md section 3): normal spring about the rest gap while
+// The bond springs (docs/model.md section 3): normal spring about the rest gap while
 // apart, the constant share k_n^bond delta_0 while overlapping, the tangential
 // spring and dashpot, and the energy whose derivative gives the normal force.
 

@@ -1,4 +1,4 @@
-// The glass-glass contact law (MODEL.md section 3): the linear spring-dashpot
+// The glass-glass contact law (docs/model.md section 3): the linear spring-dashpot
 // normal force, its energy, and the tangential spring with the Coulomb cap and
 // the Cundall-Strack slip rule.
 
@@ -126,7 +126,7 @@ TEST(ContactLaw, CoulombCapAndSlipRuleOnRandomTrials) {
 }
 
 TEST(ContactLaw, SlipRuleOnlyShortensTheSpring) {
-  // MODEL.md section 3: when the cap acts, s_c is *shortened* so that the spring
+  // docs/model.md section 3: when the cap acts, s_c is *shortened* so that the spring
   // alone gives the capped force. Shortening a spring can only release elastic
   // energy: the slip rule must never store energy the slip did not put in.
   // With the tangential dashpot in the trial force, the cap can act while the

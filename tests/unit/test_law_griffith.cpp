@@ -1,4 +1,4 @@
-// Bond geometry and the Griffith breaking rule (MODEL.md section 4):
+// Bond geometry and the Griffith breaking rule (docs/model.md section 4):
 //   (delta_n - delta_0)^2 + |s_b|^2 / 12 >= 2 G l / E_p,
 // for both `bond.modulus` rules, at, just below and just above the threshold,
 // in tension, in compression and in pure shear.
@@ -32,7 +32,7 @@ double length_of(const Config& c, double delta_0) {
   return bond_length(delta_0, 1.0, 1.0, c.material.bond_diameter, c.bond.cap_height);
 }
 
-// The critical normal stretch from the formula of MODEL.md section 4, written
+// The critical normal stretch from the formula of docs/model.md section 4, written
 // out independently of Griffith::threshold.
 double critical_stretch_formula(const Config& c, double delta_0) {
   const double d = c.material.bond_diameter;
@@ -51,7 +51,7 @@ constexpr double kRound = 1e-13;
 TEST(Griffith, CapHeightAndBondLength) {
   const Config c = default_config();
   const double d = c.material.bond_diameter;
-  // MODEL.md prints w = 0.036551 (5 significant digits): half a unit of the last digit.
+  // docs/model.md prints w = 0.036551 (5 significant digits): half a unit of the last digit.
   EXPECT_TRUE(near(cap_height(1.0, d), 0.036551, 0.0, 5e-7));
   EXPECT_TRUE(near(cap_height(1.0, d), 0.5 - std::sqrt(0.25 - 0.25 * d * d), kRound));
   // l = 2 w + delta_0 with w from D = 1 (the Decision) whatever the pair...
@@ -72,7 +72,7 @@ TEST(Griffith, MaterialRuleCriticalStretchMatchesModelMd) {
     const double dr_c = std::sqrt(g.threshold(length_of(c, delta_0)));
     EXPECT_TRUE(near(dr_c, critical_stretch_formula(c, delta_0), kRound)) << delta_0;
   }
-  // MODEL.md: 0.0532 D at delta_0 = 0 (3 significant digits: +-5e-5) and
+  // docs/model.md: 0.0532 D at delta_0 = 0 (3 significant digits: +-5e-5) and
   // 0.082 D at delta_0 = 0.1 D (2 significant digits: +-5e-4).
   EXPECT_TRUE(near(std::sqrt(g.threshold(length_of(c, 0.0))), 0.0532, 0.0, 5e-5));
   EXPECT_TRUE(near(std::sqrt(g.threshold(length_of(c, 0.1))), 0.082, 0.0, 5e-4));
@@ -90,7 +90,7 @@ TEST(Griffith, FromStiffnessRuleGivesOneThresholdForAllBonds) {
     const double l = length_of(c, delta_0);
     EXPECT_TRUE(near(g.threshold(l), expected, kRound)) << delta_0;
     EXPECT_TRUE(near(std::sqrt(g.threshold(l)), critical_stretch_formula(c, delta_0), kRound));
-    // MODEL.md: 0.0164 D (3 significant digits: +-5e-5).
+    // docs/model.md: 0.0164 D (3 significant digits: +-5e-5).
     EXPECT_TRUE(near(std::sqrt(g.threshold(l)), 0.0164, 0.0, 5e-5)) << delta_0;
     // E_p = k_n^bond l / (pi d^2 / 4).
     EXPECT_TRUE(near(g.young_modulus(l),

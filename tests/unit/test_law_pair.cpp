@@ -1,4 +1,4 @@
-// One pair (MODEL.md sections 3 and 4): PairInteraction::evaluate composes the
+// One pair (docs/model.md sections 3 and 4): PairInteraction::evaluate composes the
 // contact, the bond and the Griffith rule. Closed-form forces, force = -grad U
 // for the conservative parts, action = reaction under relabelling, the torque
 // balance (and what the lever arms without overlap leave unbalanced), the
@@ -185,7 +185,7 @@ TEST(PairInteraction, TorqueBalanceAboutTheOriginLeavesOnlyTheGapTerm) {
   // The lever arms ignore the overlap (and, for a bond, the gap), so the pair's
   // angular momentum is conserved exactly only for head-on forces or at
   // delta_n = 0; otherwise it changes at the rate delta_n (n x F_t). That is
-  // the model as MODEL.md section 3 writes it; this test pins the exact identity.
+  // the model as docs/model.md section 3 writes it; this test pins the exact identity.
   const PairInteraction p = law();
   std::mt19937_64 rng(5);
   int nonzero = 0;
@@ -288,7 +288,7 @@ TEST(PairInteraction, BondTangentialSpringAdvancesAndActsApartOnly) {
   EXPECT_TRUE(near(b.s_b.y, 0.002 + 0.01 * 0.0444, 1e-13));
   EXPECT_TRUE(near(r.force.y, -0.00555556 * b.s_b.y - 0.5 * 0.01, 1e-12));
   EXPECT_TRUE(near(r.force.x, 0.0, 0.0, 1e-16));  // at the rest gap: no normal force
-  // In contact s_b still integrates v_t (MODEL.md: s_b is the integral of v_t)
+  // In contact s_b still integrates v_t (docs/model.md: s_b is the integral of v_t)
   // and, by default, the bond's spring (not its dashpot) acts beside the glass
   // contact's spring-dashpot; with bond.shear_in_contact = "none" only the glass
   // acts. Slow enough to stay below the cap: 0.5 * 0.001 + k_t s < mu F_n = 0.003.

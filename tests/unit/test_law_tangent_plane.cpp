@@ -1,4 +1,4 @@
-// Keeping a tangential spring in the current tangent plane (MODEL.md section 3,
+// Keeping a tangential spring in the current tangent plane (docs/model.md section 3,
 // Luding 2008): the normal component is removed and the length restored.
 
 #include <gtest/gtest.h>

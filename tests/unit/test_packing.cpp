@@ -1,4 +1,4 @@
-// Sample preparation, MODEL.md section 5 steps 1-2: the grown packing (no
+// Sample preparation, docs/model.md section 5 steps 1-2: the grown packing (no
 // overlap, walls, target phi, polydispersity, isotropy, determinism) and the
 // cylinder cut.
 
@@ -27,7 +27,7 @@ namespace {
 
 using test::near;
 
-/// The default sample (MODEL.md defaults: R = 10.5027, H = 29.4177, margin 1)
+/// The default sample (docs/model.md defaults: R = 10.5027, H = 29.4177, margin 1)
 /// at `phi`, seed 1, made once per phi and shared by the tests below.
 const Sample& default_sample(double phi) {
   static std::map<double, Sample> cache;
@@ -225,7 +225,7 @@ TEST(Packing, CylinderPackingFractionIsTheTargetFrom035To060) {
   for (const double phi : {0.35, 0.40, 0.45, 0.50, 0.55, 0.60}) {
     const Sample& s = default_sample(phi);
     const SampleStats st = sample_stats(s);
-    // The requirement of MODEL.md section 5 (within 0.005). The stratified
+    // The requirement of docs/model.md section 5 (within 0.005). The stratified
     // seeding keeps the scatter over seeds at ~5e-4; the walls in z do not
     // bias it, as the cylinder spans the box's full height.
     EXPECT_TRUE(near(st.packing_fraction, phi, 0.0, 0.005)) << "phi " << phi;
@@ -267,7 +267,7 @@ TEST(Packing, DiametersHaveMeanOneAndTheRequestedPolydispersity) {
       ASSERT_GE(d, 1.0 - 5.0 * sigma);
       ASSERT_LE(d, 1.0 + 5.0 * sigma);
     }
-    // Mass and inertia follow from the diameter (MODEL.md section 2).
+    // Mass and inertia follow from the diameter (docs/model.md section 2).
     EXPECT_EQ(p.mass[0], p.diameter[0] * p.diameter[0] * p.diameter[0]);
   }
 }

@@ -1,6 +1,6 @@
 #pragma once
 /// \file activity.hpp
-/// Microcrack activity: bonds broken per strain step (MODEL.md section 7, item 2).
+/// Microcrack activity: bonds broken per strain step (docs/model.md section 7, item 2).
 
 #include <cstddef>
 #include <span>

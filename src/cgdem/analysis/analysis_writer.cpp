@@ -46,7 +46,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     files.push_back(name);
   };
   if (a.has_stress) {
-    std::string t = preamble(run, "stress-strain curve and the fitted line (MODEL.md 7.1)");
+    std::string t = preamble(run, "stress-strain curve and the fitted line (docs/model.md 7.1)");
     t += fmt::format("# fit: E = {:.6g} (scaled) = {:.6g} MPa over strain [{:.6g}, {:.6g}]\n", a.fit.modulus,
                      a.modulus_mpa, a.fit.strain_lo, a.fit.strain_hi);
     t += "strain,stress,stress_mpa,fit_mpa\n";
@@ -59,7 +59,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   }
   {
     std::string t = preamble(run, fmt::format("microcrack activity: bonds broken per strain step of {:g} "
-                                              "(MODEL.md 7.2)", o.activity_step));
+                                              "(docs/model.md 7.2)", o.activity_step));
     t += "strain_lo,strain_hi,strain_mid,breaks,breaks_per_strain,stress_mpa\n";
     for (const ActivityBin& b : a.activity) {
       const double mid = 0.5 * (b.strain_lo + b.strain_hi);
@@ -71,7 +71,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   if (!a.entropy.empty()) {
     const auto& g = o.entropy.grid;
     std::string t = preamble(run, fmt::format("configuration entropy S = -(1/S_0) sum q ln q of the breaks, "
-                                              "{} x {} x {} cells, {} windows, {} frame (MODEL.md 7.3)",
+                                              "{} x {} x {} cells, {} windows, {} frame (docs/model.md 7.3)",
                                               g.nx, g.ny, g.nz, o.entropy.windows,
                                               o.entropy.frame == EntropyFrame::affine ? "affine" : "fixed"));
     t += "window,strain_lo,strain_hi,strain_mid,n_breaks,occupied_cells,sum,s0,entropy,stress_mpa\n";
@@ -85,7 +85,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   }
   if (!a.snapshots.empty()) {
     std::string phi = preamble(run, "Voronoi (radical) local packing fraction phi_l = (pi/6) D^3 / V_cell of "
-                                    "the interior beads (MODEL.md 7.4)");
+                                    "the interior beads (docs/model.md 7.4)");
     phi += "snapshot,strain,id,phi_local\n";
     std::string ccdf = preamble(run, "complementary cumulative distribution F(phi_l) = fraction of interior "
                                      "beads with phi_local >= phi");
@@ -97,10 +97,10 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     const std::string frame = fmt::format("u_z^uniform of H = {:g}, rigid end layers c = {:g} "
                                           "(compression_frame.hpp)", a.frame.height, a.frame.clamp);
     std::string prof = preamble(run, "layers of initial height z0: mean Z (intact bonds), its change since "
-                                     "the reference snapshot, u_z and u_z - u_z^uniform(z0) (MODEL.md 7.5); " +
+                                     "the reference snapshot, u_z and u_z - u_z^uniform(z0) (docs/model.md 7.5); " +
                                          frame);
     prof += "snapshot,strain,bin,z0_lo,z0_hi,z0_over_h_mid,n,mean_z,mean_dz,mean_uz,mean_uz_residual\n";
-    std::string sec = preamble(run, fmt::format("cross-sections: beads with |y| <= {:g} (MODEL.md 7.9); "
+    std::string sec = preamble(run, fmt::format("cross-sections: beads with |y| <= {:g} (docs/model.md 7.9); "
                                                 "d_bonds = Z_i - Z_i(reference), uz_residual = z - z0 - "
                                                 "u_z^uniform(z0); {}",
                                                 o.slab_half_width, frame));
@@ -138,7 +138,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   }
   if (a.has_z_map) {
     std::string t = preamble(run, "mean coordination number Z against strain and initial height, from the "
-                                  "reference snapshot and the break log (MODEL.md 7.5)");
+                                  "reference snapshot and the break log (docs/model.md 7.5)");
     t += "strain,bin,z0_lo,z0_hi,z0_over_h_mid,mean_z\n";
     const std::size_t nb = a.z_map.z0_edges.size() - 1;
     const double H = run.cylinder.height;
@@ -156,7 +156,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     std::string t = preamble(run, fmt::format("pair correlation of the breaks over (delta, theta): {} pairs of "
                                               "{} breaks; density per D per rad; reference = expected count "
                                               "for as many uniform random points in a cylinder R = {:.6g}, "
-                                              "H = {:.6g} (MODEL.md 7.6)",
+                                              "H = {:.6g} (docs/model.md 7.6)",
                                               m.n_pairs, m.n_points, m.cylinder.radius, m.cylinder.height));
     t += "delta_lo,delta_hi,theta_lo,theta_hi,count,density,reference,normalised\n";
     for (std::size_t i = 0; i < m.n_delta; ++i) {

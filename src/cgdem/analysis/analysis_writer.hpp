@@ -5,7 +5,7 @@
 /// every number was computed by analyze_run.
 ///
 ///   stress_strain.csv     strain, stress (scaled, MPa), the fitted line
-///   activity.csv          breaks per strain step (MODEL.md 7.2)
+///   activity.csv          breaks per strain step (docs/model.md 7.2)
 ///   entropy.csv           S per strain window (7.3)
 ///   local_phi.csv         phi_l of every interior bead at each snapshot (7.4)
 ///   local_phi_ccdf.csv    F(phi_l) = fraction >= phi_l, per snapshot

@@ -1,6 +1,6 @@
 #pragma once
 /// \file analyze_run.hpp
-/// All the analyses of MODEL.md section 7 (items 1 to 7) of one run, from the
+/// All the analyses of docs/model.md section 7 (items 1 to 7) of one run, from the
 /// plain RunData of run_reader.hpp to the plain AnalysisReport. What cannot
 /// be computed (a partial run, no breaks yet, no snapshots) is listed in
 /// AnalysisReport::skipped with the reason, and the rest is still computed.
@@ -20,12 +20,12 @@
 
 namespace cgdem::analysis {
 
-/// Every choice of the analyses (defaults from MODEL.md section 7 and issue 4).
+/// Every choice of the analyses (defaults from docs/model.md section 7 and issue 4).
 /// Which part of the sample random damage and uniform strain refer to
 /// (compression_frame.hpp, Decision `--reference-region`).
 enum class ReferenceRegion {
   free,      ///< between the clamped layers (the whole cylinder with platen ends)
-  cylinder,  ///< the whole cylinder (MODEL.md section 7's letter)
+  cylinder,  ///< the whole cylinder (docs/model.md section 7's letter)
 };
 
 struct AnalyzeOptions {

@@ -1,6 +1,6 @@
 #pragma once
 /// \file compression_frame.hpp
-/// The uniform compression of a sample (MODEL.md section 6), the frame the
+/// The uniform compression of a sample (docs/model.md section 6), the frame the
 /// analyses remove or follow: the bottom layer moves up by eps H, the top
 /// layer is fixed. With clamped layers of depth c moving rigidly, the free
 /// part between them, initially z in [c, H - c], takes the whole shortening:
@@ -10,7 +10,7 @@
 /// **Decision** (`--reference-region`): c = loading.clamp_depth for clamped
 /// ends ("free", the default: no bond inside a rigid layer can break, so
 /// random damage and uniform strain live in the free part), or c = 0 ("cylinder",
-/// MODEL.md's letter, and the frame of platen ends): the whole cylinder
+/// docs/model.md's letter, and the frame of platen ends): the whole cylinder
 /// compresses affinely, u_z = eps (H - z_0).
 
 #include <algorithm>

@@ -1,6 +1,6 @@
 #pragma once
 /// \file correlation.hpp
-/// Damage correlation (MODEL.md section 7, item 6): for all pairs of breaks,
+/// Damage correlation (docs/model.md section 7, item 6): for all pairs of breaks,
 /// the length delta_ij = |r_i - r_j| and the polar angle theta_ij in [0, pi]
 /// of the vector joining them, measured from the compression axis z; their
 /// 2-D density over (delta, theta), and the same divided by that of as many

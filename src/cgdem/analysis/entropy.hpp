@@ -1,6 +1,6 @@
 #pragma once
 /// \file entropy.hpp
-/// Configuration entropy of the breaks (MODEL.md section 7, item 3).
+/// Configuration entropy of the breaks (docs/model.md section 7, item 3).
 ///
 /// The cylinder's bounding box [-R, R] x [-R, R] x [0, H] is divided into
 /// nx x ny x nz cells (10 x 10 x 15). In each of `windows` equal strain

@@ -1,6 +1,6 @@
 #pragma once
 /// \file failure_mode.hpp
-/// The failure mode of a run (MODEL.md section 7, item 7), decided
+/// The failure mode of a run (docs/model.md section 7, item 7), decided
 /// automatically from three kinds of evidence for each mode:
 ///
 /// | mode            | stress curve                 | damage correlation     | third sign            |

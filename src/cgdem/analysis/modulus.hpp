@@ -1,7 +1,7 @@
 #pragma once
 /// \file modulus.hpp
 /// Young's modulus, peak stress and post-peak drop of a stress-strain curve
-/// (MODEL.md section 7, item 1).
+/// (docs/model.md section 7, item 1).
 
 #include <cstddef>
 #include <optional>

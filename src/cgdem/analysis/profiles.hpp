@@ -1,6 +1,6 @@
 #pragma once
 /// \file profiles.hpp
-/// Anti-crack detection (MODEL.md section 7, item 5): horizontally averaged
+/// Anti-crack detection (docs/model.md section 7, item 5): horizontally averaged
 /// coordination number Z and vertical displacement against the initial height
 /// z_0 / H (a Lagrangian frame), and cross-sections through the axis
 /// (item 9).

@@ -1,7 +1,7 @@
 #pragma once
 /// \file run_data.hpp
 /// The contents of a run directory of `cgdem run` (sim/run.hpp) as plain data,
-/// which every analysis of MODEL.md section 7 takes as input. Scaled units
+/// which every analysis of docs/model.md section 7 takes as input. Scaled units
 /// (D = 1, m = 1, k_n^glass = 1) unless a name ends in _mpa or _s.
 
 #include <cstdint>
@@ -15,7 +15,7 @@
 
 namespace cgdem::analysis {
 
-/// One row of series.csv (MODEL.md section 6, "Record").
+/// One row of series.csv (docs/model.md section 6, "Record").
 struct SeriesRow {
   std::uint64_t step = 0;
   double time = 0.0;
@@ -31,7 +31,7 @@ struct SeriesRow {
   double time_s = 0.0;
 };
 
-/// One row of breaks.csv (MODEL.md section 4, "Every break is recorded").
+/// One row of breaks.csv (docs/model.md section 4, "Every break is recorded").
 struct BreakRecord {
   std::uint64_t step = 0;
   double time = 0.0;

@@ -238,7 +238,7 @@ RunData read_run(const fs::path& dir) {
       run.config = default_config();
     }
   } else {
-    run.notes.push_back("config.toml is missing: the MODEL.md defaults are assumed");
+    run.notes.push_back("config.toml is missing: the docs/model.md defaults are assumed");
     run.config = default_config();
   }
   run.cylinder = Cylinder{run.config.sample.radius, run.config.sample.height};

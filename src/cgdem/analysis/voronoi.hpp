@@ -1,7 +1,7 @@
 #pragma once
 /// \file voronoi.hpp
 /// Local packing fraction from the radical (Laguerre) Voronoi tessellation,
-/// with Voro++ (MODEL.md section 7, item 4):
+/// with Voro++ (docs/model.md section 7, item 4):
 ///   phi_l,i = (pi / 6) D_i^3 / V_i,
 /// V_i the volume of the radical Voronoi cell of bead i (weights D_i / 2, so
 /// that the face between two touching beads of different sizes passes through

@@ -1,6 +1,6 @@
 #pragma once
 /// \file loading.hpp
-/// The uniaxial compression test's boundary (MODEL.md section 6): clamped
+/// The uniaxial compression test's boundary (docs/model.md section 6): clamped
 /// layers moving rigidly (top fixed, bottom up at v), or flat frictionless
 /// platens. Prescribed motion is a function of time.
 

@@ -1,7 +1,7 @@
 #pragma once
 /// \file rng.hpp
 /// A portable, seeded random generator: xoshiro256** seeded by splitmix64,
-/// with uniform and Box-Muller normal deviates (MODEL.md section 2). Only
+/// with uniform and Box-Muller normal deviates (docs/model.md section 2). Only
 /// integer arithmetic and IEEE double operations are used, so the same seed
 /// gives the same stream on every machine.
 

@@ -1,6 +1,6 @@
 #pragma once
 /// \file units.hpp
-/// The scaled unit system of MODEL.md section 1 and the conversion of SI
+/// The scaled unit system of docs/model.md section 1 and the conversion of SI
 /// quantities with unit suffixes ("4.22 mm", "5.76 kN/m") into it.
 
 #include <string>

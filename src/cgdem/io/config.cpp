@@ -150,7 +150,7 @@ const std::vector<KeySpec>& schema() {
        "Interfacial (peeling) energy G of a bond.", {0, kInf, true, "must be positive"}, {},
        CGDEM_NUMBER(material.surface_energy)},
       {"material.damping", Kind::number, Dimension::damping, "0.5",
-       "Dissipation rate zeta (force per relative velocity). Decision of MODEL.md section 6: "
+       "Dissipation rate zeta (force per relative velocity). Decision of docs/model.md section 6: "
        "0.5 gives a restitution coefficient of about 0.30.",
        {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(material.damping)},
       {"material.polydispersity", Kind::number, Dimension::dimensionless, "0.01",
@@ -175,12 +175,12 @@ const std::vector<KeySpec>& schema() {
                                                                        : num(c.bond.modulus);
        }},
       {"bond.cap_height", Kind::choice, Dimension::dimensionless, "\"mean-diameter\"",
-       "Diameter that sets w, the cap height under a bond: \"mean-diameter\" (D = 1, MODEL.md "
+       "Diameter that sets w, the cap height under a bond: \"mean-diameter\" (D = 1, docs/model.md "
        "Decision) or \"pair-mean\" ((D_i + D_j)/2).",
        {}, CGDEM_CHOICE(bond.cap_height, CapHeightRule::mean_diameter, CapHeightRule::pair_mean)},
       {"bond.shear_in_contact", Kind::choice, Dimension::dimensionless, "\"spring\"",
        "The bond's tangential spring while its beads overlap: \"spring\" (it acts beside the "
-       "glass contact, energy-consistent) or \"none\" (MODEL.md section 3 as written: silent "
+       "glass contact, energy-consistent) or \"none\" (the publication's wording: silent "
        "while s_b keeps integrating, which creates energy when the contact opens).",
        {}, {"spring", "none"},
        [](Config& c, const Value& v) { c.bond.shear_in_contact = v.text == "spring"; },
@@ -215,7 +215,7 @@ const std::vector<KeySpec>& schema() {
        "Every pair with an initial surface gap below this gets a bond.",
        {0, 1, false, "must lie in [0, 1] bead diameters"}, {}, CGDEM_NUMBER(sample.bond_cutoff)},
       {"sample.select", Kind::choice, Dimension::dimensionless, "\"centre\"",
-       "Which particles the cylinder keeps: \"centre\" (centre inside, MODEL.md Decision) or "
+       "Which particles the cylinder keeps: \"centre\" (centre inside, docs/model.md Decision) or "
        "\"entire\" (sphere entirely inside).",
        {}, CGDEM_CHOICE(sample.select, SelectRule::centre, SelectRule::entire)},
       {"sample.box_margin", Kind::number, Dimension::length, "1.0",
@@ -262,7 +262,7 @@ const std::vector<KeySpec>& schema() {
        "If positive, stop once the stress has fallen below this fraction of its peak.",
        {0, 1, false, "must lie in [0, 1)"}, {}, CGDEM_NUMBER(loading.stop_fraction)},
       {"loading.ends", Kind::choice, Dimension::dimensionless, "\"clamped\"",
-       "\"clamped\": rigid clamped layers (MODEL.md Decision); \"platens\": flat frictionless "
+       "\"clamped\": rigid clamped layers (docs/model.md Decision); \"platens\": flat frictionless "
        "platens, no clamping.",
        {}, CGDEM_CHOICE(loading.ends, EndRule::clamped, EndRule::platens)},
       {"loading.clamp_depth", Kind::number, Dimension::length, "2.5",
@@ -578,7 +578,7 @@ void validate(const Config& c) {
 
 std::string defaults_toml() {
   std::string out =
-      "# cgdem configuration: every key with its default (MODEL.md).\n"
+      "# cgdem configuration: every key with its default (docs/model.md).\n"
       "# A bare number is in scaled units (D = bead diameter, m = bead mass,\n"
       "# k = glass normal stiffness); a string with a unit is SI (\"4.22 mm\").\n";
   std::string current;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file config.hpp
-/// Configuration: one TOML file describes a study. Every key has the MODEL.md
+/// Configuration: one TOML file describes a study. Every key has the docs/model.md
 /// default; a bare number is in scaled units, a string with a unit is SI.
 /// Parsed once, here, into the plain structs of params.hpp.
 
@@ -13,7 +13,7 @@
 
 namespace cgdem {
 
-/// The configuration of MODEL.md with every default.
+/// The configuration of docs/model.md with every default.
 [[nodiscard]] Config default_config();
 
 /// Reads `path` (empty: defaults only), then applies each "section.key=value"

@@ -12,7 +12,7 @@
 
 namespace cgdem {
 
-/// MODEL.md section 1 (scaled: D = 1, m = 1, k_n^glass(default) = 1).
+/// docs/model.md section 1 (scaled: D = 1, m = 1, k_n^glass(default) = 1).
 struct MaterialParams {
   double stiffness_ratio = 10.0;                  ///< k_n^glass / k_n^bond (config key)
   double glass_tangential_ratio = 0.0564236;     ///< k_t^glass / k_n^glass (config key)
@@ -23,11 +23,11 @@ struct MaterialParams {
   double bond_diameter = 0.375311;               ///< d
   double friction = 0.5;                          ///< mu
   double surface_energy = 1.21528e-4;            ///< G (interfacial peeling energy)
-  double damping = 0.5;                           ///< zeta (MODEL.md section 6, Decision)
+  double damping = 0.5;                           ///< zeta (docs/model.md section 6, Decision)
   double polydispersity = 0.01;                   ///< std of D_i / mean
 };
 
-/// How E_p, the bond material's Young's modulus, is chosen (MODEL.md section 4).
+/// How E_p, the bond material's Young's modulus, is chosen (docs/model.md section 4).
 enum class BondModulusRule {
   material,        ///< one value for all bonds (`bond.modulus = "1.8 MPa"`)
   from_stiffness,  ///< E_p = k_n^bond l_ij / (pi d^2 / 4) per bond
@@ -35,7 +35,7 @@ enum class BondModulusRule {
 
 /// Which diameter sets w, the spherical cap height under a bond's footprint.
 enum class CapHeightRule {
-  mean_diameter,  ///< w from D = 1 (MODEL.md Decision)
+  mean_diameter,  ///< w from D = 1 (docs/model.md Decision)
   pair_mean,      ///< w from (D_i + D_j) / 2
 };
 
@@ -44,11 +44,11 @@ struct BondParams {
   double modulus = 6.27812e-3;  ///< E_p (scaled stress) when modulus_rule == material
   CapHeightRule cap_height = CapHeightRule::mean_diameter;
   /// The bond's tangential spring while the beads overlap: true = it acts
-  /// beside the glass contact ("spring"); false = silent (MODEL.md as written, "none").
+  /// beside the glass contact ("spring"); false = silent (the publication's wording, "none").
   bool shear_in_contact = true;
 };
 
-/// Which particles the cylinder cut keeps (MODEL.md section 5, Decision).
+/// Which particles the cylinder cut keeps (docs/model.md section 5, Decision).
 enum class SelectRule {
   centre,  ///< centre inside the cylinder
   entire,  ///< sphere entirely inside
@@ -96,7 +96,7 @@ struct SampleParams {
   double target_z = 0.0;        ///< >0: choose the cutoff that yields this mean Z
 };
 
-/// End layers (MODEL.md section 6).
+/// End layers (docs/model.md section 6).
 enum class EndRule {
   clamped,  ///< layers within clamp_depth of each face move rigidly
   platens,  ///< flat frictionless platens, no clamping

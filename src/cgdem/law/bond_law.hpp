@@ -1,6 +1,6 @@
 #pragma once
 /// \file bond_law.hpp
-/// The bond springs of a polymer bridge (MODEL.md section 3): a normal spring
+/// The bond springs of a polymer bridge (docs/model.md section 3): a normal spring
 /// about the rest gap delta_0 and a tangential spring on s_b.
 
 #include "cgdem/core/vec3.hpp"

@@ -1,7 +1,7 @@
 #pragma once
 /// \file contact_law.hpp
 /// The glass-glass contact: linear spring-dashpot in the normal direction,
-/// linear tangential spring with Coulomb friction (MODEL.md section 3).
+/// linear tangential spring with Coulomb friction (docs/model.md section 3).
 /// Also used, with an infinite-mass partner, for the platens.
 
 #include <algorithm>
@@ -34,7 +34,7 @@ struct ContactLaw {
   /// still shorter than mu |F_n| / k_t (zeta |v_t| large); s_c = -F_t / k_t
   /// would then lengthen it and store energy no work put in. The spring is
   /// therefore never lengthened: it turns to -F_t / |F_t| and keeps its length
-  /// when it is shorter than mu |F_n| / k_t (MODEL.md section 3 says
+  /// when it is shorter than mu |F_n| / k_t (docs/model.md section 3 says
   /// "shortened"; this is that rule where it applies).
   [[nodiscard]] Vec3 tangential(Vec3& s_c, const Vec3& v_t, double f_n) const noexcept {
     Vec3 f = -k_t * s_c - zeta * v_t;

@@ -1,6 +1,6 @@
 #pragma once
 /// \file griffith.hpp
-/// Bond geometry and the Griffith breaking rule of MODEL.md section 4.
+/// Bond geometry and the Griffith breaking rule of docs/model.md section 4.
 
 #include <cmath>
 #include <numbers>
@@ -16,7 +16,7 @@ namespace cgdem {
   return 0.5 * D - std::sqrt(0.25 * D * D - 0.25 * d * d);
 }
 
-/// Pillar length l_ij = 2 w + delta_0 (MODEL.md section 4); w from the mean
+/// Pillar length l_ij = 2 w + delta_0 (docs/model.md section 4); w from the mean
 /// diameter (D = 1, the Decision) or from the pair's mean diameter.
 [[nodiscard]] inline double bond_length(double rest_gap, double d_i, double d_j,
                                         double bond_diameter, CapHeightRule rule) noexcept {

@@ -1,7 +1,7 @@
 #pragma once
 /// \file pair_interaction.hpp
 /// The interaction of one pair i, j: contact, bond and Griffith breaking,
-/// composed as MODEL.md section 3 writes it, line by line.
+/// composed as docs/model.md section 3 writes it, line by line.
 
 #include <cmath>
 
@@ -42,7 +42,7 @@ struct PairResult {
   double break_s_b2 = 0.0;  ///< |s_b|^2 at breaking
 };
 
-/// MODEL.md section 3 and 4 for one pair, advancing its tangential histories
+/// docs/model.md section 3 and 4 for one pair, advancing its tangential histories
 /// by one step dt. Pure: no global state; a GPU kernel can call it as is.
 struct PairInteraction {
   ContactLaw contact;
@@ -99,7 +99,7 @@ struct PairInteraction {
       f_t = contact.tangential(s_c, v_t, f_n);
       // The bridge is still there and still sheared (s_b integrates v_t since
       // the bond was made): its spring acts beside the glass contact's, outside
-      // the Coulomb cap, which is the glass friction. Without it (MODEL.md
+      // the Coulomb cap, which is the glass friction. Without it (docs/model.md
       // section 3 as written) s_b grows silently through a contact and its
       // energy appears from nothing when the contact opens.
       if (bonded && bond_shear_in_contact) f_t -= bond.k_t * b->s_b;

@@ -8,7 +8,7 @@ namespace cgdem {
 
 /// Removes the component of `s` along the unit normal `n` and rescales the
 /// rest to the former length |s|, so that rotating the pair turns the spring
-/// without storing or losing elastic energy (MODEL.md section 3).
+/// without storing or losing elastic energy (docs/model.md section 3).
 inline void rotate_to_tangent_plane(Vec3& s, const Vec3& n) noexcept {
   const double old2 = norm2(s);
   if (old2 == 0.0) return;

@@ -21,7 +21,7 @@ struct Gap {
   double gap;
 };
 
-/// delta_n = |r_i - r_j| - (D_i + D_j)/2 (MODEL.md section 3), computed the
+/// delta_n = |r_i - r_j| - (D_i + D_j)/2 (docs/model.md section 3), computed the
 /// same way by both searches so that they agree bit for bit.
 double surface_gap(const Particles& p, std::size_t i, std::size_t j) {
   return norm(p.position[i] - p.position[j]) - 0.5 * (p.diameter[i] + p.diameter[j]);

@@ -1,6 +1,6 @@
 #pragma once
 /// \file bonding.hpp
-/// Bonding every pair within the cutoff gap (MODEL.md section 5, step 3).
+/// Bonding every pair within the cutoff gap (docs/model.md section 5, step 3).
 
 #include "cgdem/io/params.hpp"
 #include "cgdem/state/bonds.hpp"
@@ -20,7 +20,7 @@ namespace cgdem {
                                            double bond_diameter, CapHeightRule cap_rule);
 
 /// The cutoff gap that yields a mean of `target_z` bonds per particle
-/// (Z = 2 n_bonds / N, MODEL.md section 5, step 4): with the gaps below 1
+/// (Z = 2 n_bonds / N, docs/model.md section 5, step 4): with the gaps below 1
 /// sorted, g_0 <= g_1 <= ..., and k = round(target_z N / 2), the midpoint of
 /// (g_{k-1}, g_k], so that exactly k pairs have gap < cutoff and Z is within
 /// 1/N of the target. Throws InputError if it is not reachable with a cutoff

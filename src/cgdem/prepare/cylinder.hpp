@@ -1,6 +1,6 @@
 #pragma once
 /// \file cylinder.hpp
-/// The cylinder cut (MODEL.md section 5, step 2).
+/// The cylinder cut (docs/model.md section 5, step 2).
 
 #include "cgdem/io/params.hpp"
 #include "cgdem/state/particles.hpp"
@@ -9,7 +9,7 @@
 namespace cgdem {
 
 /// Keeps the particles of `cylinder` (axis z through x = y = 0, z in [0, H])
-/// by `rule` (MODEL.md section 5, step 2, Decision `sample.select`), the
+/// by `rule` (docs/model.md section 5, step 2, Decision `sample.select`), the
 /// boundary counting as inside:
 ///   centre: x^2 + y^2 <= R^2 and 0 <= z <= H;
 ///   entire: sqrt(x^2 + y^2) + D/2 <= R and D/2 <= z <= H - D/2.

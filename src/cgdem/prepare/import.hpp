@@ -1,6 +1,6 @@
 #pragma once
 /// \file import.hpp
-/// A user's own packing (MODEL.md section 5, step 4), e.g. from X-ray tomography.
+/// A user's own packing (docs/model.md section 5, step 4), e.g. from X-ray tomography.
 
 #include <filesystem>
 

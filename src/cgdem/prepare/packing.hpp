@@ -1,6 +1,6 @@
 #pragma once
 /// \file packing.hpp
-/// Random packings by growth (MODEL.md section 5, step 1): a box periodic in x
+/// Random packings by growth (docs/model.md section 5, step 1): a box periodic in x
 /// and y with flat walls at z = 0 and z = lz; point particles seeded at random
 /// grow (all diameters scaled together) while overlaps are removed, until
 /// their diameters reach the drawn values (Gaussian, mean 1).

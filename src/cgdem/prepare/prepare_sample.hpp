@@ -1,6 +1,6 @@
 #pragma once
 /// \file prepare_sample.hpp
-/// The whole of MODEL.md section 5: generate (or import), cut, bond.
+/// The whole of docs/model.md section 5: generate (or import), cut, bond.
 
 #include <functional>
 

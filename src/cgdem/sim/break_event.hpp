@@ -1,6 +1,6 @@
 #pragma once
 /// \file break_event.hpp
-/// One broken bond (MODEL.md section 4): when, which, where, and its energies.
+/// One broken bond (docs/model.md section 4): when, which, where, and its energies.
 
 #include <cstdint>
 

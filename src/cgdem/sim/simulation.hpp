@@ -34,7 +34,7 @@ struct Observables {
 };
 
 /// The time step: `run.timestep`, or t_c / dt_fraction with
-/// t_c = pi sqrt(m_eff / k_n^glass), m_eff = 1/2 (MODEL.md section 6).
+/// t_c = pi sqrt(m_eff / k_n^glass), m_eff = 1/2 (docs/model.md section 6).
 [[nodiscard]] double choose_timestep(const Config& config);
 
 /// Throws ConfigError (naming run.timestep) if `dt` is unstable for the stiffest interaction:

@@ -1,6 +1,6 @@
 #pragma once
 /// \file bonds.hpp
-/// Bonds are data (MODEL.md section 4): the pair in canonical order, the rest
+/// Bonds are data (docs/model.md section 4): the pair in canonical order, the rest
 /// gap, the pillar length, the tangential displacement and the intact flag.
 /// The law that acts on them lives in law/.
 

@@ -17,7 +17,7 @@ enum class Family : std::uint8_t {
   top = 2,     ///< clamped to the top layer (fixed)
 };
 
-/// Spheres of MODEL.md section 2. Scaled units: D = 1, m = 1.
+/// Spheres of docs/model.md section 2. Scaled units: D = 1, m = 1.
 /// Invariant: every array has size(); use resize/permute/erase_if, which move
 /// all fields together.
 struct Particles {

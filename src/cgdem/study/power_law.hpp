@@ -1,6 +1,6 @@
 #pragma once
 /// \file power_law.hpp
-/// Power-law fits y = A x^b of a study (MODEL.md section 7, item 8: E and
+/// Power-law fits y = A x^b of a study (docs/model.md section 7, item 8: E and
 /// sigma_p against Z phi), by least squares on ln y = ln A + b ln x.
 ///
 /// Two uncertainties of the exponent b are given:

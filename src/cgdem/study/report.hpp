@@ -1,6 +1,6 @@
 #pragma once
 /// \file report.hpp
-/// The report of a study (MODEL.md section 7, item 8), from the files the
+/// The report of a study (docs/model.md section 7, item 8), from the files the
 /// cases of a sweep directory hold (sweep.hpp): each case's sample/sample.json
 /// (N, phi, Z), summary.json (the run) and analysis/summary.json (E, sigma_p,
 /// failure mode, dilatancy). Written into DIR/report/:

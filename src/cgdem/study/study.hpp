@@ -1,6 +1,6 @@
 #pragma once
 /// \file study.hpp
-/// A study (MODEL.md section 7, item 8): a base configuration and the axes to
+/// A study (docs/model.md section 7, item 8): a base configuration and the axes to
 /// sweep. The study file is a normal cgdem configuration file plus
 ///
 ///   [sweep]                       # the cases are the cartesian product
