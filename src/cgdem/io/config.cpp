@@ -259,7 +259,9 @@ const std::vector<KeySpec>& schema() {
        "Stop at this strain.", {0, 0.9, true, "must lie in (0, 0.9]"}, {},
        CGDEM_NUMBER(loading.final_strain)},
       {"loading.stop_fraction", Kind::number, Dimension::dimensionless, "0.0",
-       "If positive, stop once the stress has fallen below this fraction of its peak.",
+       "If positive, stop once the stress has fallen below this fraction of its peak, a peak "
+       "that lies at least 0.002 of strain behind (so the first rows, where residual packing "
+       "overlaps and the start of the loading give small stresses, never count as the peak).",
        {0, 1, false, "must lie in [0, 1)"}, {}, CGDEM_NUMBER(loading.stop_fraction)},
       {"loading.ends", Kind::choice, Dimension::dimensionless, "\"clamped\"",
        "\"clamped\": rigid clamped layers (docs/model.md Decision); \"platens\": flat frictionless "

@@ -105,6 +105,9 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s, const 
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
 }
 
+/// loading.stop_fraction acts only on a peak at least this much strain behind.
+constexpr double kStopWindow = 0.002;
+
 /// The run loop shared by a fresh and a resumed run.
 RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& series,
                  AppendLog& breaks, const RunOptions& opt) {
@@ -231,7 +234,11 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
         const Observables o = record_row();
         series.flush();
         breaks.flush();
-        if (c.loading.stop_fraction > 0.0 && d.peak_stress > 0.0 && o.strain > d.peak_strain &&
+        // A peak counts once it lies kStopWindow of strain behind: the stress
+        // at the first rows (residual packing overlaps, the start of the
+        // loading) is not a peak, and by then the elastic rise has passed it.
+        if (c.loading.stop_fraction > 0.0 && d.peak_stress > 0.0 &&
+            o.strain >= d.peak_strain + kStopWindow &&
             o.stress < c.loading.stop_fraction * d.peak_stress) {
           while (snapshot_due()) write_snapshot();
           checkpoint();
