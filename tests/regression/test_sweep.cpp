@@ -142,6 +142,29 @@ TEST(Sweep, ReportHasTheContractAndTheCases) {
   fs::remove_all(dir);
 }
 
+TEST(Sweep, OneSeedPerPhiHasTheWholeReport) {
+  // With one seed per phi there is no standard deviation to draw: the report
+  // and its figures are still made (matplotlib cannot draw all-NaN error bars,
+  // and the report used to end in a StopIteration traceback, exit 1).
+  const fs::path dir = scratch("one_seed");
+  std::string text = kStudy;
+  text.replace(text.find("[1, 2]"), 6, "[1]");
+  const fs::path study = write_study(dir, text);
+  const Result r =
+      sh(cgdem() + " sweep " + study.string() + " --out " + (dir / "s").string(), dir / "log");
+  ASSERT_EQ(r.status, 0) << r.out;
+  const auto j = nlohmann::json::parse(read_file(dir / "s" / "report" / "summary.json"));
+  EXPECT_EQ(j["cases"].size(), 2u);
+  if (fs::exists("/usr/bin/python3")) {
+    EXPECT_EQ(r.out.find("Traceback"), std::string::npos) << r.out;
+    EXPECT_TRUE(fs::exists(dir / "s" / "report" / "report.html")) << r.out;
+    for (const char* f : {"power_laws.png", "n_z_phi.png", "dilatancy.png", "stress_strain.png"}) {
+      EXPECT_TRUE(fs::exists(dir / "s" / "report" / "figures" / f)) << f << "\n" << r.out;
+    }
+  }
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, MpiGivesTheSameReportAsOneMachine) {
   const Result info =
       sh(cgdem() + " sweep --build-info", fs::temp_directory_path() / "cgdem_sweep_info");
