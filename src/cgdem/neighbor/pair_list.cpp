@@ -49,7 +49,14 @@ struct CellGrid {
     lo = {std::max(lo.x, dom_lo.x), std::max(lo.y, dom_lo.y), std::max(lo.z, dom_lo.z)};
     hi = {std::min(hi.x, dom_hi.x), std::min(hi.y, dom_hi.y), std::min(hi.z, dom_hi.z)};
     hi = {std::max(hi.x, lo.x), std::max(hi.y, lo.y), std::max(hi.z, lo.z)};
-    inv_size = 1.0 / range;
+    // Cells of at least the range; larger where the particles spread so far
+    // (an imported outlier, a huge box) that the grid would hold far more
+    // cells than particles: the cell count stays bounded by the particles.
+    const double max_cells = 4.0 * static_cast<double>(n) + 1e6;
+    double size = range;
+    const auto count = [&](double a, double b) { return std::floor((b - a) / size) + 1.0; };
+    while (!(count(lo.x, hi.x) * count(lo.y, hi.y) * count(lo.z, hi.z) <= max_cells)) size *= 2.0;
+    inv_size = 1.0 / size;
     auto cells = [&](double a, double b) {
       return std::max(1, static_cast<int>(std::floor((b - a) * inv_size)) + 1);
     };
