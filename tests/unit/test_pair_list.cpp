@@ -281,3 +281,45 @@ TEST(PairList, ContactHistorySurvivesARebuild) {
 
 }  // namespace
 }  // namespace cgdem
+
+namespace cgdem {
+namespace {
+
+/// The pairs of a list as (i, j) with i < j.
+std::set<std::pair<std::uint32_t, std::uint32_t>> pair_set(const PairList& l) {
+  std::set<std::pair<std::uint32_t, std::uint32_t>> s;
+  for (std::size_t k = 0; k < l.size(); ++k) {
+    s.insert({std::min(l.first[k], l.second[k]), std::max(l.first[k], l.second[k])});
+  }
+  return s;
+}
+
+TEST(PairListFar, FarBeadsNeitherBlowTheGridUpNorLosePairs) {
+  // Beads at 1e10 D (an outlier of an imported packing, a bead that left
+  // the sample) with and without a domain: the grid stays small (coarser
+  // cells, or boundary cells) and the close pairs, even two far beads
+  // touching each other, are all found.
+  Particles p;
+  p.add(0, {0.0, 0.0, 0.0}, 1.0);
+  p.add(1, {1.05, 0.0, 0.0}, 1.0);
+  p.add(2, {0.0, 1.05, 0.0}, 1.0);
+  p.add(3, {1e10, 0.0, 0.0}, 1.0);
+  p.add(4, {1e10 + 1.0, 0.0, 0.0}, 1.0);
+  p.add(5, {5.0, 5.0, 5.0}, 1.0);
+  const Bonds none;
+  const std::set<std::pair<std::uint32_t, std::uint32_t>> expected = {{0, 1}, {0, 2}, {3, 4}};  // (1, 2) are 1.48 apart: beyond 1 + skin
+  for (const bool with_domain : {false, true}) {
+    PairListOptions opt;
+    opt.skip_clamped_pairs = false;
+    if (with_domain) {
+      opt.domain_lo = {-10.0, -10.0, -10.0};
+      opt.domain_hi = {10.0, 10.0, 10.0};
+    }
+    PairList l;
+    build_pair_list(l, p, none, bond_offsets(none, p.size()), opt);
+    EXPECT_EQ(pair_set(l), expected) << "with domain: " << with_domain;
+  }
+}
+
+}  // namespace
+}  // namespace cgdem
