@@ -36,10 +36,10 @@ TEST(SampleStructure, SmallSampleOfEachProtocolIsPinned) {
   };
   for (const Pinned& c : cases) {
     SCOPED_TRACE(::testing::Message() << c.protocol << ", phi " << c.phi);
-    const Config config = parse_config(
-        "", "test",
-        {"sample.radius=5", "sample.height=10", "sample.seed=11",
-         std::string("sample.phi=") + c.phi, std::string("sample.protocol=\"") + c.protocol + "\""});
+    const Config config = parse_config("", "test",
+                                       {"sample.radius=5", "sample.height=10", "sample.seed=11",
+                                        std::string("sample.phi=") + c.phi,
+                                        std::string("sample.protocol=\"") + c.protocol + "\""});
     const SampleStats st = sample_stats(prepare_sample(config));
     EXPECT_NEAR(st.mean_bonds_per_particle, c.z, 0.1);
     EXPECT_NEAR(st.bonds_in_contact_fraction, c.in_contact, 0.03);

@@ -13,9 +13,9 @@ namespace {
 TEST(StopRule, StopsAfterTheRealPeakNotOnTheStartUp) {
   for (const char* seed : {"1", "4"}) {
     SCOPED_TRACE(::testing::Message() << "seed " << seed);
-    const Config config = test::small_config(
-        {"sample.protocol=\"grow\"", std::string("sample.seed=") + seed,
-         "loading.stop_fraction=0.85", "loading.final_strain=0.2"});
+    const Config config =
+        test::small_config({"sample.protocol=\"grow\"", std::string("sample.seed=") + seed,
+                            "loading.stop_fraction=0.85", "loading.final_strain=0.2"});
     RunOptions opt;
     opt.dir = test::scratch(std::string("stop_rule_") + seed);
     const RunSummary s = run_compression(config, prepare_sample(config), opt);

@@ -67,10 +67,10 @@ TEST(SampleStructure, NumbersAreTheBruteForceCount) {
   for (const char* protocol : {"compress-expand", "grow"}) {
     for (const char* phi : {"0.40", "0.58"}) {
       SCOPED_TRACE(::testing::Message() << protocol << ", phi " << phi);
-      const Config c = parse_config(
-          "", "test",
-          {"sample.radius=4", "sample.height=8", std::string("sample.phi=") + phi,
-           std::string("sample.protocol=\"") + protocol + "\""});
+      const Config c =
+          parse_config("", "test",
+                       {"sample.radius=4", "sample.height=8", std::string("sample.phi=") + phi,
+                        std::string("sample.protocol=\"") + protocol + "\""});
       expect_structure_is_the_brute_force_count(prepare_sample(c));
     }
   }

@@ -230,9 +230,10 @@ const std::vector<KeySpec>& schema() {
        {}, {}, [](Config& c, const Value& v) { c.sample.from = v.text; },
        [](const Config& c) { return toml_string(c.sample.from); }},
       {"sample.from_cylinder", Kind::choice, Dimension::dimensionless, "\"infer\"",
-       "The cylinder of an imported packing: \"infer\" (axis at the centre of the beads' x-y "
-       "extent; radius the farthest centre from it (sample.select = \"centre\") or the farthest "
-       "bead surface (\"entire\"); faces at the lowest and highest bead surfaces) or \"config\" "
+       "The cylinder of an imported packing: \"infer\" (axis through the centre of the smallest "
+       "circle holding the bead centres; radius that circle's (sample.select = \"centre\") or "
+       "the farthest bead surface's (\"entire\", for a packing measured in a mould); faces at the "
+       "lowest and highest bead surfaces) or \"config\" "
        "(sample.radius and sample.height, axis and bottom face at sample.from_origin; beads "
        "outside by sample.select are left out). Either way the packing fraction is that of a "
        "generated sample: bead volume over pi R^2 H.",

@@ -68,7 +68,8 @@ enum class PackingProtocol {
 
 /// The cylinder of an imported packing (sample.from).
 enum class ImportCylinder {
-  infer,   ///< from the beads: axis at the centre of their x-y extent, faces touching the beads
+  infer,   ///< from the beads: axis through the centre of the smallest circle holding their
+           ///< centres, faces at the lowest and highest bead surfaces
   config,  ///< sample.radius and sample.height, axis and bottom face at sample.from_origin
 };
 

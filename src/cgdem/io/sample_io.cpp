@@ -35,17 +35,14 @@ SampleStats sample_stats(const Sample& s) {
   double var_d = 0.0;
   for (double d : p.diameter) var_d += (d - st.mean_diameter) * (d - st.mean_diameter);
   st.std_diameter = std::sqrt(var_d / static_cast<double>(p.size()));
-  std::vector<int> z(p.size(), 0);
-  for (const auto& b : s.bonds) {
-    ++z[b.i];
-    ++z[b.j];
-    st.max_overlap = std::max(st.max_overlap, -b.rest_gap);
-  }
   constexpr std::size_t n_bins = std::size(SampleStats::kGapEdges) - 1;
   st.rest_gap_counts.assign(n_bins, 0);
+  std::vector<int> z(p.size(), 0);
   std::vector<double> gaps;
   gaps.reserve(s.bonds.size());
   for (const auto& b : s.bonds) {
+    ++z[b.i];
+    ++z[b.j];
     gaps.push_back(b.rest_gap);
     if (b.rest_gap < SampleStats::kContactGap) ++st.bonds_in_contact;
     const auto* e = std::upper_bound(std::begin(SampleStats::kGapEdges),
@@ -57,6 +54,7 @@ SampleStats sample_stats(const Sample& s) {
   if (!gaps.empty()) {
     std::sort(gaps.begin(), gaps.end());
     st.min_rest_gap = gaps.front();
+    st.max_overlap = std::max(0.0, -st.min_rest_gap);
     const std::size_t m = gaps.size() / 2;
     st.median_rest_gap = gaps.size() % 2 ? gaps[m] : 0.5 * (gaps[m - 1] + gaps[m]);
     st.bonds_in_contact_fraction =

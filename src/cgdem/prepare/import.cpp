@@ -263,12 +263,10 @@ Cylinder place_imported(Particles& particles, SelectRule rule) {
   return c;
 }
 
-std::size_t place_in_cylinder(Particles& particles, const Cylinder& cylinder, const Vec3& origin,
-                              SelectRule rule) {
+void place_in_cylinder(Particles& particles, const Cylinder& cylinder, const Vec3& origin,
+                       SelectRule rule) {
   for (auto& r : particles.position) r -= origin;
-  const std::size_t before = particles.size();
   cut_cylinder(particles, cylinder, rule);
-  return before - particles.size();
 }
 
 }  // namespace cgdem

@@ -34,9 +34,8 @@ void write_packing_csv(const std::filesystem::path& path, const Particles& parti
 [[nodiscard]] Cylinder place_imported(Particles& particles, SelectRule rule);
 
 /// Moves a packing by -origin (origin: a point of the axis on the bottom
-/// face, in the file's frame) and keeps the beads of `cylinder` by `rule`;
-/// returns how many were left out.
-std::size_t place_in_cylinder(Particles& particles, const Cylinder& cylinder, const Vec3& origin,
-                              SelectRule rule);
+/// face, in the file's frame) and keeps the beads of `cylinder` by `rule`.
+void place_in_cylinder(Particles& particles, const Cylinder& cylinder, const Vec3& origin,
+                       SelectRule rule);
 
 }  // namespace cgdem

@@ -68,7 +68,7 @@ Sample prepare_sample(const Config& config,
     if (sp.from_cylinder == ImportCylinder::config) {
       sample.cylinder = Cylinder{sp.radius, sp.height};
       const Vec3 origin{sp.from_origin.at(0), sp.from_origin.at(1), sp.from_origin.at(2)};
-      (void)place_in_cylinder(sample.particles, sample.cylinder, origin, sp.select);
+      place_in_cylinder(sample.particles, sample.cylinder, origin, sp.select);
       if (sample.particles.size() == 0) {
         throw InputError(fmt::format(
             "{}: no bead lies in the configured cylinder (sample.radius, sample.height, "
