@@ -1,6 +1,10 @@
 #include "cgdem/io/checkpoint.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <cstring>
+#include <map>
 #include <string>
 
 #include "cgdem/core/error.hpp"
@@ -10,96 +14,236 @@ namespace cgdem {
 
 namespace {
 
-constexpr char kMagic[8] = {'C', 'G', 'D', 'E', 'M', 'C', 'K', '1'};
+// Format 2: the magic, then named fields (name, byte count, little-endian
+// payload of 8-byte numbers), then an FNV-1a hash of everything before it.
+constexpr char kMagic[8] = {'C', 'G', 'D', 'E', 'M', 'C', 'K', '2'};
+constexpr char kMagicV1[8] = {'C', 'G', 'D', 'E', 'M', 'C', 'K', '1'};
+
+std::uint64_t fnv1a(const char* data, std::size_t n) {
+  std::uint64_t h = 14695981039346656037ull;
+  for (std::size_t k = 0; k < n; ++k) {
+    h ^= static_cast<unsigned char>(data[k]);
+    h *= 1099511628211ull;
+  }
+  return h;
+}
+
+/// A field's payload: a sequence of 8-byte numbers.
+struct Payload {
+  std::string bytes;
+  void put(double v) { bytes.append(reinterpret_cast<const char*>(&v), 8); }
+  void put(std::uint64_t v) { bytes.append(reinterpret_cast<const char*>(&v), 8); }
+  void put(const Vec3& v) {
+    put(v.x);
+    put(v.y);
+    put(v.z);
+  }
+};
 
 struct Writer {
-  std::string out;
-  template <class T>
-  void put(const T& v) {
-    const auto* b = reinterpret_cast<const char*>(&v);
-    out.append(b, sizeof(T));
-  }
-  template <class T>
-  void put_vector(const std::vector<T>& v) {
-    put(static_cast<std::uint64_t>(v.size()));
-    out.append(reinterpret_cast<const char*>(v.data()), v.size() * sizeof(T));
+  std::string out{kMagic, 8};
+  void field(std::string_view name, const Payload& p) {
+    out += static_cast<char>(name.size());
+    out += name;
+    const std::uint64_t n = p.bytes.size();
+    out.append(reinterpret_cast<const char*>(&n), 8);
+    out += p.bytes;
   }
 };
 
-struct Reader {
-  const std::string& data;
-  std::size_t pos = 0;
-  std::string name;
+/// Reads one field's payload in order, failing with the field named.
+class FieldReader {
+ public:
+  FieldReader(const std::string& bytes, std::string where) : b_(bytes), where_(std::move(where)) {}
   template <class T>
   T get() {
-    if (pos + sizeof(T) > data.size()) throw InputError(name + ": truncated checkpoint");
+    if (pos_ + 8 > b_.size()) throw InputError(where_ + " is too short");
     T v;
-    std::memcpy(&v, data.data() + pos, sizeof(T));
-    pos += sizeof(T);
+    std::memcpy(&v, b_.data() + pos_, 8);
+    pos_ += 8;
     return v;
   }
-  template <class T>
-  void get_vector(std::vector<T>& v, std::size_t expected) {
-    const auto n = get<std::uint64_t>();
-    if (n != expected) throw InputError(name + ": checkpoint does not match the sample");
-    if (pos + n * sizeof(T) > data.size()) throw InputError(name + ": truncated checkpoint");
-    v.resize(n);
-    std::memcpy(v.data(), data.data() + pos, n * sizeof(T));
-    pos += n * sizeof(T);
+  Vec3 get_vec3() {
+    const double x = get<double>(), y = get<double>(), z = get<double>();
+    return {x, y, z};
   }
+  void expect_end() const {
+    if (pos_ != b_.size()) throw InputError(where_ + " has trailing bytes");
+  }
+  [[nodiscard]] std::size_t remaining() const { return b_.size() - pos_; }
+
+ private:
+  const std::string& b_;
+  std::string where_;
+  std::size_t pos_ = 0;
 };
+
+Payload vec3s(const std::vector<Vec3>& v) {
+  Payload p;
+  for (const Vec3& x : v) p.put(x);
+  return p;
+}
+
+/// Fills `v` (of the sample's size) from a field, every value finite and
+/// below `limit` in magnitude.
+void read_vec3s(const std::string& bytes, std::vector<Vec3>& v, double limit,
+                const std::string& where) {
+  if (bytes.size() != v.size() * 24) {
+    throw InputError(fmt::format("{} holds {} values, the sample has {} particles", where,
+                                 bytes.size() / 24, v.size()));
+  }
+  FieldReader r(bytes, where);
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    v[i] = r.get_vec3();
+    if (!is_finite(v[i]) || std::abs(v[i].x) > limit || std::abs(v[i].y) > limit ||
+        std::abs(v[i].z) > limit) {
+      throw InputError(fmt::format("{}: the value of particle {} is not finite or beyond {:g}",
+                                   where, i, limit));
+    }
+  }
+}
 
 }  // namespace
 
 void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
                       const DriverState& d) {
   Writer w;
-  w.out.append(kMagic, 8);
   const Particles& p = sim.particles();
-  w.put(sim.step_count());
-  w.put(sim.time());
-  w.put_vector(p.position);
-  w.put_vector(p.velocity);
-  w.put_vector(p.omega);
-  w.put_vector(p.force);
-  w.put_vector(p.torque);
-  w.put(static_cast<std::uint64_t>(sim.bonds().size()));
+  Payload clock;
+  clock.put(sim.step_count());
+  clock.put(sim.time());
+  w.field("clock", clock);
+  w.field("position", vec3s(p.position));
+  w.field("velocity", vec3s(p.velocity));
+  w.field("omega", vec3s(p.omega));
+  w.field("force", vec3s(p.force));
+  w.field("torque", vec3s(p.torque));
+  Payload bonds;
   for (const auto& b : sim.bonds()) {
-    w.put(b.s_b);
-    w.put(static_cast<std::uint8_t>(b.intact));
+    bonds.put(b.s_b);
+    bonds.put(static_cast<std::uint64_t>(b.intact));
   }
-  w.put_vector(sim.contact_history());
-  w.put(d);
+  w.field("bonds", bonds);
+  Payload history;
+  for (const auto& h : sim.contact_history()) {
+    history.put(static_cast<std::uint64_t>(h.i));
+    history.put(static_cast<std::uint64_t>(h.j));
+    history.put(h.s_c);
+  }
+  w.field("contacts", history);
+  Payload driver;
+  for (std::uint64_t v : {d.next_row, d.next_snapshot, d.next_checkpoint}) driver.put(v);
+  driver.put(d.peak_stress);
+  driver.put(d.peak_strain);
+  for (std::uint64_t v : {d.series_bytes, d.breaks_bytes, d.n_breaks}) driver.put(v);
+  driver.put(d.wall_seconds);
+  w.field("driver", driver);
+  const std::uint64_t hash = fnv1a(w.out.data(), w.out.size());
+  w.out.append(reinterpret_cast<const char*>(&hash), 8);
   write_file_atomic(path, w.out);
 }
 
 DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) {
   const std::string data = read_file(path);
-  Reader r{data, 0, path.string()};
-  if (data.size() < 8 || std::memcmp(data.data(), kMagic, 8) != 0) {
-    throw InputError(path.string() + ": not a cgdem checkpoint");
+  const std::string name = path.string();
+  if (data.size() >= 8 && std::memcmp(data.data(), kMagicV1, 8) == 0) {
+    throw InputError(name + ": a checkpoint of format 1 (an older cgdem), which this version "
+                            "cannot read; start the run again with --overwrite");
   }
-  r.pos = 8;
-  const auto step = r.get<std::uint64_t>();
-  const auto time = r.get<double>();
+  if (data.size() < 16 || std::memcmp(data.data(), kMagic, 8) != 0) {
+    throw InputError(name + ": not a cgdem checkpoint");
+  }
+  std::uint64_t stored = 0;
+  std::memcpy(&stored, data.data() + data.size() - 8, 8);
+  if (stored != fnv1a(data.data(), data.size() - 8)) {
+    throw InputError(name + ": the checksum does not match: the file is truncated or corrupted");
+  }
+  std::map<std::string, std::string, std::less<>> fields;
+  for (std::size_t pos = 8; pos < data.size() - 8;) {
+    const auto len = static_cast<unsigned char>(data[pos]);
+    std::uint64_t n = 0;
+    if (pos + 1 + len + 8 > data.size() - 8) throw InputError(name + ": malformed field table");
+    std::string key = data.substr(pos + 1, len);
+    std::memcpy(&n, data.data() + pos + 1 + len, 8);
+    pos += 1 + len + 8;
+    if (n > data.size() - 8 - pos) throw InputError(name + ": field '" + key + "' is truncated");
+    fields[key] = data.substr(pos, n);
+    pos += n;
+  }
+  auto field = [&](const char* key) -> const std::string& {
+    const auto it = fields.find(key);
+    if (it == fields.end()) throw InputError(fmt::format("{}: no field '{}'", name, key));
+    return it->second;
+  };
+  auto where = [&](const char* key) { return fmt::format("{}: field '{}'", name, key); };
+
+  FieldReader clock(field("clock"), where("clock"));
+  const auto step = clock.get<std::uint64_t>();
+  const auto time = clock.get<double>();
+  clock.expect_end();
+  // The clock must be the step count's: t = n dt (to rounding over n steps).
+  const double t_step = static_cast<double>(step) * sim.dt();
+  if (!std::isfinite(time) || time < 0.0 || std::abs(time - t_step) > 1e-9 * std::max(1.0, t_step)) {
+    throw InputError(fmt::format("{}: step {} and time {} do not agree with dt = {}", where("clock"),
+                                 step, time, sim.dt()));
+  }
   Particles& p = sim.particles();
-  r.get_vector(p.position, p.size());
-  r.get_vector(p.velocity, p.size());
-  r.get_vector(p.omega, p.size());
-  r.get_vector(p.force, p.size());
-  r.get_vector(p.torque, p.size());
-  if (r.get<std::uint64_t>() != sim.bonds().size()) {
-    throw InputError(path.string() + ": checkpoint does not match the sample's bonds");
+  constexpr double kLimit = 1e6;  // D, D per unit time, ...: far beyond any sound state
+  read_vec3s(field("position"), p.position, kLimit, where("position"));
+  read_vec3s(field("velocity"), p.velocity, kLimit, where("velocity"));
+  read_vec3s(field("omega"), p.omega, kLimit, where("omega"));
+  read_vec3s(field("force"), p.force, 1e300, where("force"));
+  read_vec3s(field("torque"), p.torque, 1e300, where("torque"));
+
+  const std::string& bond_bytes = field("bonds");
+  if (bond_bytes.size() != sim.bonds().size() * 32) {
+    throw InputError(fmt::format("{} holds {} bonds, the sample has {}", where("bonds"),
+                                 bond_bytes.size() / 32, sim.bonds().size()));
   }
+  FieldReader bonds(bond_bytes, where("bonds"));
+  std::uint64_t broken = 0;
   for (auto& b : sim.bonds()) {
-    b.s_b = r.get<Vec3>();
-    b.intact = r.get<std::uint8_t>() != 0;
+    b.s_b = bonds.get_vec3();
+    const auto intact = bonds.get<std::uint64_t>();
+    if (!is_finite(b.s_b) || intact > 1) throw InputError(where("bonds") + ": a bond is corrupted");
+    b.intact = intact == 1;
+    broken += b.intact ? 0 : 1;
   }
-  const auto n_hist = r.get<std::uint64_t>();
-  r.pos -= sizeof(std::uint64_t);
-  std::vector<Simulation::ContactHistory> history;
-  r.get_vector(history, n_hist);
-  const auto d = r.get<DriverState>();
+
+  const std::string& hist_bytes = field("contacts");
+  if (hist_bytes.size() % 40 != 0) throw InputError(where("contacts") + ": malformed");
+  FieldReader hist(hist_bytes, where("contacts"));
+  std::vector<Simulation::ContactHistory> history(hist_bytes.size() / 40);
+  for (auto& h : history) {
+    const auto i = hist.get<std::uint64_t>(), j = hist.get<std::uint64_t>();
+    h.s_c = hist.get_vec3();
+    if (i >= j || j >= p.size() || !is_finite(h.s_c)) {
+      throw InputError(where("contacts") + ": a contact names no pair of the sample");
+    }
+    h.i = static_cast<std::uint32_t>(i);
+    h.j = static_cast<std::uint32_t>(j);
+  }
+
+  FieldReader r(field("driver"), where("driver"));
+  DriverState d;
+  d.next_row = r.get<std::uint64_t>();
+  d.next_snapshot = r.get<std::uint64_t>();
+  d.next_checkpoint = r.get<std::uint64_t>();
+  d.peak_stress = r.get<double>();
+  d.peak_strain = r.get<double>();
+  d.series_bytes = r.get<std::uint64_t>();
+  d.breaks_bytes = r.get<std::uint64_t>();
+  d.n_breaks = r.get<std::uint64_t>();
+  d.wall_seconds = r.get<double>();
+  r.expect_end();
+  if (d.n_breaks != broken) {
+    throw InputError(fmt::format("{}: {} breaks recorded but {} bonds broken", where("driver"),
+                                 d.n_breaks, broken));
+  }
+  if (!std::isfinite(d.peak_stress) || !std::isfinite(d.peak_strain) ||
+      !std::isfinite(d.wall_seconds) || d.wall_seconds < 0.0) {
+    throw InputError(where("driver") + ": a value is not finite");
+  }
   sim.restore(step, time, history);
   return d;
 }

@@ -160,9 +160,23 @@ std::vector<double> parse_numbers(std::string_view line, std::size_t expected,
   return out;
 }
 
+/// A particle id read as a number: a non-negative integer below 2^32.
+bool is_index(double v) {
+  return v >= 0.0 && v < 4294967295.0 && v == std::floor(v);
+}
+
+/// The largest overlap (in D) a bond's rest gap may record: generated samples
+/// have none, an imported one accepted with its overlaps less than a diameter.
+constexpr double kMaxRestOverlap = 1.0;
+
 template <class F>
 void for_data_lines(const std::filesystem::path& path, std::string_view header, F&& f) {
   const std::string text = read_file(path);
+  // Every writer ends its lines: a last line without one is a cut file.
+  if (!text.empty() && text.back() != '\n') {
+    throw InputError(fmt::format("{}: the last line is cut (no end of line): the file is truncated",
+                                 path.string()));
+  }
   std::istringstream in(text);
   std::string line;
   std::size_t n = 0;
@@ -190,20 +204,41 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
   Sample s;
   const auto meta = nlohmann::json::parse(read_file(dir / "sample.json"), nullptr, false);
   if (meta.is_discarded()) throw InputError((dir / "sample.json").string() + ": not valid JSON");
-  try {
-    s.cylinder.radius = meta.at("radius").get<double>();
-    s.cylinder.height = meta.at("height").get<double>();
-    s.bond_cutoff = meta.at("bond_cutoff").get<double>();
-    s.target_packing_fraction = meta.at("target_packing_fraction").get<double>();
-    s.seed = meta.at("seed").get<std::uint64_t>();
-  } catch (const nlohmann::json::exception& e) {
-    throw InputError((dir / "sample.json").string() + ": " + e.what());
-  }
+  const std::string meta_name = (dir / "sample.json").string();
+  auto number = [&](const char* key, double lo, double hi) {
+    const auto it = meta.find(key);
+    if (it == meta.end() || !it->is_number() || !std::isfinite(it->get<double>()) ||
+        it->get<double>() < lo || it->get<double>() > hi) {
+      throw InputError(fmt::format("{}: field '{}' must be a number in [{:g}, {:g}]", meta_name,
+                                   key, lo, hi));
+    }
+    return it->get<double>();
+  };
+  auto count = [&](const char* key) {
+    const auto it = meta.find(key);
+    if (it == meta.end() || !it->is_number_unsigned()) {
+      throw InputError(fmt::format("{}: field '{}' must be a non-negative integer", meta_name, key));
+    }
+    return it->get<std::uint64_t>();
+  };
+  s.cylinder.radius = number("radius", 1e-6, 1e6);
+  s.cylinder.height = number("height", 1e-6, 1e6);
+  s.bond_cutoff = number("bond_cutoff", 0.0, 10.0);
+  s.target_packing_fraction = number("target_packing_fraction", 0.0, 1.0);
+  s.seed = count("seed");
+  const std::uint64_t n_particles = count("n_particles");
+  const std::uint64_t n_bonds = count("n_bonds");
   std::unordered_map<std::uint32_t, std::uint32_t> index;
   for_data_lines(dir / "particles.csv", "id,x,y,z,diameter",
                  [&](std::string_view line, const std::string& where) {
                    const auto v = parse_numbers(line, 5, where);
-                   if (v[4] <= 0.0) throw InputError(where + ": diameter must be positive");
+                   if (!(v[4] >= 0.1 && v[4] <= 10.0)) {
+                     throw InputError(where + ": diameter must lie in [0.1, 10] D");
+                   }
+                   for (int q = 1; q <= 3; ++q) {
+                     if (std::abs(v[q]) > 1e6) throw InputError(where + ": position beyond 1e6 D");
+                   }
+                   if (!is_index(v[0])) throw InputError(where + ": id must be an integer id");
                    const auto pid = static_cast<std::uint32_t>(v[0]);
                    if (!index.emplace(pid, static_cast<std::uint32_t>(s.particles.size())).second) {
                      throw InputError(fmt::format("{}: duplicate id {}", where, pid));
@@ -213,6 +248,15 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
   for_data_lines(dir / "bonds.csv", "i,j,rest_gap",
                  [&](std::string_view line, const std::string& where) {
                    const auto v = parse_numbers(line, 3, where);
+                   if (!is_index(v[0]) || !is_index(v[1])) {
+                     throw InputError(where + ": i and j must be integer particle ids");
+                   }
+                   // A rest gap lies between the overlap tolerance and the cutoff.
+                   if (!(v[2] >= -kMaxRestOverlap && v[2] <= s.bond_cutoff + 1e-9)) {
+                     throw InputError(fmt::format(
+                         "{}: rest gap {} D outside [-{}, bond_cutoff = {}] D", where, v[2],
+                         kMaxRestOverlap, s.bond_cutoff));
+                   }
                    const auto a = index.find(static_cast<std::uint32_t>(v[0]));
                    const auto b = index.find(static_cast<std::uint32_t>(v[1]));
                    if (a == index.end() || b == index.end() || a->second == b->second) {
@@ -229,6 +273,19 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
                  });
   std::sort(s.bonds.begin(), s.bonds.end(),
             [](const Bond& x, const Bond& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
+  for (std::size_t k = 1; k < s.bonds.size(); ++k) {
+    if (s.bonds[k].i == s.bonds[k - 1].i && s.bonds[k].j == s.bonds[k - 1].j) {
+      throw InputError(fmt::format("{}: particles {} and {} are bonded twice",
+                                   (dir / "bonds.csv").string(), s.particles.id[s.bonds[k].i],
+                                   s.particles.id[s.bonds[k].j]));
+    }
+  }
+  if (s.particles.size() != n_particles || s.bonds.size() != n_bonds) {
+    throw InputError(fmt::format(
+        "{}: {} particles and {} bonds read, sample.json says {} and {}: a file is truncated or "
+        "belongs to another sample",
+        dir.string(), s.particles.size(), s.bonds.size(), n_particles, n_bonds));
+  }
   return s;
 }
 

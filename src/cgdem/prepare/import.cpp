@@ -23,6 +23,9 @@ namespace cgdem {
 namespace {
 
 constexpr std::array<std::string_view, 4> kColumns{"x", "y", "z", "diameter"};
+constexpr double kMinImportDiameter = 0.1;  ///< in D
+constexpr double kMaxImportDiameter = 10.0;
+constexpr double kMaxImportCoordinate = 1e6;
 
 std::string_view trim(std::string_view s) {
   while (!s.empty() && std::isspace(static_cast<unsigned char>(s.front()))) s.remove_prefix(1);
@@ -217,6 +220,20 @@ Particles read_packing_csv(const std::filesystem::path& path, const UnitSystem& 
     }
     if (!(v[3] > 0.0)) {
       throw InputError(fmt::format("{}: the diameter must be positive (found {})", where, raw[3]));
+    }
+    // The engine's cell list and time step assume beads of about the unit
+    // size: a bead far outside it is a unit mistake, not a packing.
+    if (v[3] < kMinImportDiameter || v[3] > kMaxImportDiameter) {
+      throw InputError(fmt::format(
+          "{}: diameter {} is {:.4g} D, outside [{}, {}] D; the length unit D is units.length = "
+          "{} m (set it to the mean bead diameter of the packing)",
+          where, raw[3], v[3], kMinImportDiameter, kMaxImportDiameter, units.length_m));
+    }
+    for (std::size_t q = 0; q < 3; ++q) {
+      if (std::abs(v[q]) > kMaxImportCoordinate) {
+        throw InputError(fmt::format("{}: {} = {} is {:.4g} D from the origin, beyond {:g} D", where,
+                                     kColumns[q], raw[q], v[q], kMaxImportCoordinate));
+      }
     }
     if (out.size() >= 0xFFFFFFFFu) throw InputError(where + ": too many beads");
     out.add(static_cast<std::uint32_t>(out.size()), {v[0], v[1], v[2]}, v[3]);

@@ -105,6 +105,33 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s, const 
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
 }
 
+/// Throws InputError unless the writers' state of a checkpoint is the one a
+/// run of `c` has at the checkpoint's step (a checkpoint of another run, or
+/// one edited and re-hashed, is refused).
+void check_driver_state(const DriverState& d, const Simulation& sim, const Config& c,
+                        const std::filesystem::path& file) {
+  const std::uint64_t step = sim.step_count();
+  const std::uint64_t final_step = step_at_strain(sim, c.loading.final_strain);
+  auto fail = [&](const std::string& why) {
+    throw InputError(fmt::format("{}: {} (step {}); the checkpoint is not this run's", file.string(),
+                                 why, step));
+  };
+  if (step > final_step) fail(fmt::format("beyond the final step {}", final_step));
+  // Rows are written at every step_at_strain(k interval) reached, and at the final step.
+  std::uint64_t rows = 0;
+  while (rows <= final_step && step_at_strain(sim, static_cast<double>(rows) *
+                                                       c.output.series_interval) <= step) {
+    ++rows;
+  }
+  if (d.next_row != rows && !(step == final_step && d.next_row == rows + 1)) {
+    fail(fmt::format("{} series rows written, {} expected", d.next_row, rows));
+  }
+  if (d.next_snapshot > c.output.snapshots.size()) fail("more snapshots than configured");
+  if (d.peak_strain > c.loading.final_strain + 1e-9 || d.peak_strain < 0.0) {
+    fail("a peak beyond the final strain");
+  }
+}
+
 /// loading.stop_fraction acts only on a peak at least this much strain behind.
 constexpr double kStopWindow = 0.002;
 
@@ -206,6 +233,9 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     while (snapshot_due()) write_snapshot();
   }
   auto last_report = Clock::now();
+  constexpr double kChunkSeconds = 0.1;
+  constexpr double kMaxChunkWork = 1e7;  // particle-steps
+  std::uint64_t chunk = 1;
   try {
     while (sim.step_count() < final_step) {
       if ((opt.interrupt && *opt.interrupt) ||
@@ -215,22 +245,28 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
                                                  "`cgdem run --resume {}`",
                                                  sim.step_count(), opt.dir.string()));
       }
-      // Advance to the next step at which something is written or checked
-      // (advance() is faster over many steps than step() one at a time); the
-      // interrupt flag is polled at least every kPollWork particle-steps.
-      constexpr double kPollWork = 1e7;
+      // Advance to the next step at which something is written, or by a chunk
+      // of about kChunkSeconds of wall time (advance() is faster over many
+      // steps than step() one at a time, and bit for bit the same): the
+      // interrupt flag and the health are checked after every chunk, so a
+      // signal is answered and a blow-up caught within a fraction of a second.
       const std::uint64_t at = sim.step_count();
       std::uint64_t stop = std::min({final_step, row_step(), snapshot_step(), checkpoint_step()});
       if (opt.stop_after_steps > 0) stop = std::min(stop, start_step + opt.stop_after_steps);
-      stop = std::min(stop, at + static_cast<std::uint64_t>(std::max(1.0, kPollWork / n)));
+      stop = std::min(stop, at + chunk);
+      const auto t_chunk = Clock::now();
       sim.advance(std::max(stop, at + 1) - at);
+      const double took = std::chrono::duration<double>(Clock::now() - t_chunk).count();
+      const double per_step = took / static_cast<double>(std::max(stop, at + 1) - at);
+      chunk = static_cast<std::uint64_t>(
+          std::clamp(kChunkSeconds / std::max(per_step, 1e-12), 1.0, kMaxChunkWork / n));
+      sim.check_health();
       for (const auto& e : sim.take_breaks()) {
         breaks.append(break_row(e));
         ++d.n_breaks;
       }
       const bool last = sim.step_count() == final_step;
       if (sim.step_count() >= row_step() || last) {
-        sim.check_health();
         const Observables o = record_row();
         series.flush();
         breaks.flush();
@@ -303,6 +339,7 @@ RunSummary resume_compression(const RunOptions& opt) {
   const Sample sample = read_sample(opt.dir / "sample", c.material, c.bond);
   Simulation sim(sample, c);
   const DriverState d = read_checkpoint(opt.dir / "checkpoint.bin", sim);
+  check_driver_state(d, sim, c, opt.dir / "checkpoint.bin");
   AppendLog series, breaks;
   series.reopen(opt.dir / "series.csv", d.series_bytes);
   breaks.reopen(opt.dir / "breaks.csv", d.breaks_bytes);
