@@ -219,7 +219,7 @@ void add_analyze_command(CLI::App& app, int& status) {
     for (const auto& n : report.notes) fmt::print("  note: {}\n", n);
     fmt::print("  figures: {} {}\n", fig.status, fig.message);
     fmt::print("  {:.2f} s (data {:.2f} s) -> {}\n", t_all, t_data, (out / "summary.json").string());
-    status = fig.status == "failed" ? kFailure : kOk;
+    status = fig.status == "failed" ? kFigureError : kOk;
   });
 }
 

@@ -5,12 +5,16 @@
 #include <chrono>
 #include <filesystem>
 
+#include "cgdem/core/error.hpp"
 #include "cgdem/io/config.hpp"
+#include "cgdem/io/dir_lock.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
 #include "commands.hpp"
 
 namespace cgdem::cli {
+
+namespace fs = std::filesystem;
 
 void add_pack_command(CLI::App& app, int& status) {
   struct Options {
@@ -18,6 +22,7 @@ void add_pack_command(CLI::App& app, int& status) {
     std::string out;
     std::string from;
     double target_z = 0.0;
+    bool overwrite = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd = app.add_subcommand("pack", "Prepare a bonded cylindrical sample (docs/model.md section 5)");
@@ -27,11 +32,32 @@ void add_pack_command(CLI::App& app, int& status) {
                   "Read a user's packing (CSV x,y,z,diameter with a unit header) instead");
   cmd->add_option("--target-z", opts->target_z,
                   "Choose the bond cutoff that yields this mean number of bonds per particle");
+  cmd->add_flag("--overwrite", opts->overwrite, "Replace a sample already in --out");
   cmd->callback([opts, &status] {
     auto sets = opts->config.sets;
     if (!opts->from.empty()) sets.push_back("sample.from=" + opts->from);
-    if (opts->target_z > 0.0) sets.push_back(fmt::format("sample.target_z={}", opts->target_z));
+    if (opts->target_z != 0.0) {
+      if (!(opts->target_z > 0.0 && opts->target_z < 30.0)) {
+        throw ConfigError(fmt::format("--target-z {}: must be a number in (0, 30)", opts->target_z));
+      }
+      sets.push_back(fmt::format("sample.target_z={}", opts->target_z));
+    }
     const Config config = load_config(opts->config.file, sets);
+    const fs::path out = opts->out;
+    const DirectoryLock lock(out, "pack");
+    std::error_code ec;
+    for (const char* f : {"summary.json", "checkpoint.bin", "config.toml"}) {
+      if (fs::exists(out / f, ec)) {
+        throw InputError(fmt::format("--out {}: the directory holds a run ({} exists); a sample "
+                                     "goes into a directory of its own",
+                                     opts->out, f));
+      }
+    }
+    if (!opts->overwrite && fs::exists(out / "sample.json", ec)) {
+      throw InputError(fmt::format(
+          "--out {}: the directory already holds a sample; pass --overwrite to replace it",
+          opts->out));
+    }
     const auto t0 = std::chrono::steady_clock::now();
     const Sample sample = prepare_sample(config, [](const PackingProgress& p) {
       fmt::print(stderr, "\rpacking: phi {:.4f}  max overlap {:.2e}  {:.1f} s   ", p.phi,

@@ -64,7 +64,7 @@ void add_report_command(CLI::App& app, int& status) {
     for (const auto& n : r.notes) fmt::print("  note: {}\n", n);
     fmt::print("  figures: {}\n  -> {}\n", fig,
                (std::filesystem::path(o->dir) / "report" / "report.md").string());
-    status = kOk;
+    status = fig.starts_with("failed") ? kFigureError : kOk;
   });
 }
 

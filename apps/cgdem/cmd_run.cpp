@@ -4,8 +4,10 @@
 
 #include <csignal>
 #include <filesystem>
+#include <nlohmann/json.hpp>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/config.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
@@ -44,6 +46,18 @@ void print_summary(const RunSummary& s, const std::filesystem::path& dir) {
   if (s.status == "interrupted") fmt::print("{}\n", s.message);
 }
 
+/// Whether DIR holds a run that reached its end (completed or stopped).
+bool completed(const std::filesystem::path& dir) {
+  std::error_code ec;
+  if (!std::filesystem::exists(dir / "summary.json", ec)) return false;
+  const auto j = nlohmann::json::parse(read_file(dir / "summary.json"), nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("status") || !j["status"].is_string()) {
+    return false;
+  }
+  const std::string st = j["status"].get<std::string>();
+  return st == "completed" || st == "stopped";
+}
+
 }  // namespace
 
 void add_run_command(CLI::App& app, int& status) {
@@ -74,20 +88,24 @@ void add_run_command(CLI::App& app, int& status) {
     RunSummary s;
     if (!opts->resume.empty()) {
       ro.dir = opts->resume;
+      if (!opts->config.file.empty() || !opts->config.sets.empty() || !opts->sample.empty() ||
+          opts->overwrite) {
+        throw InputError(fmt::format(
+            "--resume {}: a resumed run keeps its own config.toml and sample; CONFIG, --set, "
+            "--sample and --overwrite are not allowed with it",
+            opts->resume));
+      }
+      if (completed(ro.dir)) {
+        fmt::print("run {} is already complete; nothing to resume\n", ro.dir.string());
+        status = kOk;
+        return;
+      }
       s = resume_compression(ro);
     } else {
       if (opts->out.empty()) throw CLI::RequiredError("--out (or --resume)");
       ro.dir = opts->out;
+      ro.replace = opts->overwrite;  // never replace a run by accident: it may be hours of work
       const Config config = load_config(opts->config.file, opts->config.sets);
-      // Never replace a run by accident: it may be hours of computing.
-      for (const char* f : {"summary.json", "checkpoint.bin", "series.csv"}) {
-        if (!opts->overwrite && std::filesystem::exists(ro.dir / f)) {
-          throw InputError(fmt::format(
-              "--out {}: the directory already holds a run ({} exists); continue it with "
-              "`cgdem run --resume {}`, or pass --overwrite to start again",
-              opts->out, f, opts->out));
-        }
-      }
       Sample sample;
       if (!opts->sample.empty()) {
         sample = read_sample(opts->sample, config.material, config.bond);
@@ -101,7 +119,7 @@ void add_run_command(CLI::App& app, int& status) {
       s = run_compression(config, sample, ro);
     }
     print_summary(s, ro.dir);
-    status = s.status == "interrupted" ? 130 : kOk;
+    status = s.status == "interrupted" ? kInterrupted : kOk;
   });
 }
 

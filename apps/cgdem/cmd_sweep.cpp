@@ -228,17 +228,18 @@ void add_sweep_command(CLI::App& app, int& status) {
       status = 130;
       return;
     }
+    std::string fig;
     if (!o->no_report) {
       const study::Report rep = study::build_report(out);
       study::ReportOptions opt;
       opt.figures = !o->no_figures;
       opt.python = o->python;
-      const std::string fig = study::write_report(out, rep, opt);
+      fig = study::write_report(out, rep, opt);
       fmt::print("report: xi = {:.4g} +- {:.2g}, alpha = {:.4g} +- {:.2g}; figures {} -> {}\n",
                  rep.modulus_fit.exponent, rep.modulus_fit.exponent_err, rep.peak_fit.exponent,
                  rep.peak_fit.exponent_err, fig, (out / "report" / "report.md").string());
     }
-    status = failed > 0 ? kFailure : kOk;
+    status = failed > 0 ? kFailure : fig.starts_with("failed") ? kFigureError : kOk;
   });
 }
 

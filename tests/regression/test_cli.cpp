@@ -10,28 +10,14 @@
 #include <string>
 
 #include "cgdem/io/atomic_file.hpp"
+#include "cli.hpp"
 #include "small_run.hpp"
 
 namespace cgdem {
 namespace {
 
-struct Result {
-  int status;
-  std::string err;
-  std::string out;
-};
-
-Result cgdem_cli(const std::string& args) {
-  // Names of this process: CTest runs the tests of this file in parallel.
-  const auto dir = std::filesystem::temp_directory_path();
-  const std::string tag = std::to_string(::getpid());
-  const auto out = dir / ("cgdem_cli_out_" + tag + ".txt");
-  const auto err = dir / ("cgdem_cli_err_" + tag + ".txt");
-  const std::string cmd =
-      std::string(CGDEM_BINARY) + " " + args + " >" + out.string() + " 2>" + err.string();
-  const int raw = std::system(cmd.c_str());
-  return {WIFEXITED(raw) ? WEXITSTATUS(raw) : -1, read_file(err), read_file(out)};
-}
+using Result = test::CliResult;
+using test::cgdem_cli;
 
 TEST(Cli, DefaultsPrintEveryKey) {
   const Result r = cgdem_cli("config --defaults");
@@ -108,9 +94,13 @@ TEST(Cli, RunWritesTheContract) {
   EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_0000.npy"));
   EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_0000.vtu"));
   EXPECT_TRUE(std::filesystem::exists(dir / "breaks.csv"));
-  // Resuming a completed run is an input error, not a crash.
-  std::filesystem::remove(dir / "checkpoint.bin");
-  EXPECT_EQ(cgdem_cli("run --resume " + dir.string()).status, 2);
+  // Resuming a completed run says so and rewrites nothing (its summary kept
+  // its rate; it was rewritten with a rate of 0).
+  const std::string summary = read_file(dir / "summary.json");
+  const Result resumed = cgdem_cli("run --resume " + dir.string());
+  EXPECT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_NE(resumed.out.find("already complete"), std::string::npos) << resumed.out;
+  EXPECT_EQ(read_file(dir / "summary.json"), summary);
   // A new run into a directory that holds one is refused, and the run is untouched.
   const std::string before = read_file(dir / "series.csv");
   const Result again = cgdem_cli("run --set sample.radius=2.5 --out " + dir.string());

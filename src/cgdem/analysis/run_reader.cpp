@@ -227,6 +227,10 @@ void read_snapshot_index(RunData& run) {
 
 RunData read_run(const fs::path& dir) {
   if (!fs::is_directory(dir)) throw InputError(dir.string() + " is not a run directory");
+  if (!fs::exists(dir / "series.csv")) {
+    throw InputError(dir.string() +
+                     " holds no run (no series.csv): give the --out directory of `cgdem run`");
+  }
   RunData run;
   run.dir = dir;
   if (fs::exists(dir / "config.toml")) {

@@ -20,6 +20,13 @@ class InputError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// Output that cannot be written: a full disk, a read-only or missing
+/// directory. The message names the path.
+class OutputError : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
 /// A simulation that cannot go on: unstable time step, blow-up.
 class SimulationError : public std::runtime_error {
  public:

@@ -14,7 +14,7 @@ void AppendLog::create(const std::filesystem::path& path, std::string_view heade
   if (file_) std::fclose(file_);
   path_ = path;
   file_ = std::fopen(path.c_str(), "wb");
-  if (!file_) throw InputError("cannot write " + path.string());
+  if (!file_) throw OutputError("cannot write " + path.string());
   length_ = 0;
   append(header);
   flush();
@@ -30,19 +30,19 @@ void AppendLog::reopen(const std::filesystem::path& path, std::uint64_t length) 
   }
   std::filesystem::resize_file(path, length);
   file_ = std::fopen(path.c_str(), "ab");
-  if (!file_) throw InputError("cannot append to " + path.string());
+  if (!file_) throw OutputError("cannot append to " + path.string());
   length_ = length;
 }
 
 void AppendLog::append(std::string_view text) {
   if (std::fwrite(text.data(), 1, text.size(), file_) != text.size()) {
-    throw InputError("cannot write " + path_.string() + " (disk full?)");
+    throw OutputError("cannot write " + path_.string() + " (disk full?)");
   }
   length_ += text.size();
 }
 
 void AppendLog::flush() {
-  if (file_ && std::fflush(file_) != 0) throw InputError("cannot write " + path_.string());
+  if (file_ && std::fflush(file_) != 0) throw OutputError("cannot write " + path_.string());
 }
 
 }  // namespace cgdem

@@ -13,17 +13,17 @@ namespace cgdem {
 void write_file_atomic(const std::filesystem::path& path, std::string_view content) {
   const std::filesystem::path tmp = path.string() + ".tmp";
   std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw InputError("cannot write " + tmp.string());
+  if (!f) throw OutputError("cannot write " + tmp.string());
   const bool ok = std::fwrite(content.data(), 1, content.size(), f) == content.size() &&
                   std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   std::fclose(f);
   if (!ok) {
     std::filesystem::remove(tmp);
-    throw InputError("cannot write " + tmp.string() + " (disk full?)");
+    throw OutputError("cannot write " + tmp.string() + " (disk full?)");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw InputError("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+  if (ec) throw OutputError("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -4,6 +4,9 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <array>
+#include <functional>
+#include <optional>
 #include <chrono>
 #include <cmath>
 #include <limits>
@@ -17,6 +20,7 @@
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/checkpoint.hpp"
 #include "cgdem/io/config.hpp"
+#include "cgdem/io/dir_lock.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/io/snapshot_io.hpp"
 #include "cgdem/sim/simulation.hpp"
@@ -137,7 +141,8 @@ constexpr double kStopWindow = 0.002;
 
 /// The run loop shared by a fresh and a resumed run.
 RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& series,
-                 AppendLog& breaks, const RunOptions& opt) {
+                 AppendLog& breaks, const RunOptions& opt,
+                 const std::function<void()>& after_checkpoint = {}) {
   const auto t_start = Clock::now();
   const std::filesystem::path snap_dir = opt.dir / "snapshots";
   const std::uint64_t start_step = sim.step_count();
@@ -181,6 +186,7 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     now.wall_seconds =
         d.wall_seconds + std::chrono::duration<double>(Clock::now() - t_start).count();
     write_checkpoint(opt.dir / "checkpoint.bin", sim, now);
+    if (after_checkpoint) after_checkpoint();
   };
   // The steps at which the next row, snapshot and checkpoint are due (none:
   // the largest step).
@@ -314,25 +320,94 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
 
 }  // namespace
 
+namespace {
+
+/// What a run directory holds besides its lock.
+constexpr std::array<const char*, 8> kRunEntries{"config.toml", "sample",         "series.csv",
+                                                  "breaks.csv",  "checkpoint.bin", "summary.json",
+                                                  "snapshots",   "analysis"};
+
+/// The old run of a directory, moved into DIR/.replaced while a new one
+/// starts: put back if the new run fails before its first checkpoint,
+/// deleted once it has one.
+class ReplacedRun {
+ public:
+  explicit ReplacedRun(const std::filesystem::path& dir) : dir_(dir), aside_(dir / ".replaced") {
+    std::filesystem::remove_all(aside_);
+    std::filesystem::create_directories(aside_);
+    for (const char* e : kRunEntries) {
+      if (std::filesystem::exists(dir_ / e)) std::filesystem::rename(dir_ / e, aside_ / e);
+    }
+  }
+  ~ReplacedRun() {
+    if (done_) return;
+    std::error_code ec;
+    for (const char* e : kRunEntries) {
+      if (!std::filesystem::exists(aside_ / e, ec)) continue;
+      std::filesystem::remove_all(dir_ / e, ec);
+      std::filesystem::rename(aside_ / e, dir_ / e, ec);
+    }
+    std::filesystem::remove_all(aside_, ec);
+  }
+  ReplacedRun(const ReplacedRun&) = delete;
+  ReplacedRun& operator=(const ReplacedRun&) = delete;
+  void commit() {
+    if (done_) return;
+    done_ = true;
+    std::error_code ec;
+    std::filesystem::remove_all(aside_, ec);
+  }
+
+ private:
+  std::filesystem::path dir_, aside_;
+  bool done_ = false;
+};
+
+}  // namespace
+
 RunSummary run_compression(const Config& c, const Sample& sample, const RunOptions& opt) {
+  const DirectoryLock lock(opt.dir, "run");
+  // A directory holds a run once it has a checkpoint or a summary: one that
+  // died before its first checkpoint has nothing to resume and is rerun.
+  for (const char* f : {"summary.json", "checkpoint.bin"}) {
+    if (!opt.replace && std::filesystem::exists(opt.dir / f)) {
+      throw InputError(fmt::format(
+          "{}: the directory already holds a run ({} exists); continue it with `cgdem run "
+          "--resume {}`, or pass --overwrite to start again",
+          opt.dir.string(), f, opt.dir.string()));
+    }
+  }
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
-  std::filesystem::create_directories(opt.dir);
-  std::filesystem::remove(opt.dir / "checkpoint.bin");
-  std::filesystem::remove(opt.dir / "summary.json");
-  std::filesystem::remove_all(opt.dir / "snapshots");
+  Simulation sim(sample, c);  // validates the time step and the sample before anything is moved
+  std::optional<ReplacedRun> old;
+  if (std::any_of(kRunEntries.begin(), kRunEntries.end(),
+                  [&](const char* e) { return std::filesystem::exists(opt.dir / e); })) {
+    old.emplace(opt.dir);
+  }
   write_file_atomic(opt.dir / "config.toml", resolved_toml(c));
   write_sample(opt.dir / "sample", sample, c);
-  Simulation sim(sample, c);
   AppendLog series, breaks;
   series.create(opt.dir / "series.csv",
                 file_preamble(c, "series") + series_columns() + std::string("\n"));
   breaks.create(opt.dir / "breaks.csv", file_preamble(c, "breaks") + kBreakColumns);
-  return drive(c, sim, DriverState{}, series, breaks, opt);
+  // An exception before the first checkpoint puts the old run back.
+  RunSummary s = drive(c, sim, DriverState{}, series, breaks, opt, [&] {
+    if (old) old->commit();
+  });
+  if (old) old->commit();
+  return s;
 }
 
 RunSummary resume_compression(const RunOptions& opt) {
+  if (!std::filesystem::exists(opt.dir / "config.toml")) {
+    throw InputError(opt.dir.string() + " holds no run (no config.toml)");
+  }
+  const DirectoryLock lock(opt.dir, "run");
   if (!std::filesystem::exists(opt.dir / "checkpoint.bin")) {
-    throw InputError((opt.dir / "checkpoint.bin").string() + " does not exist: nothing to resume");
+    throw InputError(fmt::format(
+        "{} does not exist: the run stopped before its first checkpoint; start it again with "
+        "`cgdem run --out {}`",
+        (opt.dir / "checkpoint.bin").string(), opt.dir.string()));
   }
   const Config c = load_config(opt.dir / "config.toml");
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);

@@ -36,6 +36,9 @@ struct RunOptions {
   std::function<void(const RunProgress&)> progress;       ///< may be empty
   const volatile std::sig_atomic_t* interrupt = nullptr;  ///< set by a signal: checkpoint and stop
   std::uint64_t stop_after_steps = 0;  ///< >0: checkpoint and stop after this many steps (tests)
+  /// Replace a run already in `dir` (`--overwrite`). The old run is moved
+  /// aside, and restored if the new one fails before its first checkpoint.
+  bool replace = false;
 };
 
 /// The outcome of a run (summary.json holds the same).

@@ -494,7 +494,9 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   const int code = rc == -1 ? -1 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 128);
   if (code == 0) return "written by " + script.string();
   if (code == 3) return "skipped: " + options.python + " has no numpy/matplotlib";
-  throw std::runtime_error(fmt::format("{} exited with status {}", script.string(), code));
+  return fmt::format("failed: {} exited with status {} (its messages are above); the data and "
+                     "report.md are written",
+                     script.string(), code);
 }
 
 }  // namespace cgdem::study

@@ -104,7 +104,8 @@ struct ReportOptions {
 };
 
 /// Writes `report` into dir/report/ and, if asked, runs the figure script.
-/// Returns a one-line account of the figures ("written ...", "skipped: ...").
+/// Returns a one-line account of the figures ("written ...", "skipped: ...",
+/// "failed: ..." when the script fails; the data are written in every case).
 std::string write_report(const std::filesystem::path& dir, const Report& report,
                          const ReportOptions& options);
 
