@@ -216,3 +216,43 @@ TEST(Faults, SigtermIsAnsweredWithinASecond) {
 
 }  // namespace
 }  // namespace cgdem
+
+namespace cgdem {
+namespace {
+
+TEST(Faults, MessagesNameTheKeyOrTheFileAtFault) {
+  const std::string out = " --out " + test::scratch("fault_messages").string();
+  struct Case {
+    std::string args;
+    const char* message;
+  };
+  const std::vector<Case> cases = {
+      // A directory as the configuration ran the defaults for minutes, exit 0.
+      {"run " + fs::temp_directory_path().string() + out, "a directory, not a configuration"},
+      // A huge cylinder packed without end.
+      {"pack --set sample.radius=1000" + out, "sample.radius: a cylinder of radius 1000"},
+      {"pack --set sample.phi=1e400" + out, "beyond the range of a double"},
+      {"pack --set sample.protocol=grw" + out, "one of \"compress-expand\", \"grow\""},
+      {"run " + std::string(CGDEM_SOURCE_DIR) + "/examples/study_phi.toml" + out,
+       "cgdem sweep FILE"},
+  };
+  for (const Case& c : cases) {
+    const auto r = cgdem_cli(c.args);
+    EXPECT_EQ(r.status, 2) << c.args;
+    EXPECT_NE(r.err.find(c.message), std::string::npos) << c.args << ": " << r.err;
+  }
+}
+
+TEST(Faults, ACutSnapshotIsLeftOutOfTheAnalysisWithANote) {
+  const fs::path dir = finished_run("fault_npy");
+  const fs::path snap = dir / "snapshots" / "snap_0001.npy";
+  const std::string bytes = read_file(snap);
+  write_file_atomic(snap, bytes.substr(0, bytes.size() / 2));
+  const auto r = cgdem_cli("analyze --no-figures " + dir.string());
+  EXPECT_EQ(r.status, 0) << r.err;  // was std::bad_alloc
+  EXPECT_NE(r.out.find("snap_0001.npy left out"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("truncated"), std::string::npos) << r.out;
+}
+
+}  // namespace
+}  // namespace cgdem

@@ -98,6 +98,10 @@ Quantity parse_quantity(std::string_view text) {
   const std::string_view s = trim(text);
   double value = 0.0;
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), value);
+  if (ec == std::errc::result_out_of_range) {
+    throw std::invalid_argument("'" + std::string(text) +
+                                "' is beyond the range of a double-precision number");
+  }
   if (ec != std::errc{} || end == s.data()) {
     throw std::invalid_argument("'" + std::string(text) + "' does not start with a number");
   }

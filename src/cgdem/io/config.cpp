@@ -369,7 +369,7 @@ double number_of(const KeySpec& s, const toml::node& n, const UnitSystem& units,
     try {
       q = parse_quantity(text);
     } catch (const std::invalid_argument& e) {
-      fail(o, s.key, fmt::format("bad unit: {}", e.what()));
+      fail(o, s.key, fmt::format("bad value: {}", e.what()));
     }
     if (q.dimension != s.dim) {
       fail(o, s.key,
@@ -468,6 +468,9 @@ void collect_table(const toml::table& root, std::string_view origin_name,
     const std::string section(sec.str());
     const auto line = node.source().begin.line;
     const Origin o{fmt::format("{}:{}", origin_name, line)};
+    if (section == "sweep") {
+      fail(o, section, "a study file (it has a [sweep] table): run it with `cgdem sweep FILE --out DIR`");
+    }
     if (!node.is_table()) {
       fail(o, section, "is not a known section (expected [units], [material], [bond], "
                        "[sample], [loading], [run] or [output])");
@@ -550,12 +553,22 @@ Config default_config() {
 
 Config load_config(const std::filesystem::path& path, const std::vector<std::string>& overrides) {
   if (path.empty()) return parse_config("", "defaults", overrides);
+  std::error_code ec;
+  if (std::filesystem::is_directory(path, ec)) {
+    throw ConfigError(fmt::format(
+        "{}: a directory, not a configuration file (continue a run with --resume DIR, or use the "
+        "sample of a directory with --sample DIR)",
+        path.string()));
+  }
   std::ifstream in(path);
   if (!in) throw ConfigError(fmt::format("{}: cannot open the configuration file", path.string()));
   std::stringstream ss;
   ss << in.rdbuf();
   return parse_config(ss.str(), path.string(), overrides);
 }
+
+/// The most beads a generated sample may have.
+constexpr double kMaxBeads = 2e7;
 
 void validate(const Config& c) {
   const Origin o{};
@@ -566,6 +579,14 @@ void validate(const Config& c) {
                      c.loading.clamp_depth, c.sample.height));
   }
   if (c.sample.radius < 1.0) fail(o, "sample.radius", "must be at least one bead diameter");
+  // About 1 kB of memory per bead: 2e7 beads fill a large workstation.
+  const double beads = c.sample.phi * 1.5 * c.sample.radius * c.sample.radius * c.sample.height;
+  if (c.sample.from.empty() && beads > kMaxBeads) {
+    fail(o, c.sample.radius > c.sample.height ? "sample.radius" : "sample.height",
+         fmt::format("a cylinder of radius {:g} D and height {:g} D holds about {:.3g} beads, more "
+                     "than the {:g} cgdem prepares",
+                     c.sample.radius, c.sample.height, beads, kMaxBeads));
+  }
   if (c.sample.from_origin.size() != 3) {
     fail(o, "sample.from_origin", "must hold three numbers: x, y, z");
   }

@@ -1,5 +1,6 @@
 #include "cgdem/io/snapshot_io.hpp"
 
+#include <charconv>
 #include <fmt/format.h>
 
 #include <cstring>
@@ -85,12 +86,27 @@ Snapshot read_snapshot_npy(const std::filesystem::path& path) {
   }
   const char* p = data.data() + 8;
   const auto hlen = get<std::uint16_t>(p);
+  if (10 + static_cast<std::size_t>(hlen) > data.size()) {
+    throw InputError(path.string() + ": truncated (the header is cut)");
+  }
   const std::string header(p, hlen);
   p += hlen;
   if (header.find(kDescr) == std::string::npos) {
     throw InputError(path.string() + ": not a cgdem snapshot (unexpected fields)");
   }
-  const std::size_t n = (data.size() - static_cast<std::size_t>(p - data.data())) / kRecord;
+  // The shape (n,) of the header must match the records that follow.
+  const std::size_t at = header.find("'shape': (");
+  std::size_t n = 0;
+  const char* digits = at == std::string::npos ? nullptr : header.data() + at + 10;
+  if (!digits || std::from_chars(digits, header.data() + header.size(), n).ec != std::errc{}) {
+    throw InputError(path.string() + ": the header has no shape");
+  }
+  const std::size_t body = data.size() - 10 - hlen;
+  if (body != n * kRecord) {
+    throw InputError(fmt::format("{}: {} bytes of records for a shape of {} particles: the file is "
+                                 "truncated or corrupted",
+                                 path.string(), body, n));
+  }
   Snapshot s;
   s.id.resize(n); s.position0.resize(n); s.position.resize(n); s.diameter.resize(n);
   s.bonds.resize(n); s.family.resize(n);
