@@ -13,6 +13,7 @@ option(CGDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(CGDEM_NATIVE "Optimise for the build machine (-march=native; no FMA contraction: -ffp-contract=off)" ON)
 option(CGDEM_BUILD_TESTS "Build the tests" ON)
 option(CGDEM_BUILD_BENCH "Build the benchmarks" ON)
+option(CGDEM_FUZZ "Build the libFuzzer harness of the input readers (clang)" OFF)
 
 find_package(OpenMP REQUIRED)
 find_package(fmt REQUIRED)
@@ -27,6 +28,11 @@ set(CGDEM_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wconversion -Wno-sign-conv
 # No contraction of a*b+c into FMA: GCC contracts by default even in ISO C++ mode, and then
 # the result of an inlined formula can depend on where it was inlined and on -march.
 set(CGDEM_FLAGS -fno-math-errno -fno-trapping-math -ffp-contract=off)
+if(CGDEM_FUZZ)
+  # The library is instrumented for coverage and AddressSanitizer; the harness adds the fuzzer.
+  list(APPEND CGDEM_FLAGS -fsanitize=fuzzer-no-link,address -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address)
+endif()
 if(CGDEM_SANITIZE)
   list(APPEND CGDEM_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -73,4 +79,7 @@ if(CGDEM_BUILD_TESTS)
 endif()
 if(CGDEM_BUILD_BENCH)
   add_subdirectory(bench)
+endif()
+if(CGDEM_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

@@ -15,3 +15,13 @@ foreach(tier unit scenario regression)
     gtest_discover_tests(cgdem_${tier}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${tier})
   endif()
 endforeach()
+
+# The Python tier: the tables, the package and the tutorial under Debian's
+# /usr/bin/python3 with python3-pytest (scripts/install-deps installs it).
+find_program(CGDEM_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(CGDEM_PYTHON3)
+  add_test(NAME python COMMAND ${CGDEM_PYTHON3} -m pytest -q -p no:cacheprovider
+                               ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python PROPERTIES LABELS python
+                       ENVIRONMENT "CGDEM_BINARY=$<TARGET_FILE:cgdem>;PYTHONDONTWRITEBYTECODE=1")
+endif()

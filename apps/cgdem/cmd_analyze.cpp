@@ -11,7 +11,6 @@
 #include <filesystem>
 #include <memory>
 #include <omp.h>
-#include <source_location>
 #include <string>
 #include <vector>
 
@@ -48,7 +47,7 @@ fs::path find_plot_script(const std::string& given) {
     candidates.push_back(d / ".." / "python" / "plot_analysis.py");
   }
   // apps/cgdem/cmd_analyze.cpp -> <source>/python/plot_analysis.py
-  const fs::path self = std::source_location::current().file_name();
+  const fs::path self = __FILE__;
   candidates.push_back(self.parent_path().parent_path().parent_path() / "python" / "plot_analysis.py");
   for (const auto& c : candidates) {
     if (fs::exists(c, ec)) return fs::weakly_canonical(c, ec);

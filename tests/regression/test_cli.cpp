@@ -84,13 +84,22 @@ TEST(Cli, RunWritesTheContract) {
                           "broken_bonds", "wall_seconds", "particle_steps_per_second", "threads"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
+  // Every table starts with its header line; its metadata is in NAME.meta.json.
   const std::string series = read_file(dir / "series.csv");
-  EXPECT_NE(
-      series.find("step,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,contacts,"
-                  "kinetic_energy"),
-      std::string::npos);
-  EXPECT_NE(series.find("# cgdem"), std::string::npos);
-  EXPECT_NE(series.find("seed 1"), std::string::npos);
+  EXPECT_EQ(series.rfind("step,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,"
+                         "contacts,kinetic_energy",
+                         0),
+            0u);
+  for (const char* f : {"series", "breaks", "sample/particles", "sample/bonds"}) {
+    EXPECT_NE(read_file(dir / (std::string(f) + ".csv")).front(), '#') << f;
+    const auto meta = nlohmann::json::parse(read_file(dir / (std::string(f) + ".meta.json")));
+    EXPECT_EQ(meta["program"], "cgdem") << f;
+    EXPECT_FALSE(meta["description"].empty()) << f;
+  }
+  const auto meta = nlohmann::json::parse(read_file(dir / "series.meta.json"));
+  EXPECT_EQ(meta["seed"], 1);
+  EXPECT_EQ(meta["config"]["sample"]["radius"], 2.5);
+  EXPECT_GT(meta["units"]["stress_mpa"].get<double>(), 0.0);
   EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_0000.npy"));
   EXPECT_TRUE(std::filesystem::exists(dir / "snapshots" / "snap_0000.vtu"));
   EXPECT_TRUE(std::filesystem::exists(dir / "breaks.csv"));

@@ -8,6 +8,7 @@
 #include <numbers>
 
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/csv_meta.hpp"
 #include "cgdem/version.hpp"
 
 namespace cgdem::analysis {
@@ -42,7 +43,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   fs::create_directories(out);
   std::vector<std::string> files;
   auto emit = [&](const std::string& name, const std::string& text) {
-    write_file_atomic(out / name, text);
+    write_csv_with_meta(out / name, text);  // the "# " preamble goes to NAME.meta.json
     files.push_back(name);
   };
   if (a.has_stress) {

@@ -182,7 +182,7 @@ void read_snapshot_index(RunData& run) {
     run.notes.push_back("snapshots/index.csv is missing: no snapshot analyses");
     return;
   }
-  // index,step,strain,file: the file column is text, so not parse_csv.
+  // index,step,strain,snapshot (file name; "file" in older runs): text, so not parse_csv.
   const std::string text = read_file(dir / "index.csv");
   std::size_t pos = 0;
   bool header = true;
@@ -196,7 +196,7 @@ void read_snapshot_index(RunData& run) {
       header = false;
       continue;
     }
-    // index,step,strain,file
+    // index,step,strain,snapshot
     std::vector<std::string_view> f;
     std::size_t p = 0;
     while (p <= line.size()) {

@@ -12,6 +12,7 @@
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/csv_meta.hpp"
 #include "cgdem/io/config.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/version.hpp"
@@ -78,8 +79,6 @@ void write_sample(const std::filesystem::path& dir, const Sample& s, const Confi
   const auto& p = s.particles;
   std::string csv;
   csv.reserve(p.size() * 96);
-  csv += fmt::format("# cgdem {} sample; scaled units (D = {} m); cylinder axis z, bottom z = 0\n",
-                     kVersion, config.units.length_m);
   csv += "id,x,y,z,diameter\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3& r = p.position[i];
@@ -87,15 +86,20 @@ void write_sample(const std::filesystem::path& dir, const Sample& s, const Confi
                        p.diameter[i]);
   }
   write_file_atomic(dir / "particles.csv", csv);
+  write_csv_meta(dir / "particles.csv",
+                 {fmt::format("cgdem sample: bead ids, centres and diameters in scaled units (D = "
+                              "{} m); cylinder axis z, bottom z = 0",
+                              config.units.length_m)});
 
   std::string bcsv;
   bcsv.reserve(s.bonds.size() * 40);
-  bcsv += "# cgdem bonds: particle ids (of particles.csv) and rest gap delta_0 in D\n";
   bcsv += "i,j,rest_gap\n";
   for (const auto& b : s.bonds) {
     bcsv += fmt::format("{},{},{:.17g}\n", p.id[b.i], p.id[b.j], b.rest_gap);
   }
   write_file_atomic(dir / "bonds.csv", bcsv);
+  write_csv_meta(dir / "bonds.csv",
+                 {"cgdem bonds: particle ids (of particles.csv) and rest gap delta_0 in D"});
 
   const SampleStats st = sample_stats(s);
   nlohmann::ordered_json j;

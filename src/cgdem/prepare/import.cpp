@@ -16,6 +16,7 @@
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/csv_meta.hpp"
 #include "cgdem/prepare/cylinder.hpp"
 
 namespace cgdem {
@@ -250,13 +251,13 @@ Particles read_packing_csv(const std::filesystem::path& path, const UnitSystem& 
 void write_packing_csv(const std::filesystem::path& path, const Particles& particles) {
   std::string csv;
   csv.reserve(particles.size() * 80 + 100);
-  csv += "# cgdem packing: bead centres and diameters in scaled units (D = 1)\n";
   csv += "x,y,z,diameter\n";
   for (std::size_t i = 0; i < particles.size(); ++i) {
     const Vec3& r = particles.position[i];
     csv += fmt::format("{:.17g},{:.17g},{:.17g},{:.17g}\n", r.x, r.y, r.z, particles.diameter[i]);
   }
   write_file_atomic(path, csv);
+  write_csv_meta(path, {"cgdem packing: bead centres and diameters in scaled units (D = 1)"});
 }
 
 Cylinder place_imported(Particles& particles, SelectRule rule) {

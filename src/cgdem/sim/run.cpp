@@ -20,6 +20,7 @@
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/checkpoint.hpp"
 #include "cgdem/io/config.hpp"
+#include "cgdem/io/csv_meta.hpp"
 #include "cgdem/io/dir_lock.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/io/snapshot_io.hpp"
@@ -43,24 +44,27 @@ std::uint64_t step_at_strain(const Simulation& sim, double eps) {
   return static_cast<std::uint64_t>(std::ceil(steps - 1e-9));
 }
 
-std::string commented(const std::string& text) {
-  std::string out;
-  std::istringstream in(text);
-  std::string line;
-  while (std::getline(in, line)) out += "# " + line + "\n";
-  return out;
-}
-
-std::string file_preamble(const Config& c, std::string_view what) {
+/// Writes the metadata of a run's CSV file (NAME.meta.json): what it holds,
+/// its units and the resolved configuration.
+void write_run_csv_meta(const std::filesystem::path& csv, const Config& c, std::string_view what) {
   const UnitSystem& u = c.units;
-  return fmt::format(
-             "# cgdem {} {}; seed {}\n"
-             "# units: scaled (D = {} m, m = {} kg, k = {} N/m): time in {:.6g} s, stress in "
-             "{:.6g} MPa, "
-             "energy in {:.6g} J; columns ending in _mpa or _s are SI\n",
-             kVersion, what, c.sample.seed, u.length_m, u.mass_kg, u.stiffness_n_per_m,
-             u.unit(Dimension::time), u.unit(Dimension::stress) / 1e6, u.unit(Dimension::energy)) +
-         commented(resolved_toml(c));
+  nlohmann::ordered_json extra;
+  extra["seed"] = c.sample.seed;
+  extra["units"] = {{"length_m", u.length_m},
+                    {"mass_kg", u.mass_kg},
+                    {"stiffness_n_per_m", u.stiffness_n_per_m},
+                    {"time_s", u.unit(Dimension::time)},
+                    {"stress_mpa", u.unit(Dimension::stress) / 1e6},
+                    {"energy_j", u.unit(Dimension::energy)}};
+  extra["config"] = nlohmann::ordered_json::parse(resolved_json(c));
+  write_csv_meta(csv,
+                 {fmt::format("cgdem {}; seed {}", what, c.sample.seed),
+                  fmt::format("units: scaled (D = {} m, m = {} kg, k = {} N/m): time in {:.6g} s, "
+                              "stress in {:.6g} MPa, energy in {:.6g} J; columns ending in _mpa or "
+                              "_s are SI",
+                              u.length_m, u.mass_kg, u.stiffness_n_per_m, u.unit(Dimension::time),
+                              u.unit(Dimension::stress) / 1e6, u.unit(Dimension::energy))},
+                 extra);
 }
 
 std::string series_row(const Observables& o, const Config& c) {
@@ -213,7 +217,7 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
     write_snapshot_npy(snap_dir / (stem + ".npy"), snap);
     if (c.output.vtk) write_snapshot_vtu(snap_dir / (stem + ".vtu"), snap);
     // index.csv is rewritten whole, from the snapshots written so far.
-    std::string index = "index,step,strain,file\n";
+    std::string index = "index,step,strain,snapshot\n";
     for (std::uint64_t k = 0; k <= d.next_snapshot; ++k) {
       const std::uint64_t at = step_at_strain(sim, snaps[k]);
       index += fmt::format("{},{},{:.10g},snap_{:04d}.npy\n", k, at,
@@ -323,9 +327,9 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
 namespace {
 
 /// What a run directory holds besides its lock.
-constexpr std::array<const char*, 8> kRunEntries{"config.toml", "sample",         "series.csv",
-                                                  "breaks.csv",  "checkpoint.bin", "summary.json",
-                                                  "snapshots",   "analysis"};
+constexpr std::array<const char*, 10> kRunEntries{
+    "config.toml",    "sample",       "series.csv", "series.meta.json", "breaks.csv",
+    "breaks.meta.json", "checkpoint.bin", "summary.json", "snapshots",      "analysis"};
 
 /// The old run of a directory, moved into DIR/.replaced while a new one
 /// starts: put back if the new run fails before its first checkpoint,
@@ -387,9 +391,10 @@ RunSummary run_compression(const Config& c, const Sample& sample, const RunOptio
   write_file_atomic(opt.dir / "config.toml", resolved_toml(c));
   write_sample(opt.dir / "sample", sample, c);
   AppendLog series, breaks;
-  series.create(opt.dir / "series.csv",
-                file_preamble(c, "series") + series_columns() + std::string("\n"));
-  breaks.create(opt.dir / "breaks.csv", file_preamble(c, "breaks") + kBreakColumns);
+  series.create(opt.dir / "series.csv", series_columns() + std::string("\n"));
+  breaks.create(opt.dir / "breaks.csv", kBreakColumns);
+  write_run_csv_meta(opt.dir / "series.csv", c, "series: one row per output interval");
+  write_run_csv_meta(opt.dir / "breaks.csv", c, "breaks: one row per broken bond");
   // An exception before the first checkpoint puts the old run back.
   RunSummary s = drive(c, sim, DriverState{}, series, breaks, opt, [&] {
     if (old) old->commit();

@@ -10,7 +10,6 @@
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <optional>
-#include <source_location>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
@@ -119,7 +118,7 @@ fs::path find_script(const fs::path& given) {
     candidates.push_back(d / ".." / "python" / "plot_report.py");
   }
   // src/cgdem/study/report.cpp -> <source>/python/plot_report.py
-  const fs::path self = std::source_location::current().file_name();
+  const fs::path self = __FILE__;
   candidates.push_back(self.parent_path().parent_path().parent_path().parent_path() / "python" /
                        "plot_report.py");
   for (const auto& c : candidates) {
