@@ -256,3 +256,29 @@ TEST(Faults, ACutSnapshotIsLeftOutOfTheAnalysisWithANote) {
 
 }  // namespace
 }  // namespace cgdem
+
+namespace cgdem {
+namespace {
+
+TEST(Faults, ASweepDoesNotAdoptARunItDidNotStart) {
+  const fs::path dir = test::scratch("fault_sweep_adopt");
+  const std::string study = std::string(CGDEM_SOURCE_DIR) + "/examples/study_small.toml";
+  ASSERT_EQ(cgdem_cli("sweep " + study + " --no-report --out " + dir.string()).status, 0);
+  // As if the case had been run by hand with the same configuration (and
+  // perhaps another sample): no marks of the sweep.
+  const fs::path c = dir / "cases" / "phi0.45_seed1";
+  fs::remove(c / "case.json");
+  fs::remove(c / "progress.json");
+  const auto r = cgdem_cli("sweep " + study + " --no-report --out " + dir.string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("did not start"), std::string::npos) << r.err;
+}
+
+TEST(Faults, AnOutputThatCannotBeWrittenHasItsOwnExitStatus) {
+  const auto r = cgdem_cli("run " + kSmall + "--out /proc/cgdem_cannot_write");
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find("output error"), std::string::npos) << r.err;
+}
+
+}  // namespace
+}  // namespace cgdem

@@ -199,6 +199,14 @@ CaseOutcome run_case(const Study& study, const StudyCase& c, const fs::path& out
   fs::create_directories(dir);
   omp_set_num_threads(o.threads);  // this thread's runs (run.threads > 0 in the study wins)
 
+  // A run the sweep did not start (no progress.json of its own) is not adopted:
+  // it may come from another sample, even with the same configuration.
+  if (!fs::exists(dir / "progress.json", ec) &&
+      (fs::exists(dir / "summary.json", ec) || fs::exists(dir / "checkpoint.bin", ec))) {
+    throw InputError(fmt::format(
+        "{} holds a run that this sweep did not start; remove it to compute case {} here",
+        dir.string(), c.name));
+  }
   std::string run_status;
   if (const auto s = read_json(dir / "summary.json")) run_status = s->value("status", "");
   if (run_status == "failed") {
