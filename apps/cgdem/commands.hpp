@@ -37,5 +37,6 @@ void add_bench_command(CLI::App& app, int& status);
 void add_analyze_command(CLI::App& app, int& status);
 void add_sweep_command(CLI::App& app, int& status);
 void add_report_command(CLI::App& app, int& status);
+void add_export_command(CLI::App& app, int& status);
 
 }  // namespace cgdem::cli

@@ -27,6 +27,7 @@ int main(int argc, char** argv) {
   cgdem::cli::add_analyze_command(app, status);
   cgdem::cli::add_sweep_command(app, status);
   cgdem::cli::add_report_command(app, status);
+  cgdem::cli::add_export_command(app, status);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

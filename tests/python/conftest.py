@@ -9,9 +9,9 @@ import pytest
 BINARY = os.environ.get("CGDEM_BINARY", str(pathlib.Path(__file__).parents[2] / "build" / "cgdem"))
 
 SMALL = [
-    "--set", "sample.radius=2.5", "--set", "sample.height=6", "--set", "loading.clamp_depth=1",
-    "--set", "loading.velocity=1e-3", "--set", "loading.final_strain=0.01",
-    "--set", "output.snapshots=[0.0, 0.005, 0.01]", "--set", "run.threads=1",
+    "--set", "sample.radius=3", "--set", "sample.height=6",
+    "--set", "loading.velocity=1e-3", "--set", "loading.final_strain=0.03",
+    "--set", "output.snapshots=[0.0, 0.005, 0.03]", "--set", "run.threads=1",
 ]
 
 

@@ -40,7 +40,7 @@ def test_series_values_and_metadata(run_dir):
 
     s = np.genfromtxt(run_dir / "series.csv", names=True, delimiter=",")
     assert s["strain"][0] == 0.0
-    assert s["strain"][-1] == pytest.approx(0.01, rel=1e-3)  # the last step passes it
+    assert s["strain"][-1] == pytest.approx(0.03, rel=1e-3)  # the last step passes it
     meta = json.loads((run_dir / "series.meta.json").read_text())
     # stress_mpa is stress times the unit of stress the metadata states.
     np.testing.assert_allclose(s["stress_mpa"], s["stress"] * meta["units"]["stress_mpa"], rtol=1e-8)

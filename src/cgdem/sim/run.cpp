@@ -113,6 +113,35 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s, const 
   write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
 }
 
+/// Writes the VTU files of one snapshot: the particles with their dynamic
+/// state, the intact bonds, and the breaks so far (read back from breaks.csv,
+/// flushed before every snapshot).
+void write_snapshot_vtk(const std::filesystem::path& snap_dir, const std::string& stem,
+                        const Simulation& sim, const std::filesystem::path& breaks_csv) {
+  const Particles& p = sim.particles();
+  Snapshot snap = make_snapshot(p, sim.bonds_per_particle(), sim.step_count(), sim.strain());
+  snap.velocity = p.velocity;
+  snap.omega = p.omega;
+  snap.force = p.force;
+  snap.torque = p.torque;
+  write_particles_vtu(snap_dir / (stem + ".vtu"), snap);
+  BondSnapshot b;
+  for (const Bond& bd : sim.bonds()) {
+    if (!bd.intact) continue;
+    const double gap = norm(p.position[bd.j] - p.position[bd.i]) -
+                       0.5 * (p.diameter[bd.i] + p.diameter[bd.j]);
+    const double dr = gap - bd.rest_gap;
+    b.i.push_back(bd.i);
+    b.j.push_back(bd.j);
+    b.rest_gap.push_back(bd.rest_gap);
+    b.stretch.push_back(dr);
+    b.energy_fraction.push_back((dr * dr + dot(bd.s_b, bd.s_b) / 12.0) /
+                                sim.griffith().threshold(bd.length));
+  }
+  write_bonds_vtu(snap_dir / (stem + "_bonds.vtu"), snap, b);
+  write_breaks_vtu(snap_dir / (stem + "_breaks.vtu"), read_break_points(breaks_csv));
+}
+
 /// Throws InputError unless the writers' state of a checkpoint is the one a
 /// run of `c` has at the checkpoint's step (a checkpoint of another run, or
 /// one edited and re-hashed, is refused).
@@ -211,19 +240,32 @@ RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& ser
   };
   auto snapshot_due = [&] { return sim.step_count() >= snapshot_step(); };
   auto write_snapshot = [&] {
+    breaks.flush();  // the breaks file of the snapshot reads it back
     const Snapshot snap =
         make_snapshot(sim.particles(), sim.bonds_per_particle(), sim.step_count(), sim.strain());
     const std::string stem = fmt::format("snap_{:04d}", d.next_snapshot);
     write_snapshot_npy(snap_dir / (stem + ".npy"), snap);
-    if (c.output.vtk) write_snapshot_vtu(snap_dir / (stem + ".vtu"), snap);
-    // index.csv is rewritten whole, from the snapshots written so far.
+    if (c.output.vtk) write_snapshot_vtk(snap_dir, stem, sim, opt.dir / "breaks.csv");
+    // index.csv and the .pvd collections are rewritten whole, from the
+    // snapshots written so far.
     std::string index = "index,step,strain,snapshot\n";
+    std::vector<double> strains;
+    std::vector<std::string> particles, bonds, broken;
     for (std::uint64_t k = 0; k <= d.next_snapshot; ++k) {
       const std::uint64_t at = step_at_strain(sim, snaps[k]);
-      index += fmt::format("{},{},{:.10g},snap_{:04d}.npy\n", k, at,
-                           sim.loading().strain(static_cast<double>(at) * sim.dt()), k);
+      const double strain = sim.loading().strain(static_cast<double>(at) * sim.dt());
+      index += fmt::format("{},{},{:.10g},snap_{:04d}.npy\n", k, at, strain, k);
+      strains.push_back(strain);
+      particles.push_back(fmt::format("snap_{:04d}.vtu", k));
+      bonds.push_back(fmt::format("snap_{:04d}_bonds.vtu", k));
+      broken.push_back(fmt::format("snap_{:04d}_breaks.vtu", k));
     }
     write_file_atomic(snap_dir / "index.csv", index);
+    if (c.output.vtk) {
+      write_pvd(snap_dir / "particles.pvd", strains, particles);
+      write_pvd(snap_dir / "bonds.pvd", strains, bonds);
+      write_pvd(snap_dir / "breaks.pvd", strains, broken);
+    }
     ++d.next_snapshot;
   };
   auto record_row = [&] {
