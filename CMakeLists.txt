@@ -13,6 +13,7 @@ option(CGDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitize
 option(CGDEM_NATIVE "Optimise for the build machine (-march=native; no FMA contraction: -ffp-contract=off)" ON)
 option(CGDEM_BUILD_TESTS "Build the tests" ON)
 option(CGDEM_BUILD_BENCH "Build the benchmarks" ON)
+option(CGDEM_PYTHON "Build the Python package (pybind11, for /usr/bin/python3)" ON)
 option(CGDEM_FUZZ "Build the libFuzzer harness of the input readers (clang)" OFF)
 
 find_package(OpenMP REQUIRED)
@@ -46,6 +47,8 @@ file(GLOB_RECURSE CGDEM_CORE_SOURCES CONFIGURE_DEPENDS src/cgdem/*.cpp)
 # The MPI part of `cgdem sweep` (study/mpi_*.cpp) is built only with MPI, below.
 list(FILTER CGDEM_CORE_SOURCES EXCLUDE REGEX "/study/mpi_[^/]*\\.cpp$")
 add_library(cgdem_core STATIC ${CGDEM_CORE_SOURCES})
+# Position-independent: the Python module links the same library.
+set_target_properties(cgdem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_include_directories(cgdem_core PUBLIC src)
 target_include_directories(cgdem_core SYSTEM PRIVATE ${VORO_INCLUDE})
 target_compile_options(cgdem_core PRIVATE ${CGDEM_WARNINGS} ${CGDEM_FLAGS})
@@ -73,6 +76,11 @@ if(CGDEM_MPI)
   target_compile_definitions(cgdem PRIVATE CGDEM_HAVE_MPI=1)
 endif()
 
+# cmake --install: the program, and its figure scripts where it looks for them.
+install(TARGETS cgdem RUNTIME DESTINATION bin)
+install(FILES python/plot_analysis.py python/plot_report.py python/render_snapshot.py
+              python/sample_table.py DESTINATION share/cgdem)
+
 if(CGDEM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
@@ -82,4 +90,7 @@ if(CGDEM_BUILD_BENCH)
 endif()
 if(CGDEM_FUZZ)
   add_subdirectory(tests/fuzz)
+endif()
+if(CGDEM_PYTHON)
+  add_subdirectory(python)
 endif()

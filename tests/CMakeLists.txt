@@ -23,5 +23,5 @@ if(CGDEM_PYTHON3)
   add_test(NAME python COMMAND ${CGDEM_PYTHON3} -m pytest -q -p no:cacheprovider
                                ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python PROPERTIES LABELS python
-                       ENVIRONMENT "CGDEM_BINARY=$<TARGET_FILE:cgdem>;PYTHONDONTWRITEBYTECODE=1")
+                       ENVIRONMENT "CGDEM_BINARY=$<TARGET_FILE:cgdem>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()

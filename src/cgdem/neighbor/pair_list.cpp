@@ -68,9 +68,9 @@ struct CellGrid {
     cell_of.resize(n);
     // The cell index along one axis, clamped to [0, cells - 1] in floating
     // point first (a far or non-finite coordinate never overflows the cast).
-    const auto cell = [this](double x, double x0, int cells) {
+    const auto cell = [this](double x, double x0, int n_cells) {
       const double c = (x - x0) * inv_size;
-      return c >= 1.0 ? std::min(cells - 1, static_cast<int>(std::min(c, 1e9))) : 0;
+      return c >= 1.0 ? std::min(n_cells - 1, static_cast<int>(std::min(c, 1e9))) : 0;
     };
     for (std::size_t i = 0; i < n; ++i) {
       const Vec3& r = p.position[i];

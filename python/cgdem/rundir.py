@@ -1,0 +1,72 @@
+"""A run directory (finished or running) as numpy arrays."""
+
+import json
+import pathlib
+
+import numpy as np
+
+
+def read_table(path):
+    """A cgdem CSV table as a numpy structured array (header line first)."""
+    return np.atleast_1d(np.genfromtxt(path, names=True, delimiter=",", dtype=None,
+                                       encoding=None))
+
+
+class Run:
+    """The outputs of `cgdem run --out DIR` (and of `cgdem analyze DIR`).
+
+    Attributes are read when first used, so a running run can be looked at:
+    `series` and `breaks` (structured arrays, the columns of series.csv and
+    breaks.csv), `summary` and `config` (dicts), `analysis` (the analysis
+    summary, or None before `cgdem analyze`), `snapshots` (index.csv), and
+    `snapshot(k)` (the k-th .npy snapshot).
+    """
+
+    def __init__(self, path):
+        self.path = pathlib.Path(path)
+        if not (self.path / "series.csv").exists():
+            raise FileNotFoundError(f"{self.path} holds no run (no series.csv)")
+
+    def __repr__(self):
+        return f"cgdem.Run({str(self.path)!r})"
+
+    @property
+    def series(self):
+        return read_table(self.path / "series.csv")
+
+    @property
+    def breaks(self):
+        return read_table(self.path / "breaks.csv")
+
+    @property
+    def summary(self):
+        """summary.json (None while the run has not stopped yet)."""
+        f = self.path / "summary.json"
+        return json.loads(f.read_text()) if f.exists() else None
+
+    @property
+    def config(self):
+        """The resolved configuration (from series.meta.json)."""
+        return json.loads((self.path / "series.meta.json").read_text())["config"]
+
+    @property
+    def units(self):
+        """The scaled units in SI (length_m, time_s, stress_mpa, ...)."""
+        return json.loads((self.path / "series.meta.json").read_text())["units"]
+
+    @property
+    def analysis(self):
+        f = self.path / "analysis" / "summary.json"
+        return json.loads(f.read_text()) if f.exists() else None
+
+    def analysis_table(self, name):
+        """An analysis table, e.g. 'stress_strain', 'activity', 'entropy'."""
+        return read_table(self.path / "analysis" / f"{name}.csv")
+
+    @property
+    def snapshots(self):
+        return read_table(self.path / "snapshots" / "index.csv")
+
+    def snapshot(self, k):
+        """Snapshot k as a structured array (id, x0, y0, z0, x, y, z, diameter, bonds, family)."""
+        return np.load(self.path / "snapshots" / f"snap_{k:04d}.npy")
