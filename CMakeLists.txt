@@ -43,9 +43,44 @@ if(CGDEM_NATIVE)
 endif()
 
 # The library: physics, state, preparation, analysis, I/O. No CLI inside.
-file(GLOB_RECURSE CGDEM_CORE_SOURCES CONFIGURE_DEPENDS src/cgdem/*.cpp)
-# The MPI part of `cgdem sweep` (study/mpi_*.cpp) is built only with MPI, below.
-list(FILTER CGDEM_CORE_SOURCES EXCLUDE REGEX "/study/mpi_[^/]*\\.cpp$")
+# Listed, not globbed: a new file is a deliberate edit here. The MPI part of
+# `cgdem sweep` (study/mpi_sweep.cpp) is built only with MPI, below.
+set(CGDEM_CORE_SOURCES
+  src/cgdem/analysis/activity.cpp
+  src/cgdem/analysis/analysis_writer.cpp
+  src/cgdem/analysis/analyze_run.cpp
+  src/cgdem/analysis/correlation.cpp
+  src/cgdem/analysis/entropy.cpp
+  src/cgdem/analysis/export.cpp
+  src/cgdem/analysis/failure_mode.cpp
+  src/cgdem/analysis/modulus.cpp
+  src/cgdem/analysis/profiles.cpp
+  src/cgdem/analysis/run_reader.cpp
+  src/cgdem/analysis/voronoi.cpp
+  src/cgdem/core/units.cpp
+  src/cgdem/io/append_log.cpp
+  src/cgdem/io/atomic_file.cpp
+  src/cgdem/io/checkpoint.cpp
+  src/cgdem/io/config.cpp
+  src/cgdem/io/csv_meta.cpp
+  src/cgdem/io/dir_lock.cpp
+  src/cgdem/io/sample_io.cpp
+  src/cgdem/io/snapshot_io.cpp
+  src/cgdem/neighbor/pair_list.cpp
+  src/cgdem/prepare/bonding.cpp
+  src/cgdem/prepare/cylinder.cpp
+  src/cgdem/prepare/import.cpp
+  src/cgdem/prepare/packing.cpp
+  src/cgdem/prepare/prepare_sample.cpp
+  src/cgdem/sim/finish_pass.cpp
+  src/cgdem/sim/pair_kernel.cpp
+  src/cgdem/sim/run.cpp
+  src/cgdem/sim/simulation.cpp
+  src/cgdem/study/power_law.cpp
+  src/cgdem/study/report.cpp
+  src/cgdem/study/study.cpp
+  src/cgdem/study/sweep.cpp
+)
 add_library(cgdem_core STATIC ${CGDEM_CORE_SOURCES})
 # Position-independent: the Python module links the same library.
 set_target_properties(cgdem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -58,7 +93,17 @@ target_link_libraries(cgdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus
                                         nlohmann_json::nlohmann_json PRIVATE ${VORO_LIB})
 
 # The command-line front end.
-file(GLOB CGDEM_APP_SOURCES CONFIGURE_DEPENDS apps/cgdem/*.cpp)
+set(CGDEM_APP_SOURCES
+  apps/cgdem/cmd_analyze.cpp
+  apps/cgdem/cmd_bench.cpp
+  apps/cgdem/cmd_config.cpp
+  apps/cgdem/cmd_export.cpp
+  apps/cgdem/cmd_pack.cpp
+  apps/cgdem/cmd_report.cpp
+  apps/cgdem/cmd_run.cpp
+  apps/cgdem/cmd_sweep.cpp
+  apps/cgdem/main.cpp
+)
 add_executable(cgdem ${CGDEM_APP_SOURCES})
 target_compile_options(cgdem PRIVATE ${CGDEM_WARNINGS})
 target_link_libraries(cgdem PRIVATE cgdem_core CLI11::CLI11)

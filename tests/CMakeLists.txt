@@ -1,19 +1,60 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
-# One executable per tier of the test pyramid; every .cpp of a tier is a file of laws or cases.
+# One executable per tier of the test pyramid; every file of a tier is a file of laws or cases.
+set(CGDEM_UNIT_TESTS
+  unit/test_analysis_correlation.cpp
+  unit/test_analysis_entropy.cpp
+  unit/test_analysis_failure_mode.cpp
+  unit/test_analysis_modulus.cpp
+  unit/test_analysis_run_reader.cpp
+  unit/test_analysis_voronoi.cpp
+  unit/test_bonding.cpp
+  unit/test_config.cpp
+  unit/test_finish_pass.cpp
+  unit/test_import.cpp
+  unit/test_law_bond.cpp
+  unit/test_law_contact.cpp
+  unit/test_law_griffith.cpp
+  unit/test_law_pair.cpp
+  unit/test_law_tangent_plane.cpp
+  unit/test_packing.cpp
+  unit/test_pair_kernel.cpp
+  unit/test_pair_list.cpp
+  unit/test_sample_structure.cpp
+  unit/test_study_parse.cpp
+  unit/test_study_power_law.cpp
+)
+set(CGDEM_SCENARIO_TESTS
+  scenario/test_bond_break.cpp
+  scenario/test_collision.cpp
+  scenario/test_cubic_lattice.cpp
+  scenario/test_energy_bounded.cpp
+  scenario/test_sliding_contact.cpp
+  scenario/test_two_beads.cpp
+)
+set(CGDEM_REGRESSION_TESTS
+  regression/test_blowup.cpp
+  regression/test_cli.cpp
+  regression/test_consistency.cpp
+  regression/test_faults.cpp
+  regression/test_fuzz.cpp
+  regression/test_regression.cpp
+  regression/test_sample_structure.cpp
+  regression/test_stop_rule.cpp
+  regression/test_sweep.cpp
+  regression/test_timestep.cpp
+)
 foreach(tier unit scenario regression)
-  file(GLOB TIER_SOURCES CONFIGURE_DEPENDS ${tier}/*.cpp)
-  if(TIER_SOURCES)
-    add_executable(cgdem_${tier}_tests ${TIER_SOURCES})
-    target_include_directories(cgdem_${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_options(cgdem_${tier}_tests PRIVATE ${CGDEM_WARNINGS})
-    target_compile_definitions(cgdem_${tier}_tests PRIVATE
-      CGDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CGDEM_BINARY="$<TARGET_FILE:cgdem>")
-    target_link_libraries(cgdem_${tier}_tests PRIVATE cgdem_core GTest::gtest_main)
-    add_dependencies(cgdem_${tier}_tests cgdem)
-    gtest_discover_tests(cgdem_${tier}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${tier})
-  endif()
+  string(TOUPPER ${tier} TIER)
+  add_executable(cgdem_${tier}_tests ${CGDEM_${TIER}_TESTS})
+  target_include_directories(cgdem_${tier}_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+  target_compile_options(cgdem_${tier}_tests PRIVATE ${CGDEM_WARNINGS})
+  target_compile_definitions(cgdem_${tier}_tests PRIVATE
+    CGDEM_SOURCE_DIR="${PROJECT_SOURCE_DIR}" CGDEM_BINARY="$<TARGET_FILE:cgdem>")
+  target_link_libraries(cgdem_${tier}_tests PRIVATE cgdem_core GTest::gtest_main)
+  add_dependencies(cgdem_${tier}_tests cgdem)
+  gtest_discover_tests(cgdem_${tier}_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS ${tier})
 endforeach()
 
 # The Python tier: the tables, the package and the tutorial under Debian's
