@@ -24,7 +24,8 @@ PairInteraction law() {
 
 void BM_BondStep(benchmark::State& state) {
   const PairInteraction pi = law();
-  PairKinematics k{{1.03, 0.01, 0.0}, {0, 0, 0}, {1e-4, 2e-5, 0}, {0, 0, 0}, {0, 0, 1e-4}, {0, 0, 0}, 1.0, 1.0};
+  PairKinematics k{
+      {1.03, 0.01, 0.0}, {0, 0, 0}, {1e-4, 2e-5, 0}, {0, 0, 0}, {0, 0, 1e-4}, {0, 0, 0}, 1.0, 1.0};
   BondState b{0.02, 1e-2, {0, 1e-4, 0}, true};
   Vec3 s_c{};
   for (auto _ : state) {
@@ -37,7 +38,8 @@ BENCHMARK(BM_BondStep);
 
 void BM_ContactStep(benchmark::State& state) {
   const PairInteraction pi = law();
-  PairKinematics k{{0.999, 0.01, 0.0}, {0, 0, 0}, {1e-4, 2e-3, 0}, {0, 0, 0}, {0, 0, 1e-4}, {0, 0, 0}, 1.0, 1.0};
+  PairKinematics k{
+      {0.999, 0.01, 0.0}, {0, 0, 0}, {1e-4, 2e-3, 0}, {0, 0, 0}, {0, 0, 1e-4}, {0, 0, 0}, 1.0, 1.0};
   Vec3 s_c{0, 1e-4, 0};
   for (auto _ : state) {
     benchmark::DoNotOptimize(k);

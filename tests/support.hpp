@@ -13,9 +13,9 @@ namespace cgdem::test {
                                                      double abs_floor = 0.0) {
   const double tol = std::max(rel * std::abs(expected), abs_floor);
   if (std::abs(actual - expected) <= tol) return ::testing::AssertionSuccess();
-  return ::testing::AssertionFailure() << "actual " << actual << " vs expected " << expected
-                                       << " (|diff| " << std::abs(actual - expected)
-                                       << " > tol " << tol << ")";
+  return ::testing::AssertionFailure()
+         << "actual " << actual << " vs expected " << expected << " (|diff| "
+         << std::abs(actual - expected) << " > tol " << tol << ")";
 }
 
 }  // namespace cgdem::test

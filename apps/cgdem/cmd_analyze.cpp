@@ -2,6 +2,7 @@
 /// as DIR/analysis/summary.json, CSV files and figures (python/plot_analysis.py).
 
 #include <fmt/core.h>
+#include <omp.h>
 #include <sys/wait.h>
 
 #include <algorithm>
@@ -10,7 +11,6 @@
 #include <cstdlib>
 #include <filesystem>
 #include <memory>
-#include <omp.h>
 #include <string>
 #include <vector>
 
@@ -48,14 +48,16 @@ fs::path find_plot_script(const std::string& given) {
   }
   // apps/cgdem/cmd_analyze.cpp -> <source>/python/plot_analysis.py
   const fs::path self = __FILE__;
-  candidates.push_back(self.parent_path().parent_path().parent_path() / "python" / "plot_analysis.py");
+  candidates.push_back(self.parent_path().parent_path().parent_path() / "python" /
+                       "plot_analysis.py");
   for (const auto& c : candidates) {
     if (fs::exists(c, ec)) return fs::weakly_canonical(c, ec);
   }
   return {};
 }
 
-analysis::FigureStatus make_figures(const fs::path& out, const std::string& python, const std::string& script_opt) {
+analysis::FigureStatus make_figures(const fs::path& out, const std::string& python,
+                                    const std::string& script_opt) {
   analysis::FigureStatus f;
   const fs::path script = find_plot_script(script_opt);
   if (script.empty()) {
@@ -68,7 +70,8 @@ analysis::FigureStatus make_figures(const fs::path& out, const std::string& pyth
     f.message = python + " not found: figures skipped (the data files are complete)";
     return f;
   }
-  const std::string cmd = shell_quote(python) + " " + shell_quote(script.string()) + " " + shell_quote(out.string());
+  const std::string cmd =
+      shell_quote(python) + " " + shell_quote(script.string()) + " " + shell_quote(out.string());
   std::fflush(stdout);
   const int rc = std::system(cmd.c_str());
   const int code = rc == -1 ? -1 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 128);
@@ -114,50 +117,77 @@ void add_analyze_command(CLI::App& app, int& status) {
     int threads = 0;
   };
   auto o = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("analyze", "Measure a run: modulus, peak, activity, entropy, local packing, "
-                                            "profiles, damage correlation, failure mode (docs/model.md section 7)");
-  cmd->add_option("dir", o->dir, "Run directory of `cgdem run`")->required()->check(CLI::ExistingDirectory);
-  cmd->add_option("--fit-range", o->fit_range, "Strain window a,b of the modulus fit (default: automatic, 10 % "
-                                               "to 50 % of the peak stress before the peak)")
-      ->delimiter(',')->expected(2);
+  auto* cmd =
+      app.add_subcommand("analyze",
+                         "Measure a run: modulus, peak, activity, entropy, local packing, "
+                         "profiles, damage correlation, failure mode (docs/model.md section 7)");
+  cmd->add_option("dir", o->dir, "Run directory of `cgdem run`")
+      ->required()
+      ->check(CLI::ExistingDirectory);
+  cmd->add_option("--fit-range", o->fit_range,
+                  "Strain window a,b of the modulus fit (default: automatic, 10 % "
+                  "to 50 % of the peak stress before the peak)")
+      ->delimiter(',')
+      ->expected(2);
   cmd->add_option("--activity-step", o->activity_step, "Strain step of the microcrack activity")
-      ->capture_default_str()->check(CLI::PositiveNumber);
-  cmd->add_option("--windows", o->windows, "Strain windows of the entropy")->capture_default_str()
+      ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--cells", o->cells, "Entropy cells nx,ny,nz over the bounding box")->delimiter(',')
-      ->expected(3)->capture_default_str();
+  cmd->add_option("--windows", o->windows, "Strain windows of the entropy")
+      ->capture_default_str()
+      ->check(CLI::PositiveNumber);
+  cmd->add_option("--cells", o->cells, "Entropy cells nx,ny,nz over the bounding box")
+      ->delimiter(',')
+      ->expected(3)
+      ->capture_default_str();
   cmd->add_option("--entropy-frame", o->frame, "Cells fixed, or following the affine compression")
-      ->check(CLI::IsMember({"affine", "fixed"}))->capture_default_str();
-  cmd->add_option("--reference-region", o->region, "Random damage and uniform compression in the free part "
-                                                  "between the clamped layers, or in the whole cylinder")
-      ->check(CLI::IsMember({"free", "cylinder"}))->capture_default_str();
+      ->check(CLI::IsMember({"affine", "fixed"}))
+      ->capture_default_str();
+  cmd->add_option("--reference-region", o->region,
+                  "Random damage and uniform compression in the free part "
+                  "between the clamped layers, or in the whole cylinder")
+      ->check(CLI::IsMember({"free", "cylinder"}))
+      ->capture_default_str();
   cmd->add_option("--corr-bins", o->corr_bins, "Correlation bins n_delta,n_theta (n_theta even)")
-      ->delimiter(',')->expected(2)->capture_default_str();
-  cmd->add_option("--signature-range", o->signature_range, "Delta range lo,hi (D) of the angular signature "
-                                                          "(default 2, 0.75 min(2R, H))")
-      ->delimiter(',')->expected(2);
-  cmd->add_option("--profile-bins", o->profile_bins, "Layers of z0 in the profiles (0: about one per D)");
-  cmd->add_option("--surface-shells", o->surface_shells, "Local packing: shells of beads beneath the "
-                                                         "free surface also left out")
-      ->capture_default_str()->check(CLI::NonNegativeNumber);
-  cmd->add_option("--slab", o->slab, "Half width (D) of the cross-section slab |y| <= w")->capture_default_str();
+      ->delimiter(',')
+      ->expected(2)
+      ->capture_default_str();
+  cmd->add_option("--signature-range", o->signature_range,
+                  "Delta range lo,hi (D) of the angular signature "
+                  "(default 2, 0.75 min(2R, H))")
+      ->delimiter(',')
+      ->expected(2);
+  cmd->add_option("--profile-bins", o->profile_bins,
+                  "Layers of z0 in the profiles (0: about one per D)");
+  cmd->add_option("--surface-shells", o->surface_shells,
+                  "Local packing: shells of beads beneath the "
+                  "free surface also left out")
+      ->capture_default_str()
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--slab", o->slab, "Half width (D) of the cross-section slab |y| <= w")
+      ->capture_default_str();
   cmd->add_flag("--no-figures", o->no_figures, "Write the data only");
-  cmd->add_option("--python", o->python, "Python interpreter for the figures")->capture_default_str();
-  cmd->add_option("--plot-script", o->plot_script, "The plotting script (default: python/plot_analysis.py)");
+  cmd->add_option("--python", o->python, "Python interpreter for the figures")
+      ->capture_default_str();
+  cmd->add_option("--plot-script", o->plot_script,
+                  "The plotting script (default: python/plot_analysis.py)");
   cmd->add_option("--threads", o->threads, "OpenMP threads (0: all cores)");
   cmd->callback([o, &status] {
     const auto t0 = std::chrono::steady_clock::now();
     if (o->threads > 0) omp_set_num_threads(o->threads);
     analysis::AnalyzeOptions ao;
-    if (o->fit_range.size() == 2) ao.modulus.strain_range = std::make_pair(o->fit_range[0], o->fit_range[1]);
+    if (o->fit_range.size() == 2)
+      ao.modulus.strain_range = std::make_pair(o->fit_range[0], o->fit_range[1]);
     ao.activity_step = o->activity_step;
-    ao.region = o->region == "cylinder" ? analysis::ReferenceRegion::cylinder : analysis::ReferenceRegion::free;
+    ao.region = o->region == "cylinder" ? analysis::ReferenceRegion::cylinder
+                                        : analysis::ReferenceRegion::free;
     ao.entropy.windows = o->windows;
     ao.entropy.grid = {o->cells[0], o->cells[1], o->cells[2]};
-    ao.entropy.frame = o->frame == "fixed" ? analysis::EntropyFrame::fixed : analysis::EntropyFrame::affine;
+    ao.entropy.frame =
+        o->frame == "fixed" ? analysis::EntropyFrame::fixed : analysis::EntropyFrame::affine;
     ao.correlation.n_delta = o->corr_bins[0];
     ao.correlation.n_theta = o->corr_bins[1];
-    if (ao.correlation.n_theta % 2 != 0 || ao.correlation.n_theta == 0 || ao.correlation.n_delta == 0) {
+    if (ao.correlation.n_theta % 2 != 0 || ao.correlation.n_theta == 0 ||
+        ao.correlation.n_delta == 0) {
       throw CLI::ValidationError("--corr-bins", "n_delta > 0 and an even n_theta > 0");
     }
     if (o->signature_range.size() == 2) {
@@ -180,12 +210,14 @@ void add_analyze_command(CLI::App& app, int& status) {
       fig.message = "--no-figures";
     }
     analysis::write_analysis_summary(out, run, report, ao, files, fig);
-    const double t_data = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double t_data =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     if (!o->no_figures) {
       fig = make_figures(out, o->python, o->plot_script);
       analysis::write_analysis_summary(out, run, report, ao, files, fig);
     }
-    const double t_all = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double t_all =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 
     fmt::print("analysis of {} ({}): {} breaks\n", dir.string(), run.status, report.n_breaks);
     if (run.sample.known) {
@@ -193,11 +225,11 @@ void add_analyze_command(CLI::App& app, int& status) {
       fmt::print("  sample: {} particles, phi {:.4f}, Z = {:.3f}", st.n_particles,
                  st.packing_fraction, st.mean_bonds_per_particle);
       if (st.has_contacts) {
-        fmt::print("; {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
-                   "particle, median rest gap {:.4f} D{}",
-                   100.0 * st.bonds_in_contact_fraction, st.contact_gap, st.contacts_per_particle,
-                   st.median_rest_gap,
-                   st.protocol.empty() ? std::string{} : ", protocol " + st.protocol);
+        fmt::print(
+            "; {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
+            "particle, median rest gap {:.4f} D{}",
+            100.0 * st.bonds_in_contact_fraction, st.contact_gap, st.contacts_per_particle,
+            st.median_rest_gap, st.protocol.empty() ? std::string{} : ", protocol " + st.protocol);
       }
       fmt::print("\n");
     }
@@ -207,17 +239,21 @@ void add_analyze_command(CLI::App& app, int& status) {
     }
     if (report.has_stress) {
       fmt::print("  peak {:.5g} MPa at strain {:.4g}; post-peak drop {:.3f}\n",
-                 report.peak.stress * run.mpa_per_stress, report.peak.strain, report.post_peak_drop);
+                 report.peak.stress * run.mpa_per_stress, report.peak.strain,
+                 report.post_peak_drop);
     }
     if (report.has_entropy_min) fmt::print("  entropy_min {:.3f}\n", report.entropy_min);
     if (report.dilatancy.ok) {
-      fmt::print("  dilatancy: {} (median phi_l {:+.4f})\n", report.dilatancy.sign, report.dilatancy.change);
+      fmt::print("  dilatancy: {} (median phi_l {:+.4f})\n", report.dilatancy.sign,
+                 report.dilatancy.change);
     }
-    fmt::print("  failure mode: {} ({})\n", analysis::failure_mode_name(report.failure.mode), report.failure.reason);
+    fmt::print("  failure mode: {} ({})\n", analysis::failure_mode_name(report.failure.mode),
+               report.failure.reason);
     for (const auto& s : report.skipped) fmt::print("  not computed: {}: {}\n", s.what, s.why);
     for (const auto& n : report.notes) fmt::print("  note: {}\n", n);
     fmt::print("  figures: {} {}\n", fig.status, fig.message);
-    fmt::print("  {:.2f} s (data {:.2f} s) -> {}\n", t_all, t_data, (out / "summary.json").string());
+    fmt::print("  {:.2f} s (data {:.2f} s) -> {}\n", t_all, t_data,
+               (out / "summary.json").string());
     status = fig.status == "failed" ? kFigureError : kOk;
   });
 }

@@ -17,8 +17,9 @@ void add_export_command(CLI::App& app, int& status) {
   };
   auto o = std::make_shared<Options>();
   auto* cmd = app.add_subcommand(
-      "export", "Write a run's snapshots as extended XYZ or a LAMMPS dump (OVITO), or one as a "
-                "LAMMPS data file");
+      "export",
+      "Write a run's snapshots as extended XYZ or a LAMMPS dump (OVITO), or one as a "
+      "LAMMPS data file");
   cmd->add_option("dir", o->dir, "Run directory")->required();
   cmd->add_option("--format", o->format, "xyz, lammps-dump or lammps-data")->required();
   cmd->add_option("--out", o->out, "Output file")->required();
@@ -29,8 +30,8 @@ void add_export_command(CLI::App& app, int& status) {
     const analysis::RunData run = analysis::read_run(o->dir);
     const auto chosen = analysis::export_selection(run, o->strain);
     analysis::write_export(o->out, run, chosen, format);
-    fmt::print("export: {} snapshot(s) of {} ({} to strain {:.4g}) -> {}\n", chosen.size(),
-               o->dir, o->format, chosen.back().strain, o->out);
+    fmt::print("export: {} snapshot(s) of {} ({} to strain {:.4g}) -> {}\n", chosen.size(), o->dir,
+               o->format, chosen.back().strain, o->out);
     status = kOk;
   });
 }

@@ -25,7 +25,8 @@ void add_pack_command(CLI::App& app, int& status) {
     bool overwrite = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("pack", "Prepare a bonded cylindrical sample (docs/model.md section 5)");
+  auto* cmd =
+      app.add_subcommand("pack", "Prepare a bonded cylindrical sample (docs/model.md section 5)");
   add_config_options(cmd, opts->config);
   cmd->add_option("--out", opts->out, "Output directory")->required();
   cmd->add_option("--from", opts->from,
@@ -38,7 +39,8 @@ void add_pack_command(CLI::App& app, int& status) {
     if (!opts->from.empty()) sets.push_back("sample.from=" + opts->from);
     if (opts->target_z != 0.0) {
       if (!(opts->target_z > 0.0 && opts->target_z < 30.0)) {
-        throw ConfigError(fmt::format("--target-z {}: must be a number in (0, 30)", opts->target_z));
+        throw ConfigError(
+            fmt::format("--target-z {}: must be a number in (0, 30)", opts->target_z));
       }
       sets.push_back(fmt::format("sample.target_z={}", opts->target_z));
     }
@@ -48,9 +50,10 @@ void add_pack_command(CLI::App& app, int& status) {
     std::error_code ec;
     for (const char* f : {"summary.json", "checkpoint.bin", "config.toml"}) {
       if (fs::exists(out / f, ec)) {
-        throw InputError(fmt::format("--out {}: the directory holds a run ({} exists); a sample "
-                                     "goes into a directory of its own",
-                                     opts->out, f));
+        throw InputError(
+            fmt::format("--out {}: the directory holds a run ({} exists); a sample "
+                        "goes into a directory of its own",
+                        opts->out, f));
       }
     }
     if (!opts->overwrite && fs::exists(out / "sample.json", ec)) {
@@ -63,19 +66,22 @@ void add_pack_command(CLI::App& app, int& status) {
       fmt::print(stderr, "\rpacking: phi {:.4f}  max overlap {:.2e}  {:.1f} s   ", p.phi,
                  p.max_overlap, p.elapsed_s);
     });
-    const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double seconds =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     fmt::print(stderr, "\n");
     write_sample(opts->out, sample, config, fmt::format(R"({{"prepare_seconds": {}}})", seconds));
     const SampleStats st = sample_stats(sample);
-    fmt::print("sample: {} particles, packing fraction {:.4f} (target {:.4f}), {} bonds, "
-               "Z = {:.3f} +- {:.3f}, bond cutoff {:.6g}, {:.1f} s -> {}\n",
-               st.n_particles, st.packing_fraction, sample.target_packing_fraction, st.n_bonds,
-               st.mean_bonds_per_particle, st.std_bonds_per_particle, sample.bond_cutoff, seconds,
-               opts->out);
-    fmt::print("        {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
-               "particle, median rest gap {:.4f} D\n",
-               100.0 * st.bonds_in_contact_fraction, SampleStats::kContactGap,
-               st.contacts_per_particle, st.median_rest_gap);
+    fmt::print(
+        "sample: {} particles, packing fraction {:.4f} (target {:.4f}), {} bonds, "
+        "Z = {:.3f} +- {:.3f}, bond cutoff {:.6g}, {:.1f} s -> {}\n",
+        st.n_particles, st.packing_fraction, sample.target_packing_fraction, st.n_bonds,
+        st.mean_bonds_per_particle, st.std_bonds_per_particle, sample.bond_cutoff, seconds,
+        opts->out);
+    fmt::print(
+        "        {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
+        "particle, median rest gap {:.4f} D\n",
+        100.0 * st.bonds_in_contact_fraction, SampleStats::kContactGap, st.contacts_per_particle,
+        st.median_rest_gap);
     status = kOk;
   });
 }

@@ -69,7 +69,8 @@ void add_run_command(CLI::App& app, int& status) {
     bool overwrite = false;
   };
   auto opts = std::make_shared<Options>();
-  auto* cmd = app.add_subcommand("run", "Compress a bonded sample to failure (docs/model.md section 6)");
+  auto* cmd =
+      app.add_subcommand("run", "Compress a bonded sample to failure (docs/model.md section 6)");
   add_config_options(cmd, opts->config);
   auto* out = cmd->add_option("--out", opts->out, "Run directory");
   cmd->add_option("--sample", opts->sample, "Use the sample of `cgdem pack --out DIR`");

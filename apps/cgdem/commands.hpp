@@ -12,10 +12,10 @@ namespace cgdem::cli {
 
 /// Exit statuses of the front end.
 inline constexpr int kOk = 0;
-inline constexpr int kFailure = 1;     ///< the simulation or analysis failed
-inline constexpr int kBadInput = 2;    ///< bad configuration or input files
-inline constexpr int kOutputError = 3; ///< output cannot be written (disk full, read-only)
-inline constexpr int kFigureError = 4; ///< the data were written, a figure was not
+inline constexpr int kFailure = 1;        ///< the simulation or analysis failed
+inline constexpr int kBadInput = 2;       ///< bad configuration or input files
+inline constexpr int kOutputError = 3;    ///< output cannot be written (disk full, read-only)
+inline constexpr int kFigureError = 4;    ///< the data were written, a figure was not
 inline constexpr int kInterrupted = 130;  ///< SIGINT or SIGTERM; resumable
 
 /// The options every study command takes: a config file and --set overrides.

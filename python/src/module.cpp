@@ -52,9 +52,8 @@ struct ConfigHandle {
     const std::string text_value = py::isinstance<py::str>(value)
                                        ? "\"" + value.cast<std::string>() + "\""
                                        : py::str(value).cast<std::string>();
-    const std::string lowered = py::isinstance<py::bool_>(value)
-                                    ? (value.cast<bool>() ? "true" : "false")
-                                    : text_value;
+    const std::string lowered =
+        py::isinstance<py::bool_>(value) ? (value.cast<bool>() ? "true" : "false") : text_value;
     std::vector<std::string> next = sets;
     next.push_back(key + "=" + lowered);
     Config c = parse_config(text, origin, next);  // throws before anything changes
@@ -81,9 +80,10 @@ ConfigHandle load(const py::object& path, const std::vector<std::string>& sets) 
 /// A read-only (n, 3) view of Vec3 data owned by `owner`.
 py::array_t<double> vec3_view(const std::vector<Vec3>& v, const py::object& owner) {
   static_assert(sizeof(Vec3) == 3 * sizeof(double));
-  py::array_t<double> a({static_cast<py::ssize_t>(v.size()), py::ssize_t{3}},
-                        {static_cast<py::ssize_t>(sizeof(Vec3)), static_cast<py::ssize_t>(sizeof(double))},
-                        reinterpret_cast<const double*>(v.data()), owner);
+  py::array_t<double> a(
+      {static_cast<py::ssize_t>(v.size()), py::ssize_t{3}},
+      {static_cast<py::ssize_t>(sizeof(Vec3)), static_cast<py::ssize_t>(sizeof(double))},
+      reinterpret_cast<const double*>(v.data()), owner);
   py::detail::array_proxy(a.ptr())->flags &= ~py::detail::npy_api::NPY_ARRAY_WRITEABLE_;
   return a;
 }
@@ -196,7 +196,8 @@ PYBIND11_MODULE(_cgdem, m) {
     }
   });
 
-  py::class_<ConfigHandle>(m, "Config", R"(A configuration, validated as the command line validates it.
+  py::class_<ConfigHandle>(m, "Config",
+                           R"(A configuration, validated as the command line validates it.
 
 Keys are "section.name" (`cgdem config --defaults` lists them). Values with
 units are strings ("2.11 mm"); bare numbers are scaled units (D = 1).)")
@@ -211,30 +212,46 @@ units are strings ("2.11 mm"); bare numbers are scaled units (D = 1).)")
            "Sets a key as --set does; raises ConfigError naming it, leaving the config unchanged.")
       .def("__getitem__", &ConfigHandle::get)
       .def("__setitem__", &ConfigHandle::set)
-      .def("toml", [](const ConfigHandle& c) { return resolved_toml(c.config); },
-           "The resolved configuration as TOML (config.toml of a run).")
+      .def(
+          "toml", [](const ConfigHandle& c) { return resolved_toml(c.config); },
+          "The resolved configuration as TOML (config.toml of a run).")
       .def_property_readonly("overrides", [](const ConfigHandle& c) { return c.sets; });
 
   py::class_<Sample>(m, "Sample", "A bonded cylindrical sample (particles, bonds, cylinder).")
-      .def_property_readonly("positions",
-                             [](py::object self) { return vec3_view(self.cast<const Sample&>().particles.position, self); },
-                             "(N, 3) bead centres (read-only view).")
-      .def_property_readonly("diameters",
-                             [](py::object self) { return view(self.cast<const Sample&>().particles.diameter, self); })
-      .def_property_readonly("ids", [](py::object self) { return view(self.cast<const Sample&>().particles.id, self); })
-      .def_property_readonly("bonds",
-                             [](const Sample& s) { return bond_arrays(s.bonds, s.particles, false); },
-                             "Dict of arrays i, j (particle ids) and rest_gap (D).")
-      .def_property_readonly("stats", &stats_dict, "N, phi, Z, contacts, rest gaps (as sample.json).")
-      .def("write", [](const Sample& s, const std::filesystem::path& dir, const ConfigHandle& c) {
-             write_sample(dir, s, c.config);
-           }, py::arg("dir"), py::arg("config"), "Writes the sample directory (as `cgdem pack --out`).");
+      .def_property_readonly(
+          "positions",
+          [](py::object self) {
+            return vec3_view(self.cast<const Sample&>().particles.position, self);
+          },
+          "(N, 3) bead centres (read-only view).")
+      .def_property_readonly(
+          "diameters",
+          [](py::object self) { return view(self.cast<const Sample&>().particles.diameter, self); })
+      .def_property_readonly(
+          "ids",
+          [](py::object self) { return view(self.cast<const Sample&>().particles.id, self); })
+      .def_property_readonly(
+          "bonds", [](const Sample& s) { return bond_arrays(s.bonds, s.particles, false); },
+          "Dict of arrays i, j (particle ids) and rest_gap (D).")
+      .def_property_readonly("stats", &stats_dict,
+                             "N, phi, Z, contacts, rest gaps (as sample.json).")
+      .def(
+          "write",
+          [](const Sample& s, const std::filesystem::path& dir, const ConfigHandle& c) {
+            write_sample(dir, s, c.config);
+          },
+          py::arg("dir"), py::arg("config"),
+          "Writes the sample directory (as `cgdem pack --out`).");
 
-  m.def("pack", [](const ConfigHandle& c) { return prepare_sample(c.config); }, py::arg("config"),
-        "Prepares the sample of `config` (as `cgdem pack`).");
-  m.def("read_sample", [](const std::filesystem::path& dir, const ConfigHandle& c) {
-          return read_sample(dir, c.config.material, c.config.bond);
-        }, py::arg("dir"), py::arg("config"), "Reads a sample directory, every check included.");
+  m.def(
+      "pack", [](const ConfigHandle& c) { return prepare_sample(c.config); }, py::arg("config"),
+      "Prepares the sample of `config` (as `cgdem pack`).");
+  m.def(
+      "read_sample",
+      [](const std::filesystem::path& dir, const ConfigHandle& c) {
+        return read_sample(dir, c.config.material, c.config.bond);
+      },
+      py::arg("dir"), py::arg("config"), "Reads a sample directory, every check included.");
 
   py::class_<PySimulation>(m, "Simulation", R"(A compression test in memory.
 
@@ -242,76 +259,121 @@ Arrays are read-only views of the engine's state, in its internal particle
 order (`ids` maps it to the sample's ids); they stay valid while the
 simulation lives and change as it advances.)")
       .def(py::init<const Sample&, const ConfigHandle&>(), py::arg("sample"), py::arg("config"))
-      .def("step", [](PySimulation& s, std::uint64_t n) {
-             py::gil_scoped_release release;
-             s.sim.advance(n);
-             s.collect();
-           }, py::arg("n") = 1, "Advances n steps.")
-      .def("advance_to", [](PySimulation& s, double strain) {
-             const double t = s.sim.loading().time_at_strain(strain);
-             const auto target = static_cast<std::uint64_t>(std::ceil(t / s.sim.dt() - 1e-9));
-             py::gil_scoped_release release;
-             if (target > s.sim.step_count()) s.sim.advance(target - s.sim.step_count());
-             s.collect();
-           }, py::arg("strain"), "Advances to the first step at or beyond `strain`.")
-      .def("observe", [](const PySimulation& s) { return observables(s.sim.observe(), s.config); },
-           "Stress, counts and energies now (a row of series.csv).")
+      .def(
+          "step",
+          [](PySimulation& s, std::uint64_t n) {
+            py::gil_scoped_release release;
+            s.sim.advance(n);
+            s.collect();
+          },
+          py::arg("n") = 1, "Advances n steps.")
+      .def(
+          "advance_to",
+          [](PySimulation& s, double strain) {
+            const double t = s.sim.loading().time_at_strain(strain);
+            const auto target = static_cast<std::uint64_t>(std::ceil(t / s.sim.dt() - 1e-9));
+            py::gil_scoped_release release;
+            if (target > s.sim.step_count()) s.sim.advance(target - s.sim.step_count());
+            s.collect();
+          },
+          py::arg("strain"), "Advances to the first step at or beyond `strain`.")
+      .def(
+          "observe", [](const PySimulation& s) { return observables(s.sim.observe(), s.config); },
+          "Stress, counts and energies now (a row of series.csv).")
       .def("check_health", [](const PySimulation& s) { s.sim.check_health(); })
       .def_property_readonly("strain", [](const PySimulation& s) { return s.sim.strain(); })
       .def_property_readonly("time", [](const PySimulation& s) { return s.sim.time(); })
       .def_property_readonly("step_count", [](const PySimulation& s) { return s.sim.step_count(); })
       .def_property_readonly("dt", [](const PySimulation& s) { return s.sim.dt(); })
-      .def_property_readonly("stress", [](const PySimulation& s) { return s.sim.stress(); },
-                             "Compressive stress (scaled).")
-      .def_property_readonly("ids", [](py::object self) { return view(self.cast<const PySimulation&>().sim.particles().id, self); })
-      .def_property_readonly("positions", [](py::object self) { return vec3_view(self.cast<const PySimulation&>().sim.particles().position, self); })
-      .def_property_readonly("velocities", [](py::object self) { return vec3_view(self.cast<const PySimulation&>().sim.particles().velocity, self); })
-      .def_property_readonly("angular_velocities", [](py::object self) { return vec3_view(self.cast<const PySimulation&>().sim.particles().omega, self); })
-      .def_property_readonly("forces", [](py::object self) { return vec3_view(self.cast<const PySimulation&>().sim.particles().force, self); })
-      .def_property_readonly("diameters", [](py::object self) { return view(self.cast<const PySimulation&>().sim.particles().diameter, self); })
-      .def_property_readonly("bonds", [](const PySimulation& s) {
-             return bond_arrays(s.sim.bonds(), s.sim.particles(), true);
-           }, "The intact bonds: dict of arrays i, j (ids) and rest_gap.")
-      .def_property_readonly("breaks", [](const PySimulation& s) {
-             const auto n = static_cast<py::ssize_t>(s.breaks.size());
-             py::array_t<double> strain(n), x(std::vector<py::ssize_t>{n, 3}), en(n), et(n);
-             py::array_t<std::uint32_t> i(n), j(n);
-             for (py::ssize_t k = 0; k < n; ++k) {
-               const BreakEvent& e = s.breaks[static_cast<std::size_t>(k)];
-               strain.mutable_at(k) = e.strain;
-               i.mutable_at(k) = e.id_i;
-               j.mutable_at(k) = e.id_j;
-               x.mutable_at(k, 0) = e.midpoint.x;
-               x.mutable_at(k, 1) = e.midpoint.y;
-               x.mutable_at(k, 2) = e.midpoint.z;
-               en.mutable_at(k) = e.normal_energy;
-               et.mutable_at(k) = e.tangential_energy;
-             }
-             py::dict d;
-             d["strain"] = strain; d["id_i"] = i; d["id_j"] = j; d["midpoint"] = x;
-             d["normal_energy"] = en; d["tangential_energy"] = et;
-             return d;
-           }, "The breaks so far (as breaks.csv).");
+      .def_property_readonly(
+          "stress", [](const PySimulation& s) { return s.sim.stress(); },
+          "Compressive stress (scaled).")
+      .def_property_readonly("ids",
+                             [](py::object self) {
+                               return view(self.cast<const PySimulation&>().sim.particles().id,
+                                           self);
+                             })
+      .def_property_readonly("positions",
+                             [](py::object self) {
+                               return vec3_view(
+                                   self.cast<const PySimulation&>().sim.particles().position, self);
+                             })
+      .def_property_readonly("velocities",
+                             [](py::object self) {
+                               return vec3_view(
+                                   self.cast<const PySimulation&>().sim.particles().velocity, self);
+                             })
+      .def_property_readonly("angular_velocities",
+                             [](py::object self) {
+                               return vec3_view(
+                                   self.cast<const PySimulation&>().sim.particles().omega, self);
+                             })
+      .def_property_readonly("forces",
+                             [](py::object self) {
+                               return vec3_view(
+                                   self.cast<const PySimulation&>().sim.particles().force, self);
+                             })
+      .def_property_readonly("diameters",
+                             [](py::object self) {
+                               return view(
+                                   self.cast<const PySimulation&>().sim.particles().diameter, self);
+                             })
+      .def_property_readonly(
+          "bonds",
+          [](const PySimulation& s) { return bond_arrays(s.sim.bonds(), s.sim.particles(), true); },
+          "The intact bonds: dict of arrays i, j (ids) and rest_gap.")
+      .def_property_readonly(
+          "breaks",
+          [](const PySimulation& s) {
+            const auto n = static_cast<py::ssize_t>(s.breaks.size());
+            py::array_t<double> strain(n), x(std::vector<py::ssize_t>{n, 3}), en(n), et(n);
+            py::array_t<std::uint32_t> i(n), j(n);
+            for (py::ssize_t k = 0; k < n; ++k) {
+              const BreakEvent& e = s.breaks[static_cast<std::size_t>(k)];
+              strain.mutable_at(k) = e.strain;
+              i.mutable_at(k) = e.id_i;
+              j.mutable_at(k) = e.id_j;
+              x.mutable_at(k, 0) = e.midpoint.x;
+              x.mutable_at(k, 1) = e.midpoint.y;
+              x.mutable_at(k, 2) = e.midpoint.z;
+              en.mutable_at(k) = e.normal_energy;
+              et.mutable_at(k) = e.tangential_energy;
+            }
+            py::dict d;
+            d["strain"] = strain;
+            d["id_i"] = i;
+            d["id_j"] = j;
+            d["midpoint"] = x;
+            d["normal_energy"] = en;
+            d["tangential_energy"] = et;
+            return d;
+          },
+          "The breaks so far (as breaks.csv).");
 
-  m.def("run", [](const ConfigHandle& c, const std::filesystem::path& out, const Sample* sample,
-                  bool overwrite) {
-          RunOptions o;
-          o.dir = out;
-          o.replace = overwrite;
-          RunSummary s;
-          {
-            const Sample made = sample ? Sample{} : prepare_sample(c.config);
-            py::gil_scoped_release release;
-            s = run_compression(c.config, sample ? *sample : made, o);
-          }
-          return summary_dict(s);
-        }, py::arg("config"), py::arg("out"), py::arg("sample") = nullptr,
-        py::arg("overwrite") = false,
-        "Runs the compression test into a run directory, as `cgdem run --out` (same files).");
-  m.def("resume", [](const std::filesystem::path& dir) {
-          RunOptions o;
-          o.dir = dir;
+  m.def(
+      "run",
+      [](const ConfigHandle& c, const std::filesystem::path& out, const Sample* sample,
+         bool overwrite) {
+        RunOptions o;
+        o.dir = out;
+        o.replace = overwrite;
+        RunSummary s;
+        {
+          const Sample made = sample ? Sample{} : prepare_sample(c.config);
           py::gil_scoped_release release;
-          return summary_dict(resume_compression(o));
-        }, py::arg("dir"), "Continues a run from its checkpoint, as `cgdem run --resume`.");
+          s = run_compression(c.config, sample ? *sample : made, o);
+        }
+        return summary_dict(s);
+      },
+      py::arg("config"), py::arg("out"), py::arg("sample") = nullptr, py::arg("overwrite") = false,
+      "Runs the compression test into a run directory, as `cgdem run --out` (same files).");
+  m.def(
+      "resume",
+      [](const std::filesystem::path& dir) {
+        RunOptions o;
+        o.dir = dir;
+        py::gil_scoped_release release;
+        return summary_dict(resume_compression(o));
+      },
+      py::arg("dir"), "Continues a run from its checkpoint, as `cgdem run --resume`.");
 }

@@ -15,11 +15,17 @@
 namespace cgdem::test {
 
 inline Config small_config(const std::vector<std::string>& extra = {}) {
-  std::vector<std::string> sets = {
-      "sample.radius=3.0",          "sample.height=8.0",         "sample.phi=0.58",
-      "sample.seed=7",              "loading.clamp_depth=1.5",   "loading.velocity=4e-4",
-      "loading.final_strain=0.06",  "output.series_interval=5e-4",
-      "output.snapshots=[0.0, 0.02]", "output.checkpoint_interval=0.01", "output.vtk=false"};
+  std::vector<std::string> sets = {"sample.radius=3.0",
+                                   "sample.height=8.0",
+                                   "sample.phi=0.58",
+                                   "sample.seed=7",
+                                   "loading.clamp_depth=1.5",
+                                   "loading.velocity=4e-4",
+                                   "loading.final_strain=0.06",
+                                   "output.series_interval=5e-4",
+                                   "output.snapshots=[0.0, 0.02]",
+                                   "output.checkpoint_interval=0.01",
+                                   "output.vtk=false"};
   sets.insert(sets.end(), extra.begin(), extra.end());
   return parse_config("", "small", sets);
 }

@@ -32,10 +32,11 @@ const std::string kSmall =
 /// A finished small run in a fresh directory.
 fs::path finished_run(const std::string& name, const std::string& extra = "") {
   const fs::path dir = test::scratch(name);
-  const auto r = cgdem_cli("run " + kSmall +
-                           "--set loading.final_strain=0.004 --set output.checkpoint_interval=0.001 "
-                           "--set output.snapshots=[0.0,0.002] " + extra + "--out " +
-                           dir.string());
+  const auto r =
+      cgdem_cli("run " + kSmall +
+                "--set loading.final_strain=0.004 --set output.checkpoint_interval=0.001 "
+                "--set output.snapshots=[0.0,0.002] " +
+                extra + "--out " + dir.string());
   EXPECT_EQ(r.status, 0) << r.err;
   return dir;
 }
@@ -67,8 +68,8 @@ TEST(Faults, ASecondWriterIsRefusedNamingTheHolder) {
     EXPECT_EQ(tree(dir), before);
   }
   // The holder is gone (its lock file stays): the lock is taken over.
-  const auto r = cgdem_cli("run " + kSmall +
-                           "--set loading.final_strain=0.001 --overwrite --out " + dir.string());
+  const auto r = cgdem_cli("run " + kSmall + "--set loading.final_strain=0.001 --overwrite --out " +
+                           dir.string());
   EXPECT_EQ(r.status, 0) << r.err;
 }
 
@@ -77,8 +78,8 @@ TEST(Faults, OverwriteWithABadConfigurationKeepsTheOldRun) {
   const auto before = tree(dir);
   // An unstable time step is found only when the simulation is built: after
   // the sample, before anything of the old run is touched.
-  const auto r = cgdem_cli("run " + kSmall + "--set run.dt_fraction=5 --overwrite --out " +
-                           dir.string());
+  const auto r =
+      cgdem_cli("run " + kSmall + "--set run.dt_fraction=5 --overwrite --out " + dir.string());
   EXPECT_EQ(r.status, 2);
   EXPECT_NE(r.err.find("run.dt_fraction"), std::string::npos) << r.err;
   EXPECT_EQ(tree(dir), before);
@@ -89,9 +90,9 @@ TEST(Faults, OverwriteReplacesTheRunOnceTheNewOneHasACheckpoint) {
   const fs::path dir = finished_run("fault_replace");
   // The new run completes (its first checkpoint at strain 0.001): the old
   // one is gone, the aside copy deleted.
-  const auto r = cgdem_cli("run " + kSmall +
-                           "--set loading.final_strain=0.01 --set sample.seed=2 --overwrite --out " +
-                           dir.string());
+  const auto r = cgdem_cli(
+      "run " + kSmall + "--set loading.final_strain=0.01 --set sample.seed=2 --overwrite --out " +
+      dir.string());
   ASSERT_EQ(r.status, 0) << r.err;
   EXPECT_FALSE(fs::exists(dir / ".replaced"));
   EXPECT_NE(read_file(dir / "config.toml").find("seed = 2"), std::string::npos);
@@ -108,9 +109,9 @@ TEST(Faults, PackRefusesASampleOrARunInItsOutput) {
   const auto again = cgdem_cli("pack " + kSmall + "--set sample.seed=3 --out " + s.string());
   EXPECT_EQ(again.status, 2);
   EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
-  EXPECT_EQ(cgdem_cli("pack " + kSmall + "--set sample.seed=3 --overwrite --out " + s.string())
-                .status,
-            0);
+  EXPECT_EQ(
+      cgdem_cli("pack " + kSmall + "--set sample.seed=3 --overwrite --out " + s.string()).status,
+      0);
   for (const char* z : {"-1", "nan", "1e400"}) {
     EXPECT_EQ(cgdem_cli("pack " + kSmall + "--target-z " + z + " --out " +
                         test::scratch("fault_pack_z").string())
@@ -131,9 +132,9 @@ TEST(Faults, ResumeTakesNoNewConfiguration) {
   const auto resumed = cgdem_cli("run --resume " + dir.string());
   EXPECT_EQ(resumed.status, 2);
   EXPECT_NE(resumed.err.find("before its first checkpoint"), std::string::npos) << resumed.err;
-  EXPECT_EQ(cgdem_cli("run " + kSmall + "--set loading.final_strain=0.001 --out " + dir.string())
-                .status,
-            0);
+  EXPECT_EQ(
+      cgdem_cli("run " + kSmall + "--set loading.final_strain=0.001 --out " + dir.string()).status,
+      0);
 }
 
 TEST(Faults, CutAndCorruptedSamplesAreRefused) {
@@ -184,7 +185,8 @@ TEST(Faults, SigtermIsAnsweredWithinASecond) {
   const fs::path dir = test::scratch("fault_signal");
   const std::string cmd = std::string(CGDEM_BINARY) +
                           " run --set sample.radius=12 --set sample.height=30 --set run.threads=1 "
-                          "--out " + dir.string();
+                          "--out " +
+                          dir.string();
   const pid_t pid = ::fork();
   ASSERT_GE(pid, 0);
   if (pid == 0) {

@@ -36,22 +36,32 @@ class Mutator {
   std::string operator()(const std::string& in) {
     if (in.empty()) return in;
     switch (pick(9)) {
-      case 0: return in.substr(0, pick(in.size()));                      // truncation
-      case 1: {                                                          // bit flip
+      case 0:
+        return in.substr(0, pick(in.size()));  // truncation
+      case 1: {                                // bit flip
         std::string s = in;
         s[pick(s.size())] ^= static_cast<char>(1 << pick(8));
         return s;
       }
-      case 2: return replace_number(in, "nan");
-      case 3: return replace_number(in, pick(2) ? "inf" : "-inf");
-      case 4: return replace_number(in, pick(2) ? "1e308" : "-1e300");
-      case 5: return replace_number(in, pick(2) ? "\"text\"" : "18446744073709551616");
-      case 6: return edit_lines(in, 0);  // a line lost
-      case 7: return edit_lines(in, 1);  // a line doubled
-      default: return edit_lines(in, 2);  // two lines swapped
+      case 2:
+        return replace_number(in, "nan");
+      case 3:
+        return replace_number(in, pick(2) ? "inf" : "-inf");
+      case 4:
+        return replace_number(in, pick(2) ? "1e308" : "-1e300");
+      case 5:
+        return replace_number(in, pick(2) ? "\"text\"" : "18446744073709551616");
+      case 6:
+        return edit_lines(in, 0);  // a line lost
+      case 7:
+        return edit_lines(in, 1);  // a line doubled
+      default:
+        return edit_lines(in, 2);  // two lines swapped
     }
   }
-  std::size_t pick(std::size_t n) { return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_); }
+  std::size_t pick(std::size_t n) {
+    return std::uniform_int_distribution<std::size_t>(0, n - 1)(rng_);
+  }
 
  private:
   /// Replaces one number of the text (a run of digits, signs, dots, exponents).
@@ -122,8 +132,8 @@ class Fuzz : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     base_ = test::scratch("fuzz_base_" + std::to_string(::getpid()));
-    const Config c = test::small_config({"loading.final_strain=0.003",
-                                         "output.checkpoint_interval=0.001"});
+    const Config c =
+        test::small_config({"loading.final_strain=0.003", "output.checkpoint_interval=0.001"});
     RunOptions o;
     o.dir = base_;
     (void)run_compression(c, prepare_sample(c), o);
@@ -203,8 +213,9 @@ TEST_F(Fuzz, ConfigurationsAndPackingsAreReadOrRefused) {
       (void)prepare_sample(c);
     });
   }
-  std::printf("configurations and packings: %d cases, %d read, %d refused (config %d, packing %d)\n",
-              t.cases, t.read, t.refused, t.by_kind["config"], t.by_kind["packing"]);
+  std::printf(
+      "configurations and packings: %d cases, %d read, %d refused (config %d, packing %d)\n",
+      t.cases, t.read, t.refused, t.by_kind["config"], t.by_kind["packing"]);
   EXPECT_GT(t.by_kind["config"], 0);
   EXPECT_GT(t.by_kind["packing"], 0);
 }

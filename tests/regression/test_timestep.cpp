@@ -57,8 +57,7 @@ TEST(Timestep, StepsThatGaveWrongPhysicsAreRefused) {
     }
   }
   // Undamped, dt_fraction 10 is stable and accepted.
-  const Config undamped =
-      test::small_config({"run.dt_fraction=10", "material.damping=0"});
+  const Config undamped = test::small_config({"run.dt_fraction=10", "material.damping=0"});
   EXPECT_NO_THROW(Simulation(prepare_sample(undamped), undamped));
   // The default step stays accepted for the widest polydispersity (there it
   // gives the peak stress of t_c / 150 to 1e-4).
@@ -74,8 +73,7 @@ TEST(Timestep, TheLargestAcceptedStepGivesTheDefaultPhysics) {
   double min_mass = 1.0;
   for (double m : sample.particles.mass) min_mass = std::min(min_mass, m);
   const double fraction = 1.05 * t_c(ref) / timestep_bound(ref, min_mass).dt_max;
-  const Config fast =
-      test::small_config({"run.dt_fraction=" + std::to_string(fraction)});
+  const Config fast = test::small_config({"run.dt_fraction=" + std::to_string(fraction)});
   Simulation a(sample, ref);
   Simulation b(sample, fast);
   ASSERT_GT(b.dt(), 2.0 * a.dt());

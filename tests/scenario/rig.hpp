@@ -42,9 +42,9 @@ inline Bond make_bond(const Config& c, const Particles& p, std::uint32_t i, std:
   const double gap =
       rest_gap >= 0.0 ? rest_gap
                       : norm(p.position[i] - p.position[j]) - 0.5 * (p.diameter[i] + p.diameter[j]);
-  return Bond{i, j, gap,
-              bond_length(gap, p.diameter[i], p.diameter[j], c.material.bond_diameter,
-                          c.bond.cap_height)};
+  return Bond{
+      i, j, gap,
+      bond_length(gap, p.diameter[i], p.diameter[j], c.material.bond_diameter, c.bond.cap_height)};
 }
 
 }  // namespace cgdem::test

@@ -29,10 +29,10 @@
 namespace cgdem {
 namespace {
 
-using test::near;
-using test::OneThread;
 using test::index_of;
 using test::make_bond;
+using test::near;
+using test::OneThread;
 
 Griffith griffith_of(const Config& c) {
   return Griffith{c.material.surface_energy, c.material.bond_diameter,
@@ -76,11 +76,11 @@ struct HeavyResult {
 // Runs the rig until the bond breaks. `shear`: spin the beads (pure shear);
 // otherwise move them apart at `rate` (or together when rate < 0).
 HeavyResult run_heavy(const Config& cfg, double delta_0, bool shear, double rate) {
-  const Vec3 n{0.6, 0.0, 0.8};   // from bead 17 to bead 42
+  const Vec3 n{0.6, 0.0, 0.8};  // from bead 17 to bead 42
   const Vec3 c0{4.0, 3.0, 5.0};
   Sample s;
   s.cylinder = {10.0, 12.0};
-  s.particles.add(17, c0, 1.0);                        // ids != indices: the event must map them
+  s.particles.add(17, c0, 1.0);  // ids != indices: the event must map them
   s.particles.add(42, c0 + (1.0 + delta_0) * n, 1.0);
   s.bonds.push_back(make_bond(cfg, s.particles, 0, 1));  // rest gap = the actual gap: dr = 0
   const double rest_gap = s.bonds[0].rest_gap;
@@ -127,7 +127,8 @@ TEST_P(HeavyRig, TensionBreaksAtTheCriticalStretch) {
   const OneThread one;
   const Rule r = GetParam();
   const Config cfg = config_of(r);
-  const double l = bond_length(r.delta_0, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height);
+  const double l =
+      bond_length(r.delta_0, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height);
   const double dr_c = std::sqrt(griffith_of(cfg).threshold(l));
   const double rate = 2e-4;  // relative speed: the stretch grows by rate dt = 8.9e-6 per step
   const HeavyResult h = run_heavy(cfg, r.delta_0, false, rate);
@@ -159,7 +160,8 @@ TEST_P(HeavyRig, PureShearBreaksAtSqrt12TimesTheCriticalStretch) {
   const OneThread one;
   const Rule r = GetParam();
   const Config cfg = config_of(r);
-  const double l = bond_length(r.delta_0, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height);
+  const double l =
+      bond_length(r.delta_0, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height);
   const double s_c = std::sqrt(12.0) * std::sqrt(griffith_of(cfg).threshold(l));
   const double W = 4e-4;  // |v_t| = D W = 4e-4: s_b grows by 1.8e-5 per step
   const HeavyResult h = run_heavy(cfg, r.delta_0, true, W);
@@ -186,7 +188,8 @@ TEST_P(HeavyRig, CompressionBreaksTooWhenTheGapAllowsIt) {
   // before the beads touch.
   const Rule r = GetParam();
   const Config cfg = config_of(r);
-  const double l = bond_length(r.delta_0, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height);
+  const double l =
+      bond_length(r.delta_0, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height);
   const double dr_c = std::sqrt(griffith_of(cfg).threshold(l));
   if (dr_c >= r.delta_0) GTEST_SKIP() << "the beads touch before the bond is closed that far";
   const double rate = -2e-4;
@@ -198,12 +201,12 @@ TEST_P(HeavyRig, CompressionBreaksTooWhenTheGapAllowsIt) {
   EXPECT_TRUE(near(h.ev.normal_energy, peel_energy(cfg), 2.0 * 2e-4 * h.dt / dr_c));
 }
 
-INSTANTIATE_TEST_SUITE_P(
-    BothRules, HeavyRig,
-    ::testing::Values(Rule{BondModulusRule::material, 0.0, 0.0532, 5e-5},
-                      Rule{BondModulusRule::material, 0.1, 0.082, 5e-4},
-                      Rule{BondModulusRule::from_stiffness, 0.0, 0.0164, 5e-5},
-                      Rule{BondModulusRule::from_stiffness, 0.1, 0.0164, 5e-5}));
+INSTANTIATE_TEST_SUITE_P(BothRules, HeavyRig,
+                         ::testing::Values(Rule{BondModulusRule::material, 0.0, 0.0532, 5e-5},
+                                           Rule{BondModulusRule::material, 0.1, 0.082, 5e-4},
+                                           Rule{BondModulusRule::from_stiffness, 0.0, 0.0164, 5e-5},
+                                           Rule{BondModulusRule::from_stiffness, 0.1, 0.0164,
+                                                5e-5}));
 
 // ---------------------------------------------------------------- loaded chain
 

@@ -18,14 +18,14 @@
 namespace cgdem {
 namespace {
 
+using test::index_of;
 using test::near;
 using test::OneThread;
-using test::index_of;
 
 struct Collision {
   double restitution;
-  double momentum;   // |total momentum| after (it starts at zero)
-  double spin;       // largest |omega| after
+  double momentum;  // |total momentum| after (it starts at zero)
+  double spin;      // largest |omega| after
   int contact_steps;
 };
 
@@ -107,7 +107,7 @@ TEST(HeadOnCollision, RestitutionMatchesTheSpringDashpotAtTheDefaultStep) {
     cfg.loading.clamp_depth = 0.0;
     const double gamma = zeta / (2.0 * 0.5);
     const double dt = choose_timestep(cfg);
-    for (int phase = 0; phase < 8; ++phase) {  // entry phases across one step
+    for (int phase = 0; phase < 8; ++phase) {                // entry phases across one step
       const double gap0 = 0.02 + phase * (0.02 * dt) / 8.0;  // closing speed 0.02
       const Collision c = collide(cfg, gap0, 0.01);
       EXPECT_TRUE(near(std::log(c.restitution), std::log(theory(cfg)), 0.0, log_tolerance(cfg, dt)))

@@ -31,10 +31,10 @@
 namespace cgdem {
 namespace {
 
-using test::near;
-using test::OneThread;
 using test::index_of;
 using test::make_bond;
+using test::near;
+using test::OneThread;
 
 Config conservative_config() {
   Config cfg = default_config();

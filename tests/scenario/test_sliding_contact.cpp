@@ -27,11 +27,13 @@
 namespace cgdem {
 namespace {
 
+using test::index_of;
 using test::near;
 using test::OneThread;
-using test::index_of;
 
-Vec3 unit(Vec3 v) { return v * (1.0 / norm(v)); }
+Vec3 unit(Vec3 v) {
+  return v * (1.0 / norm(v));
+}
 
 struct Totals {
   Vec3 p, L, G;
@@ -49,12 +51,12 @@ Totals totals(const Particles& p) {
 
 struct SlideRun {
   int steps = 0, contact_steps = 0, capped_steps = 0;
-  double max_ratio = 0.0;      // max |F_t| / (mu |F_n|) over contact steps
+  double max_ratio = 0.0;  // max |F_t| / (mu |F_n|) over contact steps
   double max_overlap = 0.0;
-  double torque_impulse = 0.0; // sum dt |T_0|
-  double defect_bound = 0.0;   // sum dt |G|
-  Vec3 dL_predicted{};         // sum h (G_n + G_{n+1})
-  Vec3 vt0{};                  // initial slip (0 relative to 1, tangential)
+  double torque_impulse = 0.0;  // sum dt |T_0|
+  double defect_bound = 0.0;    // sum dt |G|
+  Vec3 dL_predicted{};          // sum h (G_n + G_{n+1})
+  Vec3 vt0{};                   // initial slip (0 relative to 1, tangential)
   Vec3 vt_end{};
   Totals start{}, end{};
   Vec3 dw0{}, dw1{};
@@ -120,7 +122,8 @@ SlideRun slide(double normal_speed, double slip_speed, double zeta, bool spins =
       r.torque_impulse += dt * norm(p.torque[A]);
       // |F_t| <= mu |F_n|: the decomposition of F back into n and t rounds at
       // ~1e-16 |F|; 1e-12 relative is far below any physical violation.
-      EXPECT_LE(norm(ft), mu * std::abs(fn) * (1.0 + 1e-12) + 1e-15 * norm(p.force[A])) << "step " << k;
+      EXPECT_LE(norm(ft), mu * std::abs(fn) * (1.0 + 1e-12) + 1e-15 * norm(p.force[A]))
+          << "step " << k;
       const double ratio = norm(ft) / (mu * std::abs(fn));
       r.max_ratio = std::max(r.max_ratio, ratio);
       if (ratio > 1.0 - 1e-9) ++r.capped_steps;
@@ -168,7 +171,8 @@ TEST(SlidingContact, CoulombCapSpinUpAndMomenta) {
   const SlideRun r = slide(0.04, 0.2, 0.5);
   RecordProperty("contact_steps", r.contact_steps);
   RecordProperty("capped_steps", r.capped_steps);
-  RecordProperty("dL_over_torque_impulse", std::to_string(norm(r.end.L - r.start.L) / r.torque_impulse));
+  RecordProperty("dL_over_torque_impulse",
+                 std::to_string(norm(r.end.L - r.start.L) / r.torque_impulse));
   RecordProperty("max_overlap", std::to_string(r.max_overlap));
   EXPECT_GT(r.contact_steps, 20);
   // It really slid: the cap acted for a good part of the contact.

@@ -33,8 +33,8 @@ class TwoBondedBeads : public ::testing::TestWithParam<Case> {};
 TEST_P(TwoBondedBeads, OscillateUndampedAtTheBondFrequency) {
   const OneThread one;
   const Case cs = GetParam();
-  Config cfg = default_config();   // zeta = 0.5: the bond's normal spring must not feel it
-  cfg.loading.clamp_depth = 0.0;   // no clamped layers: an isolated pair
+  Config cfg = default_config();  // zeta = 0.5: the bond's normal spring must not feel it
+  cfg.loading.clamp_depth = 0.0;  // no clamped layers: an isolated pair
   const double rest_gap = 0.05;
   const double stretch0 = 0.02;
   // Along an oblique direction, away from the axes.
@@ -44,7 +44,8 @@ TEST_P(TwoBondedBeads, OscillateUndampedAtTheBondFrequency) {
   s.cylinder = {10.0, 12.0};
   s.particles.add(0, c0, cs.d_j);
   s.particles.add(1, c0 + (0.5 * (cs.d_i + cs.d_j) + rest_gap + stretch0) * e, cs.d_i);
-  const double l = bond_length(rest_gap, cs.d_j, cs.d_i, cfg.material.bond_diameter, cfg.bond.cap_height);
+  const double l =
+      bond_length(rest_gap, cs.d_j, cs.d_i, cfg.material.bond_diameter, cfg.bond.cap_height);
   s.bonds.push_back(Bond{0, 1, rest_gap, l});
   // Below the Griffith threshold (0.069 D at delta_0 = 0.05 with E_p = 1.8 MPa) with room.
   const Griffith g{cfg.material.surface_energy, cfg.material.bond_diameter,
@@ -63,7 +64,10 @@ TEST_P(TwoBondedBeads, OscillateUndampedAtTheBondFrequency) {
     const auto& p = sim.particles();
     return norm(p.position[1] - p.position[0]) - 0.5 * (cs.d_i + cs.d_j) - rest_gap;
   };
-  const double e0 = [&] { const auto o = sim.observe(); return o.kinetic_energy + o.elastic_energy; }();
+  const double e0 = [&] {
+    const auto o = sim.observe();
+    return o.kinetic_energy + o.elastic_energy;
+  }();
   EXPECT_TRUE(near(e0, 0.5 * cfg.material.bond_normal_stiffness * stretch0 * stretch0, 1e-12));
 
   // Velocity Verlet conserves a shadow energy; the plain energy of a harmonic
@@ -94,7 +98,8 @@ TEST_P(TwoBondedBeads, OscillateUndampedAtTheBondFrequency) {
   EXPECT_TRUE(sim.take_breaks().empty());
   ASSERT_GE(crossings.size(), 14u);
   // Period from the first and last zero crossings: 2 (t_last - t_first) / (count - 1).
-  const double measured = 2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
+  const double measured =
+      2.0 * (crossings.back() - crossings.front()) / static_cast<double>(crossings.size() - 1);
   // Verlet's frequency error is (omega dt)^2 / 24 = 1.6e-5 (equal beads, omega dt = 0.0199);
   // linear interpolation of a sinusoid's zero crossing errs by O((omega dt)^3) ~ 1e-6
   // of a step; 1e-4 leaves a factor 6 and still catches a 2 % wrong m_eff or k.
@@ -107,7 +112,8 @@ TEST_P(TwoBondedBeads, OscillateUndampedAtTheBondFrequency) {
   // Constant amplitude: each half period's largest |stretch| is the initial one,
   // to within the sampling of the extremum: 1 - cos(omega dt / 2) = (omega dt)^2 / 8 = 5e-5.
   for (std::size_t k = 1; k < peaks.size(); ++k) {  // the first segment starts at the extremum
-    EXPECT_TRUE(near(peaks[k], stretch0, 1.1 * (omega * dt) * (omega * dt) / 8.0)) << "half period " << k;
+    EXPECT_TRUE(near(peaks[k], stretch0, 1.1 * (omega * dt) * (omega * dt) / 8.0))
+        << "half period " << k;
   }
 }
 

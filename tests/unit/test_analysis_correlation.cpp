@@ -42,7 +42,8 @@ std::vector<double> angular_ratio(const CorrelationMap& m) {
 TEST(AnalysisCorrelation, ReferenceHoldsEveryPair) {
   // The pair-separation density integrates to 1 over the cylinder's diagonal;
   // the quadrature's error at the kinks (rho = 2R, |dz| = H) is below 1e-5.
-  const double diag = std::sqrt(4 * kDefault.radius * kDefault.radius + kDefault.height * kDefault.height);
+  const double diag =
+      std::sqrt(4 * kDefault.radius * kDefault.radius + kDefault.height * kDefault.height);
   const auto ref = random_pair_reference(kDefault, 60, 36, diag, 1e6);
   double s = 0;
   for (double v : ref) s += v;
@@ -65,8 +66,8 @@ TEST(AnalysisCorrelation, InclinedPlanePeaksAtQuarterPi) {
   const CorrelationMap m = damage_correlation(p, kDefault, o);
   EXPECT_EQ(m.n_pairs, 1500u * 1499u / 2u);
   const auto g = angular_ratio(m);
-  const auto quarter = static_cast<std::size_t>(kPi / 4 / m.d_theta);       // bin holding pi/4
-  const auto three = static_cast<std::size_t>(3 * kPi / 4 / m.d_theta);     // and 3pi/4
+  const auto quarter = static_cast<std::size_t>(kPi / 4 / m.d_theta);    // bin holding pi/4
+  const auto three = static_cast<std::size_t>(3 * kPi / 4 / m.d_theta);  // and 3pi/4
   std::size_t best_lo = 0, best_hi = m.n_theta / 2;
   for (std::size_t k = 0; k < m.n_theta / 2; ++k) best_lo = g[k] > g[best_lo] ? k : best_lo;
   for (std::size_t k = m.n_theta / 2; k < m.n_theta; ++k) best_hi = g[k] > g[best_hi] ? k : best_hi;

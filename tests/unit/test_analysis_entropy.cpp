@@ -36,7 +36,9 @@ TEST(AnalysisEntropy, RectangleDiskAreaIsExact) {
   // The cells of a 10 x 10 grid add up to the disk (rounding only).
   double sum = 0;
   for (int i = 0; i < 10; ++i) {
-    for (int j = 0; j < 10; ++j) sum += rectangle_disk_area(-r + 0.4 * i, -r + 0.4 * (i + 1), -r + 0.4 * j, -r + 0.4 * (j + 1), r);
+    for (int j = 0; j < 10; ++j)
+      sum += rectangle_disk_area(-r + 0.4 * i, -r + 0.4 * (i + 1), -r + 0.4 * j, -r + 0.4 * (j + 1),
+                                 r);
   }
   EXPECT_TRUE(near(sum, std::numbers::pi * r * r, 1e-13));
 }

@@ -120,12 +120,18 @@ RunData synthetic_run(Kind kind, const std::filesystem::path& dir) {
     const double eps = 1e-4 * k;
     double s = 0;
     switch (kind) {
-      case Kind::shear: s = eps < 0.01 ? e_mod * eps : std::max(0.2 * peak, peak - 0.5 * (eps - 0.01)); break;
-      case Kind::ductile: s = eps < 0.01 ? e_mod * eps : peak * (1 + 0.01 * (eps - 0.01)); break;
+      case Kind::shear:
+        s = eps < 0.01 ? e_mod * eps : std::max(0.2 * peak, peak - 0.5 * (eps - 0.01));
+        break;
+      case Kind::ductile:
+        s = eps < 0.01 ? e_mod * eps : peak * (1 + 0.01 * (eps - 0.01));
+        break;
       case Kind::compaction: {
         // Rise to the peak, then a sawtooth: drops of 30 % of the peak every 0.01.
-        if (eps < 0.01) s = e_mod * eps;
-        else s = peak * (0.7 + 0.3 * std::fmod((eps - 0.01) / 0.01, 1.0));
+        if (eps < 0.01)
+          s = e_mod * eps;
+        else
+          s = peak * (0.7 + 0.3 * std::fmod((eps - 0.01) / 0.01, 1.0));
         break;
       }
     }
@@ -144,9 +150,15 @@ RunData synthetic_run(Kind kind, const std::filesystem::path& dir) {
       p = {rng.uniform(-10.5, 10.5), rng.uniform(-10.5, 10.5), 0};
     } while (p.x * p.x + p.y * p.y > 10.5 * 10.5);
     switch (kind) {
-      case Kind::shear: p.z = 14.7 + p.x + rng.uniform(-0.5, 0.5); break;
-      case Kind::ductile: p.z = rng.uniform(2.5 + eps * 29.4, 29.4 - 2.5); break;  // the free part
-      case Kind::compaction: p.z = 14.7 + rng.uniform(-0.5, 0.5); break;
+      case Kind::shear:
+        p.z = 14.7 + p.x + rng.uniform(-0.5, 0.5);
+        break;
+      case Kind::ductile:
+        p.z = rng.uniform(2.5 + eps * 29.4, 29.4 - 2.5);
+        break;  // the free part
+      case Kind::compaction:
+        p.z = 14.7 + rng.uniform(-0.5, 0.5);
+        break;
     }
     BreakRecord r;
     r.step = static_cast<std::uint64_t>(b);
@@ -163,9 +175,18 @@ RunData synthetic_run(Kind kind, const std::filesystem::path& dir) {
     // Lateral and vertical stretch of the lattice.
     double lat = 1, ver = 1;
     switch (kind) {
-      case Kind::shear: lat = 1 + eps; ver = 1 - eps; break;           // volume grows
-      case Kind::ductile: lat = 1 / std::sqrt(1 - eps); ver = 1 - eps; break;  // volume kept
-      case Kind::compaction: lat = 1; ver = 1 - 0.5 * eps; break;      // volume shrinks
+      case Kind::shear:
+        lat = 1 + eps;
+        ver = 1 - eps;
+        break;  // volume grows
+      case Kind::ductile:
+        lat = 1 / std::sqrt(1 - eps);
+        ver = 1 - eps;
+        break;  // volume kept
+      case Kind::compaction:
+        lat = 1;
+        ver = 1 - 0.5 * eps;
+        break;  // volume shrinks
     }
     Snapshot s;
     s.strain = eps;
@@ -212,9 +233,15 @@ TEST_P(SyntheticRun, IsClassifiedAsItsMode) {
   EXPECT_TRUE(test::near(a.fit.modulus, 1.0, 1e-9));  // the exact line before the peak
   EXPECT_TRUE(a.dilatancy.ok);
   switch (kind) {
-    case Kind::shear: EXPECT_EQ(a.dilatancy.sign, "dilatant"); break;
-    case Kind::ductile: EXPECT_EQ(a.dilatancy.sign, "none"); break;
-    case Kind::compaction: EXPECT_EQ(a.dilatancy.sign, "compactant"); break;
+    case Kind::shear:
+      EXPECT_EQ(a.dilatancy.sign, "dilatant");
+      break;
+    case Kind::ductile:
+      EXPECT_EQ(a.dilatancy.sign, "none");
+      break;
+    case Kind::compaction:
+      EXPECT_EQ(a.dilatancy.sign, "compactant");
+      break;
   }
 }
 

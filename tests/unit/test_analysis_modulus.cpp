@@ -18,15 +18,19 @@ using test::near;
 
 /// Linear with slope e up to 0.005, softening to a peak 0.007 e at 0.009,
 /// then a fall to 0.3 of the peak and a plateau; sampled every 1e-4.
-void brittle_curve(double e, double noise, std::uint64_t seed, std::vector<double>& x, std::vector<double>& y) {
+void brittle_curve(double e, double noise, std::uint64_t seed, std::vector<double>& x,
+                   std::vector<double>& y) {
   Rng rng(seed);
   const double peak = 0.007 * e;
   for (int k = 0; k <= 300; ++k) {
     const double s = 1e-4 * k;
     double v = 0;
-    if (s <= 0.005) v = e * s;
-    else if (s <= 0.009) v = e * s - e * (s - 0.005) * (s - 0.005) / (2 * 0.004);
-    else v = std::max(0.3 * peak, peak - 3 * e * (s - 0.009));
+    if (s <= 0.005)
+      v = e * s;
+    else if (s <= 0.009)
+      v = e * s - e * (s - 0.005) * (s - 0.005) / (2 * 0.004);
+    else
+      v = std::max(0.3 * peak, peak - 3 * e * (s - 0.009));
     x.push_back(s);
     y.push_back(v + noise * peak * rng.normal());
   }

@@ -22,8 +22,9 @@ namespace fs = std::filesystem;
 using test::near;
 
 fs::path fresh_dir(const std::string& name) {
-  const fs::path d = fs::temp_directory_path() /
-                     (name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
+  const fs::path d =
+      fs::temp_directory_path() /
+      (name + "_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()));
   fs::remove_all(d);
   fs::create_directories(d);
   return d;
@@ -45,8 +46,9 @@ TEST(AnalysisRunReader, CsvSkipsCommentsAndAPartialLastLine) {
 TEST(AnalysisRunReader, PartialRunIsAnalysedAsFarAsItGot) {
   // A run still going: no summary.json, no snapshots, a series being written, no breaks yet.
   const fs::path d = fresh_dir("cgdem_test_partial_run");
-  std::string series = "# cgdem series\nstep,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,"
-                       "contacts,kinetic_energy,elastic_energy,time_s\n";
+  std::string series =
+      "# cgdem series\nstep,time,strain,stress,stress_mpa,intact_bonds,broken_bonds,mean_z,"
+      "contacts,kinetic_energy,elastic_energy,time_s\n";
   for (int k = 0; k <= 40; ++k) {
     const double e = 1e-4 * k;
     series += std::to_string(k) + ",0," + std::to_string(e) + "," + std::to_string(0.3 * e) + "," +
@@ -54,8 +56,9 @@ TEST(AnalysisRunReader, PartialRunIsAnalysedAsFarAsItGot) {
   }
   series += "41,0,0.0041,0.00";  // being written
   write_file_atomic(d / "series.csv", series);
-  write_file_atomic(d / "breaks.csv", "# cgdem breaks\nstep,time,strain,id_i,id_j,x,y,z,rest_gap,normal_energy,"
-                                      "tangential_energy\n");
+  write_file_atomic(d / "breaks.csv",
+                    "# cgdem breaks\nstep,time,strain,id_i,id_j,x,y,z,rest_gap,normal_energy,"
+                    "tangential_energy\n");
   const RunData run = read_run(d);
   EXPECT_FALSE(run.complete);
   EXPECT_EQ(run.series.size(), 41u);
@@ -63,7 +66,8 @@ TEST(AnalysisRunReader, PartialRunIsAnalysedAsFarAsItGot) {
   EXPECT_FALSE(run.notes.empty());
   const AnalysisReport a = analyze_run(run);
   EXPECT_TRUE(a.fit.ok);
-  EXPECT_TRUE(near(a.fit.modulus, 0.3, 1e-9));  // an exact line (3e-5 k has 5 decimals): rounding only
+  EXPECT_TRUE(
+      near(a.fit.modulus, 0.3, 1e-9));  // an exact line (3e-5 k has 5 decimals): rounding only
   EXPECT_EQ(a.failure.mode, FailureMode::undetermined);
   auto skipped = [&](const std::string& what) {
     for (const auto& s : a.skipped) {
@@ -80,9 +84,10 @@ TEST(AnalysisRunReader, PartialRunIsAnalysedAsFarAsItGot) {
   const auto files = write_analysis_csv(d / "analysis", run, a, {});
   write_analysis_summary(d / "analysis", run, a, {}, files, FigureStatus{"skipped", "test", {}});
   const auto j = nlohmann::json::parse(read_file(d / "analysis" / "summary.json"));
-  for (const char* key : {"youngs_modulus", "youngs_modulus_mpa", "fit_strain_range", "peak_stress_mpa",
-                          "peak_strain", "post_peak_drop", "failure_mode", "failure_mode_evidence",
-                          "dilatancy", "entropy_min", "n_breaks", "not_computed"}) {
+  for (const char* key :
+       {"youngs_modulus", "youngs_modulus_mpa", "fit_strain_range", "peak_stress_mpa",
+        "peak_strain", "post_peak_drop", "failure_mode", "failure_mode_evidence", "dilatancy",
+        "entropy_min", "n_breaks", "not_computed"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["failure_mode"], "undetermined");

@@ -99,7 +99,8 @@ TEST(AnalysisVoronoi, DilatedLatticeGivesAFallingMedian) {
   // cell scales by s^3, so the median phi_l falls as 1/s^3 (rounding only).
   Snapshot s = cubic_lattice(8, 8, 10, 1.0, 1.0);
   Rng rng(3);
-  for (auto& r : s.position) r += Vec3{rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02)};
+  for (auto& r : s.position)
+    r += Vec3{rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02), rng.uniform(-0.02, 0.02)};
   std::vector<double> strain, med;
   double first = 0;
   for (double f : {1.0, 1.02, 1.05, 1.1}) {

@@ -80,8 +80,8 @@ TEST(Bonding, OverlappingPairsAreBondedAndTheCutoffIsStrict) {
   const double gap02 = norm(p.position[0] - p.position[2]) - 1.0;
   b = bond_pairs(p, gap02, kBondDiameter, CapHeightRule::mean_diameter);
   EXPECT_EQ(b.size(), 1u);
-  expect_identical(b, bond_pairs_brute_force(p, gap02, kBondDiameter,
-                                             CapHeightRule::mean_diameter));
+  expect_identical(b,
+                   bond_pairs_brute_force(p, gap02, kBondDiameter, CapHeightRule::mean_diameter));
 }
 
 TEST(Bonding, CellListEqualsBruteForceExactly) {
@@ -108,8 +108,8 @@ TEST(Bonding, CellListEqualsBruteForceExactly) {
   }
   // And the packing's own Z at the default cutoff is that of a dense random
   // packing (about 7 at phi 0.58, fewer in this small cylinder's surface).
-  const double z = mean_z(bond_pairs(packed, 0.1, kBondDiameter, CapHeightRule::mean_diameter),
-                          packed.size());
+  const double z =
+      mean_z(bond_pairs(packed, 0.1, kBondDiameter, CapHeightRule::mean_diameter), packed.size());
   EXPECT_GT(z, 5.0);
   EXPECT_LT(z, 8.0);
 }
@@ -136,8 +136,8 @@ TEST(Bonding, CutoffForMeanZHitsTheTarget) {
     // The required 0.05; by construction Z = 2k/N with k = round(target N/2),
     // within 1/N (~0.001) of the target (plus rounding of the division).
     EXPECT_TRUE(near(mean_z(b, p.size()), target, 0.0, 0.05)) << "target " << target;
-    EXPECT_TRUE(near(mean_z(b, p.size()), target, 0.0,
-                     1.0 / static_cast<double>(p.size()) + 1e-12));
+    EXPECT_TRUE(
+        near(mean_z(b, p.size()), target, 0.0, 1.0 / static_cast<double>(p.size()) + 1e-12));
   }
   // More bonds than a cutoff of 1 D gives, or a negative Z: not reachable.
   EXPECT_THROW((void)cutoff_for_mean_z(p, 40.0), InputError);

@@ -53,9 +53,9 @@ TEST(Config, BareNumberIsScaledAndStringIsSi) {
 }
 
 TEST(Config, SetOverridesTheFile) {
-  const Config c = parse_config("[sample]\nphi = 0.4\n", "a.toml",
-                                {"sample.phi=0.45", "loading.velocity=\"4.64 mm/s\"",
-                                 "bond.modulus=from-stiffness"});
+  const Config c = parse_config(
+      "[sample]\nphi = 0.4\n", "a.toml",
+      {"sample.phi=0.45", "loading.velocity=\"4.64 mm/s\"", "bond.modulus=from-stiffness"});
   EXPECT_EQ(c.sample.phi, 0.45);
   EXPECT_TRUE(near(c.loading.velocity, 1e-5, 1e-3));
   EXPECT_EQ(c.bond.modulus_rule, BondModulusRule::from_stiffness);
@@ -68,9 +68,10 @@ TEST(Config, StiffnessRatioSetsTheGlass) {
 }
 
 TEST(Config, ResolvedTomlRoundTripsBitForBit) {
-  const Config c = parse_config("[sample]\nphi = 0.4123\nradius = \"1.7 mm\"\n[bond]\nmodulus = "
-                                "\"2.5 MPa\"\n",
-                                "a.toml");
+  const Config c = parse_config(
+      "[sample]\nphi = 0.4123\nradius = \"1.7 mm\"\n[bond]\nmodulus = "
+      "\"2.5 MPa\"\n",
+      "a.toml");
   const std::string text = resolved_toml(c);
   const Config d = parse_config(text, "resolved.toml");
   EXPECT_EQ(resolved_toml(d), text);

@@ -27,8 +27,8 @@ using test::near;
 /// A fresh directory for this test's files.
 std::filesystem::path scratch_dir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
-  const auto dir = std::filesystem::temp_directory_path() /
-                   (std::string("cgdem_import_") + info->name());
+  const auto dir =
+      std::filesystem::temp_directory_path() / (std::string("cgdem_import_") + info->name());
   std::filesystem::remove_all(dir);
   std::filesystem::create_directories(dir);
   return dir;
@@ -101,8 +101,8 @@ TEST(Import, OneUnitAppliesToAllColumnsAndColumnsMayBeReordered) {
   EXPECT_TRUE(near(b.position[0].y, 1.0, 1e-14));
   EXPECT_TRUE(near(b.position[0].z, 1.0, 1e-14));
   // No unit: scaled units.
-  const Particles c = read_packing_csv(write_text("scaled.csv", "x,y,z,diameter\n1,2,3,1.01\n"),
-                                       UnitSystem{});
+  const Particles c =
+      read_packing_csv(write_text("scaled.csv", "x,y,z,diameter\n1,2,3,1.01\n"), UnitSystem{});
   EXPECT_EQ(c.position[0], (Vec3{1.0, 2.0, 3.0}));
   EXPECT_EQ(c.diameter[0], 1.01);
 }
@@ -110,8 +110,8 @@ TEST(Import, OneUnitAppliesToAllColumnsAndColumnsMayBeReordered) {
 TEST(Import, BadFilesNameTheFileAndLine) {
   struct Case {
     const char* text;
-    const char* line;     // the ":N:" expected in the message
-    const char* reason;   // a word of the reason
+    const char* line;    // the ":N:" expected in the message
+    const char* reason;  // a word of the reason
   };
   const Case cases[] = {
       {"# c\nx,y,diameter\n1,2,3\n", ":2:", "missing column 'z'"},
@@ -237,8 +237,7 @@ TEST(Import, ConfiguredCylinderAndOriginAreKept) {
 }
 
 TEST(Import, OverlapsBeyondTheToleranceNameThePairUnlessAccepted) {
-  const auto path = write_text("overlap.csv",
-                               "x,y,z,diameter\n0,0,0,1\n5,0,0,1\n5.9,0,0,1\n");
+  const auto path = write_text("overlap.csv", "x,y,z,diameter\n0,0,0,1\n5,0,0,1\n5.9,0,0,1\n");
   Config config;
   config.sample.from = path.string();
   try {
@@ -257,7 +256,8 @@ TEST(Import, OverlapsBeyondTheToleranceNameThePairUnlessAccepted) {
 }
 
 TEST(Import, ARadiusColumnIsHalfTheDiameter) {
-  const auto path = write_text("radius.csv", "x [mm],y [mm],z [mm],radius [mm]\n0,0,0,0.1\n1,0,0,0.2\n");
+  const auto path =
+      write_text("radius.csv", "x [mm],y [mm],z [mm],radius [mm]\n0,0,0,0.1\n1,0,0,0.2\n");
   const UnitSystem units;
   const Particles p = read_packing_csv(path, units);
   ASSERT_EQ(p.size(), 2u);

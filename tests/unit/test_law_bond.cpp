@@ -40,7 +40,8 @@ TEST(BondLaw, NormalForceIsMinusTheEnergyDerivativeApartAndInContact) {
   const double h = 1e-7;
   for (double delta_0 : {0.0, 0.02, 0.1}) {
     for (double gap : {0.001, 0.03, 0.08, 0.2, -0.001, -0.02, -0.1}) {
-      const double fd = -(b.energy(gap + h, delta_0, {}) - b.energy(gap - h, delta_0, {})) / (2.0 * h);
+      const double fd =
+          -(b.energy(gap + h, delta_0, {}) - b.energy(gap - h, delta_0, {})) / (2.0 * h);
       const double f = gap > 0.0 ? b.normal(gap, delta_0) : b.normal_in_contact(delta_0);
       // U is quadratic (apart) or linear (in contact) in delta_n, and the points
       // stay more than h from the kink at 0: no truncation error; rounding of

@@ -94,7 +94,8 @@ TEST(Griffith, FromStiffnessRuleGivesOneThresholdForAllBonds) {
     EXPECT_TRUE(near(std::sqrt(g.threshold(l)), 0.0164, 0.0, 5e-5)) << delta_0;
     // E_p = k_n^bond l / (pi d^2 / 4).
     EXPECT_TRUE(near(g.young_modulus(l),
-                     c.material.bond_normal_stiffness * l / (std::numbers::pi * d * d / 4.0), kRound));
+                     c.material.bond_normal_stiffness * l / (std::numbers::pi * d * d / 4.0),
+                     kRound));
   }
 }
 
@@ -145,7 +146,8 @@ TEST(Griffith, EnergyAtTheThresholdIsThePeelingEnergy) {
         const double dr = std::sqrt(f * thr);
         const double s2 = 12.0 * (1.0 - f) * thr;
         const auto e = g.energy(l, dr, s2);
-        EXPECT_TRUE(near(e.normal + e.tangential, U_s, kRound)) << "delta_0 " << delta_0 << " f " << f;
+        EXPECT_TRUE(near(e.normal + e.tangential, U_s, kRound))
+            << "delta_0 " << delta_0 << " f " << f;
         EXPECT_TRUE(near(e.normal, f * U_s, kRound, 1e-20));
       }
     }
@@ -160,7 +162,8 @@ TEST(Griffith, EnergyClosedForm) {
   const double l = length_of(c, 0.05);
   const auto e = g.energy(l, 0.01, 0.004);
   EXPECT_TRUE(near(e.normal, 0.5 * area * l * c.bond.modulus * (0.01 / l) * (0.01 / l), kRound));
-  EXPECT_TRUE(near(e.tangential, 0.5 * area * l * (c.bond.modulus / 3.0) * 0.004 / (4.0 * l * l), kRound));
+  EXPECT_TRUE(
+      near(e.tangential, 0.5 * area * l * (c.bond.modulus / 3.0) * 0.004 / (4.0 * l * l), kRound));
 }
 
 }  // namespace

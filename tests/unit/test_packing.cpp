@@ -110,37 +110,37 @@ TEST(Packing, ParticlesForIsPhiTimesVolumeOverMeanBeadVolume) {
 TEST(Packing, NoOverlapBeyondToleranceAndBeadsInsideTheWalls) {
   const PackingBox box{8.0, 9.0, 10.0};
   for (const auto protocol : {PackingProtocol::compress_expand, PackingProtocol::grow})
-  for (const double phi : {0.35, 0.50, 0.60}) {
-    for (const double tol : {1e-4, 1e-6}) {
-      SCOPED_TRACE(::testing::Message() << option_name(protocol) << ", tolerance " << tol);
-      PackingOptions o;
-      o.phi = phi;
-      o.seed = 7;
-      o.overlap_tolerance = tol;
-      o.protocol = protocol;
-      const Particles p = grow_packing(box, o);
-      ASSERT_EQ(p.size(), particles_for(box, phi, o.polydispersity));
-      // The contract is the tolerance itself, plus 1e-12 for rounding: the
-      // returned positions are wrapped into the box, which changes centre
-      // differences by ~1e-15.
-      EXPECT_LE(brute_force_max_overlap(p, box), tol + 1e-12) << "phi " << phi;
-      for (std::size_t i = 0; i < p.size(); ++i) {
-        const Vec3& r = p.position[i];
-        const double a = 0.5 * p.diameter[i];
-        // The wall clamp sets z = a or z = lz - a exactly.
-        EXPECT_GE(r.z, a);
-        EXPECT_LE(r.z, box.lz - a);
-        EXPECT_GE(r.x, -0.5 * box.lx);
-        EXPECT_LT(r.x, 0.5 * box.lx);
-        EXPECT_GE(r.y, -0.5 * box.ly);
-        EXPECT_LT(r.y, 0.5 * box.ly);
-        EXPECT_EQ(p.id[i], i);
+    for (const double phi : {0.35, 0.50, 0.60}) {
+      for (const double tol : {1e-4, 1e-6}) {
+        SCOPED_TRACE(::testing::Message() << option_name(protocol) << ", tolerance " << tol);
+        PackingOptions o;
+        o.phi = phi;
+        o.seed = 7;
+        o.overlap_tolerance = tol;
+        o.protocol = protocol;
+        const Particles p = grow_packing(box, o);
+        ASSERT_EQ(p.size(), particles_for(box, phi, o.polydispersity));
+        // The contract is the tolerance itself, plus 1e-12 for rounding: the
+        // returned positions are wrapped into the box, which changes centre
+        // differences by ~1e-15.
+        EXPECT_LE(brute_force_max_overlap(p, box), tol + 1e-12) << "phi " << phi;
+        for (std::size_t i = 0; i < p.size(); ++i) {
+          const Vec3& r = p.position[i];
+          const double a = 0.5 * p.diameter[i];
+          // The wall clamp sets z = a or z = lz - a exactly.
+          EXPECT_GE(r.z, a);
+          EXPECT_LE(r.z, box.lz - a);
+          EXPECT_GE(r.x, -0.5 * box.lx);
+          EXPECT_LT(r.x, 0.5 * box.lx);
+          EXPECT_GE(r.y, -0.5 * box.ly);
+          EXPECT_LT(r.y, 0.5 * box.ly);
+          EXPECT_EQ(p.id[i], i);
+        }
+        // phi of the box, to the scatter of the random total volume.
+        EXPECT_TRUE(near(total_volume(p) / (box.lx * box.ly * box.lz), phi,
+                         box_phi_tolerance(p.size(), o.polydispersity)));
       }
-      // phi of the box, to the scatter of the random total volume.
-      EXPECT_TRUE(near(total_volume(p) / (box.lx * box.ly * box.lz), phi,
-                       box_phi_tolerance(p.size(), o.polydispersity)));
     }
-  }
 }
 
 /// Smallest surface gap between two beads of a packing in `box` (brute force,
@@ -390,7 +390,9 @@ Particles probe_beads() {
   return p;
 }
 
-std::vector<std::uint32_t> ids_of(const Particles& p) { return p.id; }
+std::vector<std::uint32_t> ids_of(const Particles& p) {
+  return p.id;
+}
 
 TEST(CutCylinder, CentreRuleKeepsBeadsWhoseCentreIsInsideInOrder) {
   Particles p = probe_beads();

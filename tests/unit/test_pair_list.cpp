@@ -307,7 +307,8 @@ TEST(PairListFar, FarBeadsNeitherBlowTheGridUpNorLosePairs) {
   p.add(4, {1e10 + 1.0, 0.0, 0.0}, 1.0);
   p.add(5, {5.0, 5.0, 5.0}, 1.0);
   const Bonds none;
-  const std::set<std::pair<std::uint32_t, std::uint32_t>> expected = {{0, 1}, {0, 2}, {3, 4}};  // (1, 2) are 1.48 apart: beyond 1 + skin
+  const std::set<std::pair<std::uint32_t, std::uint32_t>> expected = {
+      {0, 1}, {0, 2}, {3, 4}};  // (1, 2) are 1.48 apart: beyond 1 + skin
   for (const bool with_domain : {false, true}) {
     PairListOptions opt;
     opt.skip_clamped_pairs = false;

@@ -19,9 +19,10 @@ using json = nlohmann::ordered_json;
 namespace {
 
 std::string preamble(const RunData& run, std::string_view what) {
-  return fmt::format("# cgdem {} analyze: {}\n# run: {}\n# lengths in bead diameters D = {:.6g} m; stress "
-                     "in scaled units of {:.6g} MPa unless the column ends in _mpa\n",
-                     kVersion, what, run.dir.string(), run.config.units.length_m, run.mpa_per_stress);
+  return fmt::format(
+      "# cgdem {} analyze: {}\n# run: {}\n# lengths in bead diameters D = {:.6g} m; stress "
+      "in scaled units of {:.6g} MPa unless the column ends in _mpa\n",
+      kVersion, what, run.dir.string(), run.config.units.length_m, run.mpa_per_stress);
 }
 
 /// Stress (MPa) at strain `e`, linearly interpolated on the curve (NaN outside it).
@@ -35,11 +36,10 @@ double stress_at(const AnalysisReport& a, double e) {
   return a.stress_mpa[k - 1] + t * (a.stress_mpa[k] - a.stress_mpa[k - 1]);
 }
 
-
 }  // namespace
 
-std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& run, const AnalysisReport& a,
-                                            const AnalyzeOptions& o) {
+std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& run,
+                                            const AnalysisReport& a, const AnalyzeOptions& o) {
   fs::create_directories(out);
   std::vector<std::string> files;
   auto emit = [&](const std::string& name, const std::string& text) {
@@ -48,63 +48,85 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   };
   if (a.has_stress) {
     std::string t = preamble(run, "stress-strain curve and the fitted line (docs/model.md 7.1)");
-    t += fmt::format("# fit: E = {:.6g} (scaled) = {:.6g} MPa over strain [{:.6g}, {:.6g}]\n", a.fit.modulus,
-                     a.modulus_mpa, a.fit.strain_lo, a.fit.strain_hi);
+    t += fmt::format("# fit: E = {:.6g} (scaled) = {:.6g} MPa over strain [{:.6g}, {:.6g}]\n",
+                     a.fit.modulus, a.modulus_mpa, a.fit.strain_lo, a.fit.strain_hi);
     t += "strain,stress,stress_mpa,fit_mpa\n";
     for (std::size_t k = 0; k < a.strain.size(); ++k) {
       const bool in = a.fit.ok && k >= a.fit.first && k <= a.fit.last;
-      const double fit = in ? (a.fit.modulus * a.strain[k] + a.fit.intercept) * run.mpa_per_stress : std::nan("");
-      t += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", a.strain[k], a.stress[k], a.stress_mpa[k], fit);
+      const double fit =
+          in ? (a.fit.modulus * a.strain[k] + a.fit.intercept) * run.mpa_per_stress : std::nan("");
+      t += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", a.strain[k], a.stress[k],
+                       a.stress_mpa[k], fit);
     }
     emit("stress_strain.csv", t);
   }
   {
-    std::string t = preamble(run, fmt::format("microcrack activity: bonds broken per strain step of {:g} "
-                                              "(docs/model.md 7.2)", o.activity_step));
+    std::string t =
+        preamble(run, fmt::format("microcrack activity: bonds broken per strain step of {:g} "
+                                  "(docs/model.md 7.2)",
+                                  o.activity_step));
     t += "strain_lo,strain_hi,strain_mid,breaks,breaks_per_strain,stress_mpa\n";
     for (const ActivityBin& b : a.activity) {
       const double mid = 0.5 * (b.strain_lo + b.strain_hi);
-      t += fmt::format("{:.10g},{:.10g},{:.10g},{},{:.10g},{:.10g}\n", b.strain_lo, b.strain_hi, mid, b.breaks,
-                       static_cast<double>(b.breaks) / (b.strain_hi - b.strain_lo), stress_at(a, mid));
+      t += fmt::format("{:.10g},{:.10g},{:.10g},{},{:.10g},{:.10g}\n", b.strain_lo, b.strain_hi,
+                       mid, b.breaks, static_cast<double>(b.breaks) / (b.strain_hi - b.strain_lo),
+                       stress_at(a, mid));
     }
     emit("activity.csv", t);
   }
   if (!a.entropy.empty()) {
     const auto& g = o.entropy.grid;
-    std::string t = preamble(run, fmt::format("configuration entropy S = -(1/S_0) sum q ln q of the breaks, "
-                                              "{} x {} x {} cells, {} windows, {} frame (docs/model.md 7.3)",
-                                              g.nx, g.ny, g.nz, o.entropy.windows,
-                                              o.entropy.frame == EntropyFrame::affine ? "affine" : "fixed"));
-    t += "window,strain_lo,strain_hi,strain_mid,n_breaks,occupied_cells,sum,s0,entropy,stress_mpa\n";
+    std::string t =
+        preamble(run, fmt::format("configuration entropy S = -(1/S_0) sum q ln q of the breaks, "
+                                  "{} x {} x {} cells, {} windows, {} frame (docs/model.md 7.3)",
+                                  g.nx, g.ny, g.nz, o.entropy.windows,
+                                  o.entropy.frame == EntropyFrame::affine ? "affine" : "fixed"));
+    t +=
+        "window,strain_lo,strain_hi,strain_mid,n_breaks,occupied_cells,sum,s0,entropy,stress_mpa\n";
     for (std::size_t w = 0; w < a.entropy.size(); ++w) {
       const EntropyWindow& x = a.entropy[w];
       const double mid = 0.5 * (x.strain_lo + x.strain_hi);
-      t += fmt::format("{},{:.10g},{:.10g},{:.10g},{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", w, x.strain_lo,
-                       x.strain_hi, mid, x.n_breaks, x.occupied_cells, x.sum, x.s0, x.entropy, stress_at(a, mid));
+      t += fmt::format("{},{:.10g},{:.10g},{:.10g},{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", w,
+                       x.strain_lo, x.strain_hi, mid, x.n_breaks, x.occupied_cells, x.sum, x.s0,
+                       x.entropy, stress_at(a, mid));
     }
     emit("entropy.csv", t);
   }
   if (!a.snapshots.empty()) {
-    std::string phi = preamble(run, "Voronoi (radical) local packing fraction phi_l = (pi/6) D^3 / V_cell of "
-                                    "the interior beads (docs/model.md 7.4)");
+    std::string phi =
+        preamble(run,
+                 "Voronoi (radical) local packing fraction phi_l = (pi/6) D^3 / V_cell of "
+                 "the interior beads (docs/model.md 7.4)");
     phi += "snapshot,strain,id,phi_local\n";
-    std::string ccdf = preamble(run, "complementary cumulative distribution F(phi_l) = fraction of interior "
-                                     "beads with phi_local >= phi");
+    std::string ccdf =
+        preamble(run,
+                 "complementary cumulative distribution F(phi_l) = fraction of interior "
+                 "beads with phi_local >= phi");
     ccdf += "snapshot,strain,phi,ccdf\n";
-    std::string med = preamble(run, "median local packing fraction per snapshot; n_* count the beads left out "
-                                    "(clamped, cell on the free surface, cell touching a clamped bead, no cell)");
-    med += "snapshot,strain,n_particles,n_interior,n_clamped,n_surface,n_next_to_clamped,n_failed,median,mean,"
-           "q25,q75\n";
-    const std::string frame = fmt::format("u_z^uniform of H = {:g}, rigid end layers c = {:g} "
-                                          "(compression_frame.hpp)", a.frame.height, a.frame.clamp);
-    std::string prof = preamble(run, "layers of initial height z0: mean Z (intact bonds), its change since "
-                                     "the reference snapshot, u_z and u_z - u_z^uniform(z0) (docs/model.md 7.5); " +
-                                         frame);
-    prof += "snapshot,strain,bin,z0_lo,z0_hi,z0_over_h_mid,n,mean_z,mean_dz,mean_uz,mean_uz_residual\n";
-    std::string sec = preamble(run, fmt::format("cross-sections: beads with |y| <= {:g} (docs/model.md 7.9); "
-                                                "d_bonds = Z_i - Z_i(reference), uz_residual = z - z0 - "
-                                                "u_z^uniform(z0); {}",
-                                                o.slab_half_width, frame));
+    std::string med =
+        preamble(run,
+                 "median local packing fraction per snapshot; n_* count the beads left out "
+                 "(clamped, cell on the free surface, cell touching a clamped bead, no cell)");
+    med +=
+        "snapshot,strain,n_particles,n_interior,n_clamped,n_surface,n_next_to_clamped,n_failed,"
+        "median,mean,"
+        "q25,q75\n";
+    const std::string frame = fmt::format(
+        "u_z^uniform of H = {:g}, rigid end layers c = {:g} "
+        "(compression_frame.hpp)",
+        a.frame.height, a.frame.clamp);
+    std::string prof =
+        preamble(run,
+                 "layers of initial height z0: mean Z (intact bonds), its change since "
+                 "the reference snapshot, u_z and u_z - u_z^uniform(z0) (docs/model.md 7.5); " +
+                     frame);
+    prof +=
+        "snapshot,strain,bin,z0_lo,z0_hi,z0_over_h_mid,n,mean_z,mean_dz,mean_uz,mean_uz_residual\n";
+    std::string sec =
+        preamble(run, fmt::format("cross-sections: beads with |y| <= {:g} (docs/model.md 7.9); "
+                                  "d_bonds = Z_i - Z_i(reference), uz_residual = z - z0 - "
+                                  "u_z^uniform(z0); {}",
+                                  o.slab_half_width, frame));
     sec += "snapshot,strain,id,x,y,z,x0,z0,diameter,family,bonds,d_bonds,uz_residual\n";
     const double H = run.cylinder.height;
     for (const SnapshotAnalysis& s : a.snapshots) {
@@ -117,18 +139,19 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
         ccdf += fmt::format("{},{:.10g},{:.8g},{:.8g}\n", k, e, s.phi.value[i], s.phi.ccdf[i]);
       }
       const LocalPacking& p = s.packing;
-      med += fmt::format("{},{:.10g},{},{},{},{},{},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", k, e, p.n_particles,
-                         p.phi.size(), p.n_clamped, p.n_surface, p.n_next_to_clamped, p.n_failed, s.phi.median,
-                         s.phi.mean, s.phi.q25, s.phi.q75);
+      med += fmt::format("{},{:.10g},{},{},{},{},{},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", k, e,
+                         p.n_particles, p.phi.size(), p.n_clamped, p.n_surface, p.n_next_to_clamped,
+                         p.n_failed, s.phi.median, s.phi.mean, s.phi.q25, s.phi.q75);
       for (std::size_t b = 0; b < s.profile.bins.size(); ++b) {
         const ProfileBin& x = s.profile.bins[b];
-        prof += fmt::format("{},{:.10g},{},{:.8g},{:.8g},{:.8g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", k, e, b, x.z0_lo,
-                            x.z0_hi, 0.5 * (x.z0_lo + x.z0_hi) / H, x.n, x.mean_z, x.mean_dz, x.mean_uz,
-                            x.mean_uz_residual);
+        prof += fmt::format("{},{:.10g},{},{:.8g},{:.8g},{:.8g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n",
+                            k, e, b, x.z0_lo, x.z0_hi, 0.5 * (x.z0_lo + x.z0_hi) / H, x.n, x.mean_z,
+                            x.mean_dz, x.mean_uz, x.mean_uz_residual);
       }
       for (const SectionBead& b : s.section) {
-        sec += fmt::format("{},{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{},{},{},{:.8g}\n", k, e, b.id,
-                           b.x, b.y, b.z, b.x0, b.z0, b.diameter, b.family, b.bonds, b.d_bonds, b.uz_residual);
+        sec += fmt::format(
+            "{},{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{},{},{},{:.8g}\n", k, e, b.id,
+            b.x, b.y, b.z, b.x0, b.z0, b.diameter, b.family, b.bonds, b.d_bonds, b.uz_residual);
       }
     }
     emit("local_phi.csv", phi);
@@ -138,15 +161,18 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     emit("cross_section.csv", sec);
   }
   if (a.has_z_map) {
-    std::string t = preamble(run, "mean coordination number Z against strain and initial height, from the "
-                                  "reference snapshot and the break log (docs/model.md 7.5)");
+    std::string t =
+        preamble(run,
+                 "mean coordination number Z against strain and initial height, from the "
+                 "reference snapshot and the break log (docs/model.md 7.5)");
     t += "strain,bin,z0_lo,z0_hi,z0_over_h_mid,mean_z\n";
     const std::size_t nb = a.z_map.z0_edges.size() - 1;
     const double H = run.cylinder.height;
     for (std::size_t l = 0; l < a.z_map.strains.size(); ++l) {
       for (std::size_t b = 0; b < nb; ++b) {
-        t += fmt::format("{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", a.z_map.strains[l], b, a.z_map.z0_edges[b],
-                         a.z_map.z0_edges[b + 1], 0.5 * (a.z_map.z0_edges[b] + a.z_map.z0_edges[b + 1]) / H,
+        t += fmt::format("{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", a.z_map.strains[l], b,
+                         a.z_map.z0_edges[b], a.z_map.z0_edges[b + 1],
+                         0.5 * (a.z_map.z0_edges[b] + a.z_map.z0_edges[b + 1]) / H,
                          a.z_map.mean_z[l * nb + b]);
       }
     }
@@ -154,29 +180,32 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   }
   if (a.has_correlation) {
     const CorrelationMap& m = a.correlation;
-    std::string t = preamble(run, fmt::format("pair correlation of the breaks over (delta, theta): {} pairs of "
-                                              "{} breaks; density per D per rad; reference = expected count "
-                                              "for as many uniform random points in a cylinder R = {:.6g}, "
-                                              "H = {:.6g} (docs/model.md 7.6)",
-                                              m.n_pairs, m.n_points, m.cylinder.radius, m.cylinder.height));
+    std::string t =
+        preamble(run, fmt::format("pair correlation of the breaks over (delta, theta): {} pairs of "
+                                  "{} breaks; density per D per rad; reference = expected count "
+                                  "for as many uniform random points in a cylinder R = {:.6g}, "
+                                  "H = {:.6g} (docs/model.md 7.6)",
+                                  m.n_pairs, m.n_points, m.cylinder.radius, m.cylinder.height));
     t += "delta_lo,delta_hi,theta_lo,theta_hi,count,density,reference,normalised\n";
     for (std::size_t i = 0; i < m.n_delta; ++i) {
       for (std::size_t j = 0; j < m.n_theta; ++j) {
         const std::size_t b = i * m.n_theta + j;
         const auto di = static_cast<double>(i), dj = static_cast<double>(j);
-        t += fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.10g},{:.8g},{:.8g},{:.8g}\n", di * m.d_delta,
-                         (di + 1) * m.d_delta, dj * m.d_theta, (dj + 1) * m.d_theta, m.count[b], m.density[b],
-                         m.reference[b], m.normalised[b]);
+        t += fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.10g},{:.8g},{:.8g},{:.8g}\n",
+                         di * m.d_delta, (di + 1) * m.d_delta, dj * m.d_theta, (dj + 1) * m.d_theta,
+                         m.count[b], m.density[b], m.reference[b], m.normalised[b]);
       }
     }
     emit("correlation.csv", t);
     if (a.signature.ok) {
-      std::string s = preamble(run, fmt::format("angular signature: g(theta) / g_all over {:g} <= delta <= {:g}, "
-                                                "folded to [0, pi/2]", a.signature.delta_lo, a.signature.delta_hi));
+      std::string s = preamble(
+          run, fmt::format("angular signature: g(theta) / g_all over {:g} <= delta <= {:g}, "
+                           "folded to [0, pi/2]",
+                           a.signature.delta_lo, a.signature.delta_hi));
       s += "theta,theta_deg,g\n";
       for (std::size_t k = 0; k < a.signature.theta.size(); ++k) {
-        s += fmt::format("{:.8g},{:.8g},{:.8g}\n", a.signature.theta[k], a.signature.theta[k] * 180 / std::numbers::pi,
-                         a.signature.g[k]);
+        s += fmt::format("{:.8g},{:.8g},{:.8g}\n", a.signature.theta[k],
+                         a.signature.theta[k] * 180 / std::numbers::pi, a.signature.g[k]);
       }
       emit("correlation_angle.csv", s);
     }
@@ -194,12 +223,15 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
   j["run_dir"] = run.dir.string();
   j["run_status"] = run.status;
   j["run_complete"] = run.complete;
-  j["units"] = fmt::format("scaled (D = 1, m = 1, k_n^glass = 1): stress unit {:.6g} MPa; *_mpa in MPa; "
-                           "strains dimensionless", run.mpa_per_stress);
+  j["units"] = fmt::format(
+      "scaled (D = 1, m = 1, k_n^glass = 1): stress unit {:.6g} MPa; *_mpa in MPa; "
+      "strains dimensionless",
+      run.mpa_per_stress);
   j["youngs_modulus"] = a.fit.ok ? a.fit.modulus : nan;
   j["youngs_modulus_mpa"] = a.fit.ok ? a.modulus_mpa : nan;
   j["youngs_modulus_stderr_mpa"] = a.fit.ok ? a.modulus_stderr_mpa : nan;
-  j["fit_strain_range"] = a.fit.ok ? json::array({a.fit.strain_lo, a.fit.strain_hi}) : json(nullptr);
+  j["fit_strain_range"] =
+      a.fit.ok ? json::array({a.fit.strain_lo, a.fit.strain_hi}) : json(nullptr);
   j["fit_rule"] = a.fit.message;
   j["fit_points"] = a.fit.n_points;
   j["fit_r_squared"] = a.fit.ok ? a.fit.r_squared : nan;
@@ -217,7 +249,10 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
                     {"compaction_band", a.failure.score_compaction_band}};
     json crit = json::array();
     for (const Criterion& c : a.failure.criteria) {
-      crit.push_back({{"mode", c.mode}, {"sign", c.name}, {"available", c.available}, {"met", c.met},
+      crit.push_back({{"mode", c.mode},
+                      {"sign", c.name},
+                      {"available", c.available},
+                      {"met", c.met},
                       {"detail", c.detail}});
     }
     ev["signs"] = crit;
@@ -233,18 +268,20 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
                     {"median_phi_change", e.has_dilatancy ? e.phi_change : nan},
                     {"entropy_min", e.has_entropy ? e.entropy_min : nan}};
     const FailureRule& r = o.failure;
-    ev["rule"] = {{"min_breaks", r.min_breaks},
-                  {"brittle_drop", r.brittle_drop},
-                  {"plateau_drop", r.plateau_drop},
-                  {"plateau_slope_over_modulus", r.plateau_slope},
-                  {"intermittent_drops", r.intermittent_drops},
-                  {"drop_step_over_peak", r.drop_step},
-                  {"diagonal_deg", {r.diagonal_lo_deg, r.diagonal_hi_deg}},
-                  {"horizontal_deg", {r.horizontal_lo_deg, 90.0}},
-                  {"min_strength", r.min_strength},
-                  {"diffuse_entropy", r.diffuse_entropy},
-                  {"text", "each mode scores its signs that hold (stress curve, damage correlation, volume or "
-                           "spread); the unique best score of 2 or more wins, else undetermined"}};
+    ev["rule"] = {
+        {"min_breaks", r.min_breaks},
+        {"brittle_drop", r.brittle_drop},
+        {"plateau_drop", r.plateau_drop},
+        {"plateau_slope_over_modulus", r.plateau_slope},
+        {"intermittent_drops", r.intermittent_drops},
+        {"drop_step_over_peak", r.drop_step},
+        {"diagonal_deg", {r.diagonal_lo_deg, r.diagonal_hi_deg}},
+        {"horizontal_deg", {r.horizontal_lo_deg, 90.0}},
+        {"min_strength", r.min_strength},
+        {"diffuse_entropy", r.diffuse_entropy},
+        {"text",
+         "each mode scores its signs that hold (stress curve, damage correlation, volume or "
+         "spread); the unique best score of 2 or more wins, else undetermined"}};
     j["failure_mode_evidence"] = ev;
   }
   {
@@ -261,15 +298,19 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
     for (const SnapshotAnalysis& s : a.snapshots) med.push_back({s.entry.strain, s.phi.median});
     d["median_phi_local"] = med;
     d["exclusion_rule"] = fmt::format(
-        "interior beads: free (family 0); their radical Voronoi cell does not reach the container walls "
-        "(the free surface), nor shares a face with such a surface cell ({} shell(s)), nor with the cell "
-        "of a clamped bead", o.voronoi.surface_shells);
+        "interior beads: free (family 0); their radical Voronoi cell does not reach the container "
+        "walls "
+        "(the free surface), nor shares a face with such a surface cell ({} shell(s)), nor with "
+        "the cell "
+        "of a clamped bead",
+        o.voronoi.surface_shells);
     j["dilatancy"] = d;
   }
   j["entropy_min"] = a.has_entropy_min ? a.entropy_min : nan;
   if (a.has_entropy_min) {
     const EntropyWindow& w = a.entropy[a.entropy_min_window];
-    j["entropy_min_window"] = {{"strain_lo", w.strain_lo}, {"strain_hi", w.strain_hi}, {"n_breaks", w.n_breaks}};
+    j["entropy_min_window"] = {
+        {"strain_lo", w.strain_lo}, {"strain_hi", w.strain_hi}, {"n_breaks", w.n_breaks}};
   }
   j["n_breaks"] = a.n_breaks;
   if (run.sample.known) {
@@ -301,18 +342,21 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
                         {"vertical", a.signature.vertical}};
   }
   j["cross_section_half_width"] = o.slab_half_width;
-  j["reference_region"] = {
-      {"name", o.region == ReferenceRegion::free ? "free" : "cylinder"},
-      {"clamp_depth", a.frame.clamp},
-      {"height", a.frame.height},
-      {"text", "random damage (entropy S_0, the correlation reference) and the uniform compression refer to "
-               "z in [c, H - c]: the free part between the rigid clamped layers (c = 0: the whole cylinder)"}};
+  j["reference_region"] = {{"name", o.region == ReferenceRegion::free ? "free" : "cylinder"},
+                           {"clamp_depth", a.frame.clamp},
+                           {"height", a.frame.height},
+                           {"text",
+                            "random damage (entropy S_0, the correlation reference) and the "
+                            "uniform compression refer to "
+                            "z in [c, H - c]: the free part between the rigid clamped layers (c = "
+                            "0: the whole cylinder)"}};
   json skipped = json::array();
   for (const Skipped& s : a.skipped) skipped.push_back({{"what", s.what}, {"why", s.why}});
   j["not_computed"] = skipped;
   j["notes"] = a.notes;
   j["files"] = files;
-  j["figures"] = {{"status", figures.status}, {"message", figures.message}, {"files", figures.files}};
+  j["figures"] = {
+      {"status", figures.status}, {"message", figures.message}, {"files", figures.files}};
   json timing;
   double total = 0;
   for (const auto& [name, s] : a.timing_s) {

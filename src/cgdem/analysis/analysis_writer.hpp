@@ -32,8 +32,9 @@ struct FigureStatus {
 };
 
 /// Writes the CSV files into `out_dir` (created); returns their names.
-std::vector<std::string> write_analysis_csv(const std::filesystem::path& out_dir, const RunData& run,
-                                            const AnalysisReport& report, const AnalyzeOptions& options);
+std::vector<std::string> write_analysis_csv(const std::filesystem::path& out_dir,
+                                            const RunData& run, const AnalysisReport& report,
+                                            const AnalyzeOptions& options);
 
 /// Writes out_dir/summary.json; `files` are listed in it.
 void write_analysis_summary(const std::filesystem::path& out_dir, const RunData& run,

@@ -20,7 +20,8 @@ class Stopwatch {
   explicit Stopwatch(std::vector<std::pair<std::string, double>>& out, std::string name)
       : out_(out), name_(std::move(name)), t0_(std::chrono::steady_clock::now()) {}
   ~Stopwatch() {
-    out_.emplace_back(name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
+    out_.emplace_back(
+        name_, std::chrono::duration<double>(std::chrono::steady_clock::now() - t0_).count());
   }
   Stopwatch(const Stopwatch&) = delete;
   Stopwatch& operator=(const Stopwatch&) = delete;
@@ -53,10 +54,12 @@ void stress_curve(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a
   } else {
     a.skipped.push_back({"youngs_modulus", a.fit.message});
   }
-  if (a.peak.stress > 0) a.drops = find_stress_drops(a.strain, a.stress, o.failure.drop_step * a.peak.stress);
+  if (a.peak.stress > 0)
+    a.drops = find_stress_drops(a.strain, a.stress, o.failure.drop_step * a.peak.stress);
   if (a.peak.index + 1 == a.strain.size() && !run.complete) {
-    a.notes.push_back("the curve ends at its highest stress and the run is not finished: the peak "
-                      "stress and post_peak_drop are provisional");
+    a.notes.push_back(
+        "the curve ends at its highest stress and the run is not finished: the peak "
+        "stress and post_peak_drop are provisional");
   }
 }
 
@@ -112,7 +115,8 @@ void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisRepo
         snaps.push_back(load_snapshot(e));
         entries.push_back(e);
       } catch (const std::exception& ex) {
-        a.notes.push_back(fmt::format("snapshot {} left out: {}", e.file.filename().string(), ex.what()));
+        a.notes.push_back(
+            fmt::format("snapshot {} left out: {}", e.file.filename().string(), ex.what()));
       }
     }
   }
@@ -127,12 +131,14 @@ void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisRepo
     if (entries[k].strain < entries[ref].strain) ref = k;
   }
   if (entries[ref].strain > 0) {
-    a.notes.push_back(fmt::format("no snapshot at strain 0: changes of Z_i are relative to strain {:g}",
-                                  entries[ref].strain));
+    a.notes.push_back(
+        fmt::format("no snapshot at strain 0: changes of Z_i are relative to strain {:g}",
+                    entries[ref].strain));
   }
   const double H = run.cylinder.height;
-  const std::size_t bins =
-      o.profile_bins > 0 ? o.profile_bins : std::max<std::size_t>(5, static_cast<std::size_t>(std::lround(H)));
+  const std::size_t bins = o.profile_bins > 0
+                               ? o.profile_bins
+                               : std::max<std::size_t>(5, static_cast<std::size_t>(std::lround(H)));
   a.snapshots.resize(snaps.size());
   {
     Stopwatch sw(a.timing_s, "voronoi");
@@ -159,7 +165,8 @@ void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisRepo
     a.z_map = coordination_map(snaps[ref], run.breaks, eps, H, bins);
     a.has_z_map = true;
     if (a.z_map.unknown_ids > 0) {
-      a.notes.push_back(fmt::format("{} break ends name beads not in the reference snapshot", a.z_map.unknown_ids));
+      a.notes.push_back(fmt::format("{} break ends name beads not in the reference snapshot",
+                                    a.z_map.unknown_ids));
     }
   }
   std::vector<double> x, med;
@@ -170,8 +177,9 @@ void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisRepo
   }
   for (const SnapshotAnalysis& s : a.snapshots) {
     if (s.packing.phi.empty()) {
-      a.notes.push_back(fmt::format("snapshot at strain {:g} has no interior bead (all {} excluded)",
-                                    s.entry.strain, s.packing.n_particles));
+      a.notes.push_back(
+          fmt::format("snapshot at strain {:g} has no interior bead (all {} excluded)",
+                      s.entry.strain, s.packing.n_particles));
     }
   }
   a.dilatancy = dilatancy_trend(x, med, o.dilatancy_threshold);
@@ -180,7 +188,8 @@ void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisRepo
 
 void correlation(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
   if (run.breaks.size() < 2) {
-    a.skipped.push_back({"damage correlation", fmt::format("{} breaks (needs 2 or more)", run.breaks.size())});
+    a.skipped.push_back(
+        {"damage correlation", fmt::format("{} breaks (needs 2 or more)", run.breaks.size())});
     return;
   }
   Stopwatch sw(a.timing_s, "correlation");
@@ -195,15 +204,18 @@ void correlation(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a)
   // Random points where the breaks can be: the free part (or the whole cylinder), as
   // short as it was at the mean strain of the breaks.
   Cylinder cyl = run.cylinder;
-  cyl.height = std::max(0.1 * a.frame.height, a.frame.free_height(std::clamp(mean_strain, 0.0, 0.9)));
+  cyl.height =
+      std::max(0.1 * a.frame.height, a.frame.free_height(std::clamp(mean_strain, 0.0, 0.9)));
   a.correlation = damage_correlation(where, cyl, o.correlation);
   a.has_correlation = true;
-  const double hi = o.signature_delta_hi > 0 ? o.signature_delta_hi
-                                              : 0.75 * std::min(2 * run.cylinder.radius, run.cylinder.height);
+  const double hi = o.signature_delta_hi > 0
+                        ? o.signature_delta_hi
+                        : 0.75 * std::min(2 * run.cylinder.radius, run.cylinder.height);
   a.signature = angular_signature(a.correlation, o.signature_delta_lo, hi);
   if (!a.signature.ok) {
-    a.skipped.push_back({"correlation signature",
-                         fmt::format("no pair of breaks {:g} to {:g} D apart", o.signature_delta_lo, hi)});
+    a.skipped.push_back(
+        {"correlation signature",
+         fmt::format("no pair of breaks {:g} to {:g} D apart", o.signature_delta_lo, hi)});
   }
 }
 
@@ -223,7 +235,8 @@ void failure(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
     e.recovered_drops = a.drops.recovered;
     // Slope of the last quarter of the curve, by least squares (less noisy than a secant).
     ModulusOptions last;
-    last.strain_range = std::make_pair(a.strain.front() + 0.75 * (e.strain_end - a.strain.front()), e.strain_end);
+    last.strain_range =
+        std::make_pair(a.strain.front() + 0.75 * (e.strain_end - a.strain.front()), e.strain_end);
     const ModulusFit tail = fit_modulus(a.strain, a.stress, last);
     e.end_slope = tail.ok ? tail.modulus : 0.0;
   }

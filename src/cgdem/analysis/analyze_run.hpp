@@ -31,17 +31,17 @@ enum class ReferenceRegion {
 struct AnalyzeOptions {
   ReferenceRegion region = ReferenceRegion::free;
   ModulusOptions modulus;
-  double activity_step = 3e-4;        ///< strain step of the microcrack activity
-  EntropyOptions entropy;             ///< 10 x 10 x 15 cells, 20 windows (its clamp is set from `region`)
+  double activity_step = 3e-4;  ///< strain step of the microcrack activity
+  EntropyOptions entropy;       ///< 10 x 10 x 15 cells, 20 windows (its clamp is set from `region`)
   std::size_t entropy_min_breaks = 20;  ///< windows with fewer breaks do not enter entropy_min
   LocalPackingOptions voronoi;
   double dilatancy_threshold = 0.003;
-  std::size_t profile_bins = 0;       ///< layers of z_0; 0: about one bead diameter each (>= 5)
-  std::size_t z_map_levels = 100;     ///< strains of the Z(strain, z_0/H) map from the break log
-  double slab_half_width = 0.5;       ///< cross-sections: beads with |y| <= this (D)
+  std::size_t profile_bins = 0;    ///< layers of z_0; 0: about one bead diameter each (>= 5)
+  std::size_t z_map_levels = 100;  ///< strains of the Z(strain, z_0/H) map from the break log
+  double slab_half_width = 0.5;    ///< cross-sections: beads with |y| <= this (D)
   CorrelationOptions correlation;
-  double signature_delta_lo = 2.0;    ///< the delta range of the angular signature (D)
-  double signature_delta_hi = 0.0;    ///< 0: 0.75 min(2R, H)
+  double signature_delta_lo = 2.0;  ///< the delta range of the angular signature (D)
+  double signature_delta_hi = 0.0;  ///< 0: 0.75 min(2R, H)
   FailureRule failure;
 };
 
@@ -64,13 +64,13 @@ struct AnalysisReport {
   // Item 1: the stress-strain curve.
   bool has_stress = false;
   std::vector<double> strain, stress, stress_mpa;
-  Peak peak;                 ///< scaled stress
+  Peak peak;  ///< scaled stress
   double post_peak_drop = 0.0;
-  ModulusFit fit;            ///< scaled stress per unit strain
+  ModulusFit fit;  ///< scaled stress per unit strain
   double modulus_mpa = 0.0;
   double modulus_stderr_mpa = 0.0;
-  StressDrops drops;         ///< scaled
-  double strain_end = 0.0;   ///< the last strain of the curve (or of the breaks)
+  StressDrops drops;        ///< scaled
+  double strain_end = 0.0;  ///< the last strain of the curve (or of the breaks)
   // Item 2.
   std::vector<ActivityBin> activity;
   // Item 3.
@@ -92,9 +92,9 @@ struct AnalysisReport {
   FailureModeResult failure;
 
   std::size_t n_breaks = 0;
-  CompressionFrame frame;      ///< the frame used (H, c)
+  CompressionFrame frame;  ///< the frame used (H, c)
   std::vector<Skipped> skipped;
-  std::vector<std::string> notes;                         ///< from reading the run, and more
+  std::vector<std::string> notes;                        ///< from reading the run, and more
   std::vector<std::pair<std::string, double>> timing_s;  ///< wall seconds per analysis
 };
 

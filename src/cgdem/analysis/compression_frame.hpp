@@ -22,7 +22,9 @@ struct CompressionFrame {
   double clamp = 0.0;       ///< c: depth of each rigid end layer (0: none)
 
   /// Current height of the free part at strain eps.
-  [[nodiscard]] double free_height(double eps) const noexcept { return height - 2 * clamp - eps * height; }
+  [[nodiscard]] double free_height(double eps) const noexcept {
+    return height - 2 * clamp - eps * height;
+  }
 
   /// u_z of the uniform compression at initial height z0 (see the file comment).
   [[nodiscard]] double uniform_uz(double z0, double eps) const noexcept {

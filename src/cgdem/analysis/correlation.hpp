@@ -36,10 +36,10 @@
 namespace cgdem::analysis {
 
 struct CorrelationOptions {
-  std::size_t n_delta = 60;   ///< bins of delta over [0, delta_max]
-  std::size_t n_theta = 36;   ///< bins of theta over [0, pi] (even)
-  double delta_max = 0.0;     ///< 0: the cylinder's diagonal sqrt(4 R^2 + H^2) (every pair)
-  int threads = 0;            ///< 0: OpenMP's default
+  std::size_t n_delta = 60;  ///< bins of delta over [0, delta_max]
+  std::size_t n_theta = 36;  ///< bins of theta over [0, pi] (even)
+  double delta_max = 0.0;    ///< 0: the cylinder's diagonal sqrt(4 R^2 + H^2) (every pair)
+  int threads = 0;           ///< 0: OpenMP's default
 };
 
 /// The maps, row-major [i_delta * n_theta + i_theta].
@@ -47,32 +47,34 @@ struct CorrelationMap {
   std::size_t n_delta = 0;
   std::size_t n_theta = 0;
   double delta_max = 0.0;
-  double d_delta = 0.0;       ///< bin widths (D, rad)
+  double d_delta = 0.0;  ///< bin widths (D, rad)
   double d_theta = 0.0;
   std::uint64_t n_points = 0;
-  std::uint64_t n_pairs = 0;  ///< n (n - 1) / 2
-  Cylinder cylinder;          ///< the cylinder of the reference
-  std::vector<double> count;      ///< pairs per bin (halves: see the file comment)
-  std::vector<double> density;    ///< count / (n_pairs d_delta d_theta): per D per rad
-  std::vector<double> reference;  ///< expected count for n uniform random points
-  std::vector<double> normalised; ///< count / reference (NaN where reference < 1e-9 n_pairs)
+  std::uint64_t n_pairs = 0;       ///< n (n - 1) / 2
+  Cylinder cylinder;               ///< the cylinder of the reference
+  std::vector<double> count;       ///< pairs per bin (halves: see the file comment)
+  std::vector<double> density;     ///< count / (n_pairs d_delta d_theta): per D per rad
+  std::vector<double> reference;   ///< expected count for n uniform random points
+  std::vector<double> normalised;  ///< count / reference (NaN where reference < 1e-9 n_pairs)
 };
 
 /// Pairs of `points` per (delta, theta') bin, theta' = acos(|dz| / delta) in
 /// [0, pi/2] in n_theta/2 bins (folded); pairs with delta >= delta_max are
 /// not counted. Coincident points count in the first bin of both.
 [[nodiscard]] std::vector<std::uint64_t> folded_pair_histogram(std::span<const Vec3> points,
-                                                               std::size_t n_delta, std::size_t n_half,
-                                                               double delta_max, int threads = 0);
+                                                               std::size_t n_delta,
+                                                               std::size_t n_half, double delta_max,
+                                                               int threads = 0);
 
 /// The expected map of `n_pairs` pairs of uniform random points in
 /// `cylinder` (see the file comment), row-major, n_theta bins over [0, pi].
-[[nodiscard]] std::vector<double> random_pair_reference(const Cylinder& cylinder, std::size_t n_delta,
-                                                        std::size_t n_theta, double delta_max,
-                                                        double n_pairs);
+[[nodiscard]] std::vector<double> random_pair_reference(const Cylinder& cylinder,
+                                                        std::size_t n_delta, std::size_t n_theta,
+                                                        double delta_max, double n_pairs);
 
 /// The maps of the breaks at `points` against uniform points in `cylinder`.
-[[nodiscard]] CorrelationMap damage_correlation(std::span<const Vec3> points, const Cylinder& cylinder,
+[[nodiscard]] CorrelationMap damage_correlation(std::span<const Vec3> points,
+                                                const Cylinder& cylinder,
                                                 const CorrelationOptions& options = {});
 
 /// The direction of the correlation at intermediate distances, the
@@ -87,14 +89,14 @@ struct CorrelationMap {
 struct AngularSignature {
   bool ok = false;
   double delta_lo = 0.0, delta_hi = 0.0;
-  double pairs = 0.0;          ///< pairs counted in the delta range
-  double theta_peak = 0.0;     ///< rad
+  double pairs = 0.0;       ///< pairs counted in the delta range
+  double theta_peak = 0.0;  ///< rad
   double strength = 0.0;
   double diagonal = 0.0;
   double horizontal = 0.0;
   double vertical = 0.0;
-  std::vector<double> theta;   ///< bin centres over [0, pi/2]
-  std::vector<double> g;       ///< g(theta) / g_all there
+  std::vector<double> theta;  ///< bin centres over [0, pi/2]
+  std::vector<double> g;      ///< g(theta) / g_all there
 };
 
 [[nodiscard]] AngularSignature angular_signature(const CorrelationMap& map, double delta_lo,

@@ -31,7 +31,8 @@ struct EntropyGrid {
   int ny = 10;
   int nz = 15;
   [[nodiscard]] std::size_t size() const noexcept {
-    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) * static_cast<std::size_t>(nz);
+    return static_cast<std::size_t>(nx) * static_cast<std::size_t>(ny) *
+           static_cast<std::size_t>(nz);
   }
 };
 
@@ -72,15 +73,16 @@ struct EntropyWindow {
 /// p_i for every cell (indexed as by cell_index) for a uniform point in the
 /// cylinder's part z in [clamp, H - clamp]; zero for cells outside it; they
 /// sum to 1.
-[[nodiscard]] std::vector<double> cell_probabilities(const Cylinder& cylinder, const EntropyGrid& grid,
-                                                     double clamp = 0.0);
+[[nodiscard]] std::vector<double> cell_probabilities(const Cylinder& cylinder,
+                                                     const EntropyGrid& grid, double clamp = 0.0);
 
 /// The cell of a break at `r` (already in the frame of the grid), index
 /// ix + nx (iy + ny iz). A break outside the cylinder (a bulging surface) is
 /// moved radially onto it, and z is clamped to [0, H], so that every break
 /// falls in a cell that is (partly) inside. (configuration_entropy clamps z
 /// into [c, H - c] first.)
-[[nodiscard]] std::size_t cell_index(const Vec3& r, const Cylinder& cylinder, const EntropyGrid& grid);
+[[nodiscard]] std::size_t cell_index(const Vec3& r, const Cylinder& cylinder,
+                                     const EntropyGrid& grid);
 
 /// S_0(n) for cell probabilities `p` (see the file comment). 0 for n < 2.
 [[nodiscard]] double expected_entropy_sum(std::span<const double> p, std::size_t n);

@@ -32,7 +32,9 @@ Box box_of(const RunData& run, const Snapshot& s) {
   return b;
 }
 
-int type_of(std::uint8_t family) { return static_cast<int>(family) + 1; }
+int type_of(std::uint8_t family) {
+  return static_cast<int>(family) + 1;
+}
 
 std::string xyz_frame(const RunData& run, const Snapshot& s) {
   const Box b = box_of(run, s);
@@ -55,10 +57,11 @@ std::string xyz_frame(const RunData& run, const Snapshot& s) {
 
 std::string dump_frame(const RunData& run, const Snapshot& s) {
   const Box b = box_of(run, s);
-  std::string out = fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", s.step,
-                                s.id.size());
-  out += fmt::format("ITEM: BOX BOUNDS ff ff ff\n{:.10g} {:.10g}\n{:.10g} {:.10g}\n{:.10g} {:.10g}\n",
-                     b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z);
+  std::string out =
+      fmt::format("ITEM: TIMESTEP\n{}\nITEM: NUMBER OF ATOMS\n{}\n", s.step, s.id.size());
+  out +=
+      fmt::format("ITEM: BOX BOUNDS ff ff ff\n{:.10g} {:.10g}\n{:.10g} {:.10g}\n{:.10g} {:.10g}\n",
+                  b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z);
   out += "ITEM: ATOMS id type x y z radius bonds dx dy dz\n";
   for (std::size_t i = 0; i < s.id.size(); ++i) {
     const Vec3& x = s.position[i];
@@ -78,8 +81,9 @@ std::string data_file(const RunData& run, const Snapshot& s) {
       "LAMMPS data file from cgdem: {} at step {} (strain {:.10g}); scaled units (D = 1, mean "
       "bead mass 1); types 1 free, 2 bottom layer, 3 top layer\n\n{} atoms\n3 atom types\n\n",
       run.dir.string(), s.step, s.strain, s.id.size());
-  out += fmt::format("{:.10g} {:.10g} xlo xhi\n{:.10g} {:.10g} ylo yhi\n{:.10g} {:.10g} zlo zhi\n\n",
-                     b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z);
+  out +=
+      fmt::format("{:.10g} {:.10g} xlo xhi\n{:.10g} {:.10g} ylo yhi\n{:.10g} {:.10g} zlo zhi\n\n",
+                  b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z);
   out += "Atoms # sphere\n\n";
   for (std::size_t i = 0; i < s.id.size(); ++i) {
     const Vec3& x = s.position[i];
@@ -95,7 +99,8 @@ ExportFormat export_format(const std::string& name) {
   if (name == "xyz") return ExportFormat::xyz;
   if (name == "lammps-dump") return ExportFormat::lammps_dump;
   if (name == "lammps-data") return ExportFormat::lammps_data;
-  throw InputError(fmt::format("--format {}: one of \"xyz\", \"lammps-dump\", \"lammps-data\"", name));
+  throw InputError(
+      fmt::format("--format {}: one of \"xyz\", \"lammps-dump\", \"lammps-data\"", name));
 }
 
 std::vector<SnapshotEntry> export_selection(const RunData& run, double strain) {
@@ -103,10 +108,11 @@ std::vector<SnapshotEntry> export_selection(const RunData& run, double strain) {
     throw InputError(run.dir.string() + " has no snapshots (output.snapshots)");
   }
   if (strain < 0.0) return run.snapshots;
-  const auto it = std::min_element(run.snapshots.begin(), run.snapshots.end(),
-                                   [strain](const SnapshotEntry& a, const SnapshotEntry& b) {
-                                     return std::abs(a.strain - strain) < std::abs(b.strain - strain);
-                                   });
+  const auto it =
+      std::min_element(run.snapshots.begin(), run.snapshots.end(),
+                       [strain](const SnapshotEntry& a, const SnapshotEntry& b) {
+                         return std::abs(a.strain - strain) < std::abs(b.strain - strain);
+                       });
   return {*it};
 }
 

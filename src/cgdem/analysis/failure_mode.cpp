@@ -9,15 +9,20 @@ namespace cgdem::analysis {
 
 std::string_view failure_mode_name(FailureMode m) {
   switch (m) {
-    case FailureMode::shear_band: return "shear_band";
-    case FailureMode::ductile: return "ductile";
-    case FailureMode::compaction_band: return "compaction_band";
-    case FailureMode::undetermined: return "undetermined";
+    case FailureMode::shear_band:
+      return "shear_band";
+    case FailureMode::ductile:
+      return "ductile";
+    case FailureMode::compaction_band:
+      return "compaction_band";
+    case FailureMode::undetermined:
+      return "undetermined";
   }
   return "undetermined";
 }
 
-StressDrops find_stress_drops(std::span<const double> strain, std::span<const double> stress, double h) {
+StressDrops find_stress_drops(std::span<const double> strain, std::span<const double> stress,
+                              double h) {
   StressDrops d;
   const std::size_t n = std::min(strain.size(), stress.size());
   if (n == 0 || !(h > 0)) return d;
@@ -54,44 +59,55 @@ StressDrops find_stress_drops(std::span<const double> strain, std::span<const do
 FailureModeResult classify_failure(const FailureEvidence& e, const FailureRule& r) {
   FailureModeResult out;
   auto add = [&](std::string mode, std::string name, bool available, bool met, std::string detail) {
-    out.criteria.push_back({std::move(mode), std::move(name), available, available && met, std::move(detail)});
+    out.criteria.push_back(
+        {std::move(mode), std::move(name), available, available && met, std::move(detail)});
     return available && met;
   };
   const bool stress_ok = e.has_stress && e.peak_stress > 0;
   // Stress-curve signs.
-  const bool brittle = add("shear_band", "brittle peak", stress_ok && e.past_peak,
-                           e.post_peak_drop >= r.brittle_drop,
-                           fmt::format("post-peak drop {:.3f} (needs >= {:.2f}); peak at strain {:.4f} of {:.4f}",
-                                       e.post_peak_drop, r.brittle_drop, e.peak_strain, e.strain_end));
-  const bool intermittent =
-      add("compaction_band", "intermittent stress drops", stress_ok, e.recovered_drops >= r.intermittent_drops,
-          fmt::format("{} drops of >= {:.0f} % of the peak, {} followed by a recovery (needs >= {})", e.stress_drops,
-                      100 * r.drop_step, e.recovered_drops, r.intermittent_drops));
+  const bool brittle = add(
+      "shear_band", "brittle peak", stress_ok && e.past_peak, e.post_peak_drop >= r.brittle_drop,
+      fmt::format("post-peak drop {:.3f} (needs >= {:.2f}); peak at strain {:.4f} of {:.4f}",
+                  e.post_peak_drop, r.brittle_drop, e.peak_strain, e.strain_end));
+  const bool intermittent = add(
+      "compaction_band", "intermittent stress drops", stress_ok,
+      e.recovered_drops >= r.intermittent_drops,
+      fmt::format("{} drops of >= {:.0f} % of the peak, {} followed by a recovery (needs >= {})",
+                  e.stress_drops, 100 * r.drop_step, e.recovered_drops, r.intermittent_drops));
   const bool flat_end = e.modulus > 0 && e.end_slope < r.plateau_slope * e.modulus;
   const bool plateau =
       add("ductile", "plateau", stress_ok && (e.past_peak || flat_end),
           e.post_peak_drop < r.plateau_drop && e.recovered_drops < r.intermittent_drops && flat_end,
-          fmt::format("post-peak drop {:.3f} (needs < {:.2f}), {} recovered drops (needs < {}), end slope "
-                      "{:.3g} (needs < {:.2f} E = {:.3g})",
-                      e.post_peak_drop, r.plateau_drop, e.recovered_drops, r.intermittent_drops, e.end_slope,
-                      r.plateau_slope, r.plateau_slope * e.modulus));
+          fmt::format(
+              "post-peak drop {:.3f} (needs < {:.2f}), {} recovered drops (needs < {}), end slope "
+              "{:.3g} (needs < {:.2f} E = {:.3g})",
+              e.post_peak_drop, r.plateau_drop, e.recovered_drops, r.intermittent_drops,
+              e.end_slope, r.plateau_slope, r.plateau_slope * e.modulus));
   // Correlation signs.
-  const std::string corr = fmt::format("theta_peak {:.1f} deg, strength {:.3f} (correlated from {:.2f})",
-                                       e.theta_peak_deg, e.correlation_strength, r.min_strength);
+  const std::string corr =
+      fmt::format("theta_peak {:.1f} deg, strength {:.3f} (correlated from {:.2f})",
+                  e.theta_peak_deg, e.correlation_strength, r.min_strength);
   const bool strong = e.correlation_strength >= r.min_strength;
-  const bool diagonal = add("shear_band", "diagonal damage correlation", e.has_correlation,
-                            strong && e.theta_peak_deg >= r.diagonal_lo_deg && e.theta_peak_deg <= r.diagonal_hi_deg,
-                            corr + fmt::format(", diagonal range [{:g}, {:g}] deg", r.diagonal_lo_deg, r.diagonal_hi_deg));
-  const bool horizontal = add("compaction_band", "horizontal damage correlation", e.has_correlation,
-                              strong && e.theta_peak_deg >= r.horizontal_lo_deg,
-                              corr + fmt::format(", horizontal range [{:g}, 90] deg", r.horizontal_lo_deg));
+  const bool diagonal =
+      add("shear_band", "diagonal damage correlation", e.has_correlation,
+          strong && e.theta_peak_deg >= r.diagonal_lo_deg && e.theta_peak_deg <= r.diagonal_hi_deg,
+          corr + fmt::format(", diagonal range [{:g}, {:g}] deg", r.diagonal_lo_deg,
+                             r.diagonal_hi_deg));
+  const bool horizontal =
+      add("compaction_band", "horizontal damage correlation", e.has_correlation,
+          strong && e.theta_peak_deg >= r.horizontal_lo_deg,
+          corr + fmt::format(", horizontal range [{:g}, 90] deg", r.horizontal_lo_deg));
   const bool weak = add("ductile", "weak damage correlation", e.has_correlation, !strong, corr);
   // Volume and spread signs.
-  const std::string dil = fmt::format("median phi_l changes by {:+.4f} (a sign from +-{:.4f})", e.phi_change, e.phi_threshold);
-  const bool dilatant = add("shear_band", "dilatant", e.has_dilatancy, e.phi_change < -e.phi_threshold, dil);
-  const bool compactant = add("compaction_band", "compactant", e.has_dilatancy, e.phi_change > e.phi_threshold, dil);
-  const bool diffuse = add("ductile", "diffuse damage", e.has_entropy, e.entropy_min >= r.diffuse_entropy,
-                           fmt::format("entropy_min {:.3f} (needs >= {:.2f})", e.entropy_min, r.diffuse_entropy));
+  const std::string dil = fmt::format("median phi_l changes by {:+.4f} (a sign from +-{:.4f})",
+                                      e.phi_change, e.phi_threshold);
+  const bool dilatant =
+      add("shear_band", "dilatant", e.has_dilatancy, e.phi_change < -e.phi_threshold, dil);
+  const bool compactant =
+      add("compaction_band", "compactant", e.has_dilatancy, e.phi_change > e.phi_threshold, dil);
+  const bool diffuse =
+      add("ductile", "diffuse damage", e.has_entropy, e.entropy_min >= r.diffuse_entropy,
+          fmt::format("entropy_min {:.3f} (needs >= {:.2f})", e.entropy_min, r.diffuse_entropy));
 
   out.score_shear_band = int(brittle) + int(diagonal) + int(dilatant);
   out.score_compaction_band = int(intermittent) + int(horizontal) + int(compactant);
@@ -102,11 +118,13 @@ FailureModeResult classify_failure(const FailureEvidence& e, const FailureRule& 
     return out;
   }
   const int scores[3] = {out.score_shear_band, out.score_ductile, out.score_compaction_band};
-  const FailureMode modes[3] = {FailureMode::shear_band, FailureMode::ductile, FailureMode::compaction_band};
+  const FailureMode modes[3] = {FailureMode::shear_band, FailureMode::ductile,
+                                FailureMode::compaction_band};
   const int best = *std::max_element(scores, scores + 3);
   const int ties = static_cast<int>(std::count(scores, scores + 3, best));
-  const std::string tally = fmt::format("signs held: shear_band {}/3, ductile {}/3, compaction_band {}/3",
-                                        scores[0], scores[1], scores[2]);
+  const std::string tally =
+      fmt::format("signs held: shear_band {}/3, ductile {}/3, compaction_band {}/3", scores[0],
+                  scores[1], scores[2]);
   if (best < 2) {
     out.reason = tally + "; no mode has 2 signs";
   } else if (ties > 1) {

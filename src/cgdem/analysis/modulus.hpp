@@ -47,14 +47,14 @@ struct ModulusOptions {
 /// A least-squares line sigma = E eps + b over the window.
 struct ModulusFit {
   bool ok = false;
-  std::string message;  ///< why the fit failed, or which rule chose the window
-  double modulus = 0.0;       ///< E, in the unit of the stress input per unit strain
+  std::string message;          ///< why the fit failed, or which rule chose the window
+  double modulus = 0.0;         ///< E, in the unit of the stress input per unit strain
   double modulus_stderr = 0.0;  ///< standard error of E from the residuals
-  double intercept = 0.0;     ///< b
+  double intercept = 0.0;       ///< b
   double r_squared = 0.0;
-  double strain_lo = 0.0;     ///< the window [strain_lo, strain_hi] that was fitted
+  double strain_lo = 0.0;  ///< the window [strain_lo, strain_hi] that was fitted
   double strain_hi = 0.0;
-  std::size_t first = 0;      ///< index range [first, last] of the points used
+  std::size_t first = 0;  ///< index range [first, last] of the points used
   std::size_t last = 0;
   std::size_t n_points = 0;
 };

@@ -27,7 +27,8 @@ std::unordered_map<std::uint32_t, std::int32_t> bonds_by_id(const Snapshot& s) {
 Profile vertical_profile(const Snapshot& s, const Snapshot* ref, const CompressionFrame& frame,
                          std::size_t n_bins) {
   const double height = frame.height;
-  if (n_bins == 0 || !(height > 0)) throw std::invalid_argument("profile needs layers and a height");
+  if (n_bins == 0 || !(height > 0))
+    throw std::invalid_argument("profile needs layers and a height");
   Profile p;
   p.step = s.step;
   p.strain = s.strain;
@@ -64,8 +65,10 @@ Profile vertical_profile(const Snapshot& s, const Snapshot* ref, const Compressi
 }
 
 CoordinationMap coordination_map(const Snapshot& anchor, std::span<const BreakRecord> breaks,
-                                 std::span<const double> levels, double height, std::size_t n_bins) {
-  if (n_bins == 0 || !(height > 0)) throw std::invalid_argument("profile needs layers and a height");
+                                 std::span<const double> levels, double height,
+                                 std::size_t n_bins) {
+  if (n_bins == 0 || !(height > 0))
+    throw std::invalid_argument("profile needs layers and a height");
   CoordinationMap m;
   m.strains.assign(levels.begin(), levels.end());
   m.z0_edges.resize(n_bins + 1);
@@ -84,8 +87,9 @@ CoordinationMap coordination_map(const Snapshot& anchor, std::span<const BreakRe
   // Back to Z(0): add the breaks the anchor has already seen.
   std::vector<std::size_t> order(breaks.size());
   std::iota(order.begin(), order.end(), 0);
-  std::stable_sort(order.begin(), order.end(),
-                   [&](std::size_t a, std::size_t b) { return breaks[a].strain < breaks[b].strain; });
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) {
+    return breaks[a].strain < breaks[b].strain;
+  });
   for (const BreakRecord& b : breaks) {
     if (b.step > anchor.step) continue;
     for (std::uint32_t id : {b.id_i, b.id_j}) {
@@ -100,8 +104,10 @@ CoordinationMap coordination_map(const Snapshot& anchor, std::span<const BreakRe
       const BreakRecord& b = breaks[order[next]];
       for (std::uint32_t id : {b.id_i, b.id_j}) {
         const auto it = layer.find(id);
-        if (it != layer.end()) sum[it->second] -= 1;
-        else ++m.unknown_ids;
+        if (it != layer.end())
+          sum[it->second] -= 1;
+        else
+          ++m.unknown_ids;
       }
       ++next;
     }
@@ -112,8 +118,8 @@ CoordinationMap coordination_map(const Snapshot& anchor, std::span<const BreakRe
   return m;
 }
 
-std::vector<SectionBead> cross_section(const Snapshot& s, const Snapshot& ref, const CompressionFrame& frame,
-                                       double half_width) {
+std::vector<SectionBead> cross_section(const Snapshot& s, const Snapshot& ref,
+                                       const CompressionFrame& frame, double half_width) {
   const auto z_ref = bonds_by_id(ref);
   std::vector<SectionBead> out;
   for (std::size_t i = 0; i < s.id.size(); ++i) {

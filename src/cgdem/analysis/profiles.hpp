@@ -27,10 +27,10 @@ namespace cgdem::analysis {
 struct ProfileBin {
   double z0_lo = 0.0;
   double z0_hi = 0.0;
-  std::size_t n = 0;           ///< beads whose z_0 is in the layer
-  double mean_z = 0.0;         ///< mean intact bonds per bead, Z
-  double mean_dz = 0.0;        ///< mean Z_i - Z_i(reference snapshot)
-  double mean_uz = 0.0;        ///< mean z - z_0
+  std::size_t n = 0;              ///< beads whose z_0 is in the layer
+  double mean_z = 0.0;            ///< mean intact bonds per bead, Z
+  double mean_dz = 0.0;           ///< mean Z_i - Z_i(reference snapshot)
+  double mean_uz = 0.0;           ///< mean z - z_0
   double mean_uz_residual = 0.0;  ///< mean u_z^res (see the file comment); NaN-free: 0 if n = 0
 };
 
@@ -55,10 +55,11 @@ struct CoordinationMap {
   std::vector<double> strains;
   std::vector<double> z0_edges;  ///< n_bins + 1 edges of z_0 (scaled)
   std::vector<double> mean_z;
-  std::size_t unknown_ids = 0;   ///< break ends not found in the anchor snapshot
+  std::size_t unknown_ids = 0;  ///< break ends not found in the anchor snapshot
 };
 
-[[nodiscard]] CoordinationMap coordination_map(const Snapshot& anchor, std::span<const BreakRecord> breaks,
+[[nodiscard]] CoordinationMap coordination_map(const Snapshot& anchor,
+                                               std::span<const BreakRecord> breaks,
                                                std::span<const double> levels, double height,
                                                std::size_t n_bins);
 
@@ -66,18 +67,20 @@ struct CoordinationMap {
 struct SectionBead {
   std::uint32_t id = 0;
   double x = 0.0, y = 0.0, z = 0.0;  ///< current position
-  double x0 = 0.0, z0 = 0.0;          ///< initial position
+  double x0 = 0.0, z0 = 0.0;         ///< initial position
   double diameter = 0.0;
   std::uint8_t family = 0;
-  std::int32_t bonds = 0;     ///< Z_i now
-  std::int32_t d_bonds = 0;   ///< Z_i - Z_i(reference)
-  double uz_residual = 0.0;   ///< u_z^res
+  std::int32_t bonds = 0;    ///< Z_i now
+  std::int32_t d_bonds = 0;  ///< Z_i - Z_i(reference)
+  double uz_residual = 0.0;  ///< u_z^res
 };
 
 /// The beads of the slab |y| <= half_width (a thin slab through the axis, in
 /// the x-z plane) of `snapshot`; Z_i(reference) by id (beads missing from the
 /// reference get d_bonds = 0).
-[[nodiscard]] std::vector<SectionBead> cross_section(const Snapshot& snapshot, const Snapshot& reference,
-                                                     const CompressionFrame& frame, double half_width);
+[[nodiscard]] std::vector<SectionBead> cross_section(const Snapshot& snapshot,
+                                                     const Snapshot& reference,
+                                                     const CompressionFrame& frame,
+                                                     double half_width);
 
 }  // namespace cgdem::analysis

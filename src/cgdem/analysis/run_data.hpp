@@ -55,13 +55,13 @@ struct SnapshotEntry {
 /// The structure of the run's sample, from sample/sample.json: what sets its
 /// modulus (how many bonded pairs start in contact), reported with the run.
 struct SampleStructure {
-  bool known = false;           ///< sample.json was read
+  bool known = false;  ///< sample.json was read
   std::size_t n_particles = 0;
   double packing_fraction = 0.0;
   double mean_bonds_per_particle = 0.0;
-  bool has_contacts = false;    ///< the fields below are present (samples of 0.5 and later)
-  std::string protocol;         ///< the packing protocol ("" for an imported packing)
-  double contact_gap = 0.0;     ///< rest gap below which a bond counts as in contact (D)
+  bool has_contacts = false;  ///< the fields below are present (samples of 0.5 and later)
+  std::string protocol;       ///< the packing protocol ("" for an imported packing)
+  double contact_gap = 0.0;   ///< rest gap below which a bond counts as in contact (D)
   double bonds_in_contact_fraction = 0.0;
   double contacts_per_particle = 0.0;
   double median_rest_gap = 0.0;
@@ -70,14 +70,14 @@ struct SampleStructure {
 /// Everything `cgdem analyze` reads from a run directory.
 struct RunData {
   std::filesystem::path dir;
-  Config config;              ///< config.toml (defaults, with a note, if it is missing)
+  Config config;  ///< config.toml (defaults, with a note, if it is missing)
   bool has_config = false;
-  Cylinder cylinder;          ///< R and H of the sample (scaled)
+  Cylinder cylinder;  ///< R and H of the sample (scaled)
   SampleStructure sample;
   double mpa_per_stress = 0.0;  ///< MPa in one scaled stress unit (k/D)
-  std::string status;         ///< summary.json "status", or "running or unknown" without one
-  bool complete = false;      ///< status is "completed" or "stopped" (the run ended normally)
-  double final_strain = 0.0;  ///< the strain the run was asked to reach (loading.final_strain)
+  std::string status;           ///< summary.json "status", or "running or unknown" without one
+  bool complete = false;        ///< status is "completed" or "stopped" (the run ended normally)
+  double final_strain = 0.0;    ///< the strain the run was asked to reach (loading.final_strain)
   std::vector<SeriesRow> series;
   std::vector<BreakRecord> breaks;
   std::vector<SnapshotEntry> snapshots;

@@ -24,8 +24,10 @@ int CsvTable::column(std::string_view name) const {
 namespace {
 
 std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r')) s.remove_suffix(1);
+  while (!s.empty() && (s.front() == ' ' || s.front() == '\t' || s.front() == '\r'))
+    s.remove_prefix(1);
+  while (!s.empty() && (s.back() == ' ' || s.back() == '\t' || s.back() == '\r'))
+    s.remove_suffix(1);
   return s;
 }
 
@@ -101,7 +103,8 @@ bool read_table(const fs::path& path, const std::vector<std::string_view>& requi
   t = parse_csv(read_file(path));
   for (auto name : required) {
     if (t.column(name) < 0) {
-      notes.push_back(fmt::format("{} has no column '{}': not used", path.filename().string(), name));
+      notes.push_back(
+          fmt::format("{} has no column '{}': not used", path.filename().string(), name));
       return false;
     }
   }
@@ -206,7 +209,8 @@ void read_snapshot_index(RunData& run) {
       p = q + 1;
     }
     double vi = 0, vs = 0, ve = 0;
-    if (f.size() < 4 || !parse_number(f[0], vi) || !parse_number(f[1], vs) || !parse_number(f[2], ve)) {
+    if (f.size() < 4 || !parse_number(f[0], vi) || !parse_number(f[1], vs) ||
+        !parse_number(f[2], ve)) {
       run.notes.push_back(fmt::format("snapshots/index.csv: malformed line '{}'", line));
       continue;
     }
@@ -216,7 +220,8 @@ void read_snapshot_index(RunData& run) {
     e.strain = ve;
     e.file = dir / std::string(f[3]);
     if (!fs::exists(e.file)) {
-      run.notes.push_back(fmt::format("snapshot {} is listed but missing", e.file.filename().string()));
+      run.notes.push_back(
+          fmt::format("snapshot {} is listed but missing", e.file.filename().string()));
       continue;
     }
     run.snapshots.push_back(e);
@@ -238,7 +243,8 @@ RunData read_run(const fs::path& dir) {
       run.config = load_config(dir / "config.toml");
       run.has_config = true;
     } catch (const std::exception& e) {
-      run.notes.push_back(std::string("config.toml could not be read (defaults used): ") + e.what());
+      run.notes.push_back(std::string("config.toml could not be read (defaults used): ") +
+                          e.what());
       run.config = default_config();
     }
   } else {
@@ -279,7 +285,8 @@ RunData read_run(const fs::path& dir) {
       const auto j = nlohmann::json::parse(read_file(dir / "summary.json"));
       run.status = j.value("status", std::string("unknown"));
       if (run.status != "completed" && run.status != "stopped") {
-        run.notes.push_back(fmt::format("the run is '{}': {}", run.status, j.value("message", std::string())));
+        run.notes.push_back(
+            fmt::format("the run is '{}': {}", run.status, j.value("message", std::string())));
       }
     } catch (const std::exception& e) {
       run.notes.push_back(std::string("summary.json could not be read: ") + e.what());

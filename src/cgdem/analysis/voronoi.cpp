@@ -13,7 +13,8 @@ namespace cgdem::analysis {
 
 VoronoiCells radical_voronoi(std::span<const Vec3> centres, std::span<const double> radii,
                              const VoronoiBox& box) {
-  if (centres.size() != radii.size()) throw std::invalid_argument("centres and radii differ in size");
+  if (centres.size() != radii.size())
+    throw std::invalid_argument("centres and radii differ in size");
   const std::size_t n = centres.size();
   VoronoiCells out;
   out.volume.assign(n, 0.0);
@@ -24,9 +25,12 @@ VoronoiCells radical_voronoi(std::span<const Vec3> centres, std::span<const doub
   if (!(l.x > 0 && l.y > 0 && l.z > 0)) throw std::invalid_argument("empty Voronoi container");
   // Voro++ is fastest with about five particles per block.
   const double scale = std::cbrt(static_cast<double>(n) / 5.0 / (l.x * l.y * l.z));
-  auto blocks = [scale](double len) { return std::max(1, static_cast<int>(std::lround(len * scale))); };
+  auto blocks = [scale](double len) {
+    return std::max(1, static_cast<int>(std::lround(len * scale)));
+  };
   voro::container_poly con(box.lo.x, box.hi.x, box.lo.y, box.hi.y, box.lo.z, box.hi.z, blocks(l.x),
-                           blocks(l.y), blocks(l.z), box.periodic_x, box.periodic_y, box.periodic_z, 8);
+                           blocks(l.y), blocks(l.z), box.periodic_x, box.periodic_y, box.periodic_z,
+                           8);
   for (std::size_t i = 0; i < n; ++i) {
     con.put(static_cast<int>(i), centres[i].x, centres[i].y, centres[i].z, radii[i]);
   }
@@ -128,7 +132,8 @@ Distribution distribution(std::span<const double> values) {
     return d;
   }
   d.ccdf.resize(n);
-  for (std::size_t k = 0; k < n; ++k) d.ccdf[k] = static_cast<double>(n - k) / static_cast<double>(n);
+  for (std::size_t k = 0; k < n; ++k)
+    d.ccdf[k] = static_cast<double>(n - k) / static_cast<double>(n);
   auto quantile = [&](double q) {
     const double pos = q * static_cast<double>(n - 1);
     const auto a = static_cast<std::size_t>(std::floor(pos));

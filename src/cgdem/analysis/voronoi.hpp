@@ -45,21 +45,22 @@ struct VoronoiBox {
 
 /// The cells of a tessellation, in input order.
 struct VoronoiCells {
-  std::vector<double> volume;         ///< V_i (0 where the cell could not be computed)
+  std::vector<double> volume;          ///< V_i (0 where the cell could not be computed)
   std::vector<std::uint8_t> computed;  ///< 1 where Voro++ returned a cell
-  std::vector<std::size_t> offsets;   ///< neighbours of i: neighbours[offsets[i] .. offsets[i+1])
-  std::vector<int> neighbours;        ///< input indices; negative: a container wall
+  std::vector<std::size_t> offsets;    ///< neighbours of i: neighbours[offsets[i] .. offsets[i+1])
+  std::vector<int> neighbours;         ///< input indices; negative: a container wall
 };
 
 /// The radical tessellation of spheres at `centres` with radii `radii` (same
 /// size; equal radii give the ordinary Voronoi tessellation) in `box`.
 /// Centres outside a walled box are not placed (their cells: computed = 0).
-[[nodiscard]] VoronoiCells radical_voronoi(std::span<const Vec3> centres, std::span<const double> radii,
-                                           const VoronoiBox& box);
+[[nodiscard]] VoronoiCells radical_voronoi(std::span<const Vec3> centres,
+                                           std::span<const double> radii, const VoronoiBox& box);
 
 struct LocalPackingOptions {
   double margin = 2.0;  ///< container = bounding box of the centres + margin (D) on every side
-  int surface_shells = 1;  ///< shells of face neighbours of the surface cells also left out (rule 2)
+  int surface_shells =
+      1;  ///< shells of face neighbours of the surface cells also left out (rule 2)
 };
 
 /// phi_l of the interior beads of one snapshot (see the exclusion rule above).
@@ -75,7 +76,8 @@ struct LocalPacking {
   std::size_t n_failed = 0;           ///< no cell from Voro++
 };
 
-[[nodiscard]] LocalPacking local_packing(const Snapshot& snapshot, const LocalPackingOptions& options = {});
+[[nodiscard]] LocalPacking local_packing(const Snapshot& snapshot,
+                                         const LocalPackingOptions& options = {});
 
 /// The complementary cumulative distribution of a sample and its quartiles.
 /// For the sorted values x_(1) <= ... <= x_(n): F(x_(k)) = (n - k + 1) / n,
@@ -85,7 +87,7 @@ struct Distribution {
   std::vector<double> ccdf;
   double median = 0.0;  ///< of the sample (mean of the middle two for even n); NaN if empty
   double mean = 0.0;
-  double q25 = 0.0;     ///< quartiles by linear interpolation
+  double q25 = 0.0;  ///< quartiles by linear interpolation
   double q75 = 0.0;
 };
 
@@ -109,6 +111,7 @@ struct DilatancyTrend {
 };
 
 [[nodiscard]] DilatancyTrend dilatancy_trend(std::span<const double> strains,
-                                             std::span<const double> medians, double threshold = 0.003);
+                                             std::span<const double> medians,
+                                             double threshold = 0.003);
 
 }  // namespace cgdem::analysis

@@ -13,8 +13,8 @@ namespace cgdem {
 /// The loading of a test: which particles are clamped and how the bottom moves.
 struct Loading {
   EndRule ends = EndRule::clamped;
-  double velocity = 1e-4;   ///< v of the bottom layer or platen (+z)
-  double height = 29.4;     ///< H, for the strain
+  double velocity = 1e-4;  ///< v of the bottom layer or platen (+z)
+  double height = 29.4;    ///< H, for the strain
   double clamp_depth = 2.5;
 
   /// Displacement of the bottom layer at time t: v t.
@@ -31,8 +31,10 @@ struct Loading {
       const double z = p.position0[i].z;
       p.family[i] = Family::free;
       if (ends != EndRule::clamped) continue;
-      if (z < clamp_depth) p.family[i] = Family::bottom;
-      else if (z > height - clamp_depth) p.family[i] = Family::top;
+      if (z < clamp_depth)
+        p.family[i] = Family::bottom;
+      else if (z > height - clamp_depth)
+        p.family[i] = Family::top;
     }
   }
 };

@@ -11,15 +11,24 @@ namespace cgdem {
 
 std::string_view dimension_name(Dimension d) {
   switch (d) {
-    case Dimension::dimensionless: return "dimensionless";
-    case Dimension::length: return "length";
-    case Dimension::mass: return "mass";
-    case Dimension::time: return "time";
-    case Dimension::velocity: return "velocity";
-    case Dimension::stiffness: return "stiffness or surface energy (N/m = J/m^2)";
-    case Dimension::stress: return "stress";
-    case Dimension::energy: return "energy";
-    case Dimension::damping: return "damping (kg/s)";
+    case Dimension::dimensionless:
+      return "dimensionless";
+    case Dimension::length:
+      return "length";
+    case Dimension::mass:
+      return "mass";
+    case Dimension::time:
+      return "time";
+    case Dimension::velocity:
+      return "velocity";
+    case Dimension::stiffness:
+      return "stiffness or surface energy (N/m = J/m^2)";
+    case Dimension::stress:
+      return "stress";
+    case Dimension::energy:
+      return "energy";
+    case Dimension::damping:
+      return "damping (kg/s)";
   }
   return "?";
 }
@@ -27,15 +36,24 @@ std::string_view dimension_name(Dimension d) {
 double UnitSystem::unit(Dimension d) const {
   const double time_s = std::sqrt(mass_kg / stiffness_n_per_m);
   switch (d) {
-    case Dimension::dimensionless: return 1.0;
-    case Dimension::length: return length_m;
-    case Dimension::mass: return mass_kg;
-    case Dimension::time: return time_s;
-    case Dimension::velocity: return length_m / time_s;
-    case Dimension::stiffness: return stiffness_n_per_m;
-    case Dimension::stress: return stiffness_n_per_m / length_m;
-    case Dimension::energy: return stiffness_n_per_m * length_m * length_m;
-    case Dimension::damping: return mass_kg / time_s;
+    case Dimension::dimensionless:
+      return 1.0;
+    case Dimension::length:
+      return length_m;
+    case Dimension::mass:
+      return mass_kg;
+    case Dimension::time:
+      return time_s;
+    case Dimension::velocity:
+      return length_m / time_s;
+    case Dimension::stiffness:
+      return stiffness_n_per_m;
+    case Dimension::stress:
+      return stiffness_n_per_m / length_m;
+    case Dimension::energy:
+      return stiffness_n_per_m * length_m * length_m;
+    case Dimension::damping:
+      return mass_kg / time_s;
   }
   return 1.0;
 }
@@ -49,40 +67,23 @@ struct UnitEntry {
 };
 
 constexpr std::array kUnits{
-    UnitEntry{"m", 1.0, Dimension::length},
-    UnitEntry{"cm", 1e-2, Dimension::length},
-    UnitEntry{"mm", 1e-3, Dimension::length},
-    UnitEntry{"um", 1e-6, Dimension::length},
-    UnitEntry{"µm", 1e-6, Dimension::length},
-    UnitEntry{"nm", 1e-9, Dimension::length},
-    UnitEntry{"kg", 1.0, Dimension::mass},
-    UnitEntry{"g", 1e-3, Dimension::mass},
-    UnitEntry{"mg", 1e-6, Dimension::mass},
-    UnitEntry{"ug", 1e-9, Dimension::mass},
-    UnitEntry{"µg", 1e-9, Dimension::mass},
-    UnitEntry{"s", 1.0, Dimension::time},
-    UnitEntry{"ms", 1e-3, Dimension::time},
-    UnitEntry{"us", 1e-6, Dimension::time},
-    UnitEntry{"µs", 1e-6, Dimension::time},
-    UnitEntry{"ns", 1e-9, Dimension::time},
-    UnitEntry{"m/s", 1.0, Dimension::velocity},
-    UnitEntry{"mm/s", 1e-3, Dimension::velocity},
-    UnitEntry{"um/s", 1e-6, Dimension::velocity},
-    UnitEntry{"µm/s", 1e-6, Dimension::velocity},
-    UnitEntry{"N/m", 1.0, Dimension::stiffness},
-    UnitEntry{"kN/m", 1e3, Dimension::stiffness},
-    UnitEntry{"MN/m", 1e6, Dimension::stiffness},
-    UnitEntry{"J/m^2", 1.0, Dimension::stiffness},
-    UnitEntry{"J/m2", 1.0, Dimension::stiffness},
-    UnitEntry{"mJ/m^2", 1e-3, Dimension::stiffness},
-    UnitEntry{"Pa", 1.0, Dimension::stress},
-    UnitEntry{"kPa", 1e3, Dimension::stress},
-    UnitEntry{"MPa", 1e6, Dimension::stress},
-    UnitEntry{"GPa", 1e9, Dimension::stress},
-    UnitEntry{"J", 1.0, Dimension::energy},
-    UnitEntry{"mJ", 1e-3, Dimension::energy},
-    UnitEntry{"uJ", 1e-6, Dimension::energy},
-    UnitEntry{"kg/s", 1.0, Dimension::damping},
+    UnitEntry{"m", 1.0, Dimension::length},       UnitEntry{"cm", 1e-2, Dimension::length},
+    UnitEntry{"mm", 1e-3, Dimension::length},     UnitEntry{"um", 1e-6, Dimension::length},
+    UnitEntry{"µm", 1e-6, Dimension::length},     UnitEntry{"nm", 1e-9, Dimension::length},
+    UnitEntry{"kg", 1.0, Dimension::mass},        UnitEntry{"g", 1e-3, Dimension::mass},
+    UnitEntry{"mg", 1e-6, Dimension::mass},       UnitEntry{"ug", 1e-9, Dimension::mass},
+    UnitEntry{"µg", 1e-9, Dimension::mass},       UnitEntry{"s", 1.0, Dimension::time},
+    UnitEntry{"ms", 1e-3, Dimension::time},       UnitEntry{"us", 1e-6, Dimension::time},
+    UnitEntry{"µs", 1e-6, Dimension::time},       UnitEntry{"ns", 1e-9, Dimension::time},
+    UnitEntry{"m/s", 1.0, Dimension::velocity},   UnitEntry{"mm/s", 1e-3, Dimension::velocity},
+    UnitEntry{"um/s", 1e-6, Dimension::velocity}, UnitEntry{"µm/s", 1e-6, Dimension::velocity},
+    UnitEntry{"N/m", 1.0, Dimension::stiffness},  UnitEntry{"kN/m", 1e3, Dimension::stiffness},
+    UnitEntry{"MN/m", 1e6, Dimension::stiffness}, UnitEntry{"J/m^2", 1.0, Dimension::stiffness},
+    UnitEntry{"J/m2", 1.0, Dimension::stiffness}, UnitEntry{"mJ/m^2", 1e-3, Dimension::stiffness},
+    UnitEntry{"Pa", 1.0, Dimension::stress},      UnitEntry{"kPa", 1e3, Dimension::stress},
+    UnitEntry{"MPa", 1e6, Dimension::stress},     UnitEntry{"GPa", 1e9, Dimension::stress},
+    UnitEntry{"J", 1.0, Dimension::energy},       UnitEntry{"mJ", 1e-3, Dimension::energy},
+    UnitEntry{"uJ", 1e-6, Dimension::energy},     UnitEntry{"kg/s", 1.0, Dimension::damping},
     UnitEntry{"g/s", 1e-3, Dimension::damping},
 };
 

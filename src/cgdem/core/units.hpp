@@ -15,10 +15,10 @@ enum class Dimension {
   mass,
   time,
   velocity,
-  stiffness,      ///< N/m (also the dimension of a surface energy, J/m^2)
-  stress,         ///< Pa
-  energy,         ///< J
-  damping,        ///< kg/s (force per velocity)
+  stiffness,  ///< N/m (also the dimension of a surface energy, J/m^2)
+  stress,     ///< Pa
+  energy,     ///< J
+  damping,    ///< kg/s (force per velocity)
 };
 
 /// Name of a dimension, for messages ("length", "stress", ...).
@@ -27,8 +27,8 @@ enum class Dimension {
 /// The scaled unit system: bead diameter D, bead mass m and glass normal
 /// stiffness k are 1. Derived units follow (time sqrt(m/k), stress k/D, ...).
 struct UnitSystem {
-  double length_m = 200.9e-6;      ///< D in metres
-  double mass_kg = 10.8e-9;        ///< m in kilograms
+  double length_m = 200.9e-6;         ///< D in metres
+  double mass_kg = 10.8e-9;           ///< m in kilograms
   double stiffness_n_per_m = 57.6e3;  ///< k in N/m
 
   /// SI value of one scaled unit of dimension `d`.

@@ -1,10 +1,11 @@
 #include "cgdem/io/atomic_file.hpp"
 
+#include <unistd.h>
+
 #include <cstdio>
 #include <fstream>
 #include <sstream>
 #include <string>
-#include <unistd.h>
 
 #include "cgdem/core/error.hpp"
 
@@ -23,7 +24,9 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec) throw OutputError("cannot rename " + tmp.string() + " to " + path.string() + ": " + ec.message());
+  if (ec)
+    throw OutputError("cannot rename " + tmp.string() + " to " + path.string() + ": " +
+                      ec.message());
 }
 
 std::string read_file(const std::filesystem::path& path) {

@@ -147,8 +147,9 @@ DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) 
   const std::string data = read_file(path);
   const std::string name = path.string();
   if (data.size() >= 8 && std::memcmp(data.data(), kMagicV1, 8) == 0) {
-    throw InputError(name + ": a checkpoint of format 1 (an older cgdem), which this version "
-                            "cannot read; start the run again with --overwrite");
+    throw InputError(name +
+                     ": a checkpoint of format 1 (an older cgdem), which this version "
+                     "cannot read; start the run again with --overwrite");
   }
   if (data.size() < 16 || std::memcmp(data.data(), kMagic, 8) != 0) {
     throw InputError(name + ": not a cgdem checkpoint");
@@ -183,9 +184,10 @@ DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) 
   clock.expect_end();
   // The clock must be the step count's: t = n dt (to rounding over n steps).
   const double t_step = static_cast<double>(step) * sim.dt();
-  if (!std::isfinite(time) || time < 0.0 || std::abs(time - t_step) > 1e-9 * std::max(1.0, t_step)) {
-    throw InputError(fmt::format("{}: step {} and time {} do not agree with dt = {}", where("clock"),
-                                 step, time, sim.dt()));
+  if (!std::isfinite(time) || time < 0.0 ||
+      std::abs(time - t_step) > 1e-9 * std::max(1.0, t_step)) {
+    throw InputError(fmt::format("{}: step {} and time {} do not agree with dt = {}",
+                                 where("clock"), step, time, sim.dt()));
   }
   Particles& p = sim.particles();
   constexpr double kLimit = 1e6;  // D, D per unit time, ...: far beyond any sound state

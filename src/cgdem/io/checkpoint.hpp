@@ -21,7 +21,7 @@ struct DriverState {
   std::uint64_t series_bytes = 0;
   std::uint64_t breaks_bytes = 0;
   std::uint64_t n_breaks = 0;
-  double wall_seconds = 0.0;          ///< time spent in earlier sessions of the run
+  double wall_seconds = 0.0;  ///< time spent in earlier sessions of the run
 };
 
 /// Writes `path` atomically.

@@ -1,6 +1,7 @@
 #include "cgdem/io/config.hpp"
 
 #include <fmt/format.h>
+#include <toml++/toml.h>
 
 #include <cmath>
 #include <fstream>
@@ -11,7 +12,6 @@
 #include <sstream>
 #include <stdexcept>
 #include <utility>
-#include <toml++/toml.h>
 
 #include "cgdem/core/error.hpp"
 
@@ -23,7 +23,9 @@ std::string_view option_name(BondModulusRule r) {
 std::string_view option_name(CapHeightRule r) {
   return r == CapHeightRule::mean_diameter ? "mean-diameter" : "pair-mean";
 }
-std::string_view option_name(SelectRule r) { return r == SelectRule::centre ? "centre" : "entire"; }
+std::string_view option_name(SelectRule r) {
+  return r == SelectRule::centre ? "centre" : "entire";
+}
 std::string_view option_name(PackingProtocol r) {
   return r == PackingProtocol::compress_expand ? "compress-expand" : "grow";
 }
@@ -33,7 +35,9 @@ std::string_view option_name(ImportCylinder r) {
 std::string_view option_name(ImportOverlap r) {
   return r == ImportOverlap::error ? "error" : "accept";
 }
-std::string_view option_name(EndRule r) { return r == EndRule::clamped ? "clamped" : "platens"; }
+std::string_view option_name(EndRule r) {
+  return r == EndRule::clamped ? "clamped" : "platens";
+}
 std::string_view option_name(ParticleOrder r) {
   return r == ParticleOrder::morton ? "morton" : "slabs";
 }
@@ -42,14 +46,14 @@ namespace {
 
 /// What a key holds.
 enum class Kind {
-  number,        ///< bare number (scaled) or "<number> <unit>" (SI) of dimension `dim`
-  si_only,       ///< "<number> <unit>" only (the unit system itself)
+  number,   ///< bare number (scaled) or "<number> <unit>" (SI) of dimension `dim`
+  si_only,  ///< "<number> <unit>" only (the unit system itself)
   integer,
   boolean,
-  choice,        ///< one of `choices`
+  choice,  ///< one of `choices`
   text,
-  number_list,   ///< array of bare numbers
-  modulus,       ///< a stress, or the word "from-stiffness"
+  number_list,  ///< array of bare numbers
+  modulus,      ///< a stress, or the word "from-stiffness"
 };
 
 /// A parsed value, before it is applied.
@@ -82,7 +86,9 @@ struct KeySpec {
   std::function<std::string(const Config&)> show;  // resolved value as a TOML literal
 };
 
-std::string num(double v) { return fmt::format("{:.17g}", v); }
+std::string num(double v) {
+  return fmt::format("{:.17g}", v);
+}
 std::string toml_string(std::string_view s) {
   std::string out = "\"";
   for (char c : s) {
@@ -101,67 +107,130 @@ std::string list_text(const std::vector<T>& v) {
 
 constexpr double kInf = std::numeric_limits<double>::infinity();
 
-#define CGDEM_NUMBER(field) \
-  [](Config& c, const Value& v) { c.field = v.number; }, [](const Config& c) { return num(c.field); }
+#define CGDEM_NUMBER(field)                              \
+  [](Config& c, const Value& v) { c.field = v.number; }, \
+      [](const Config& c) { return num(c.field); }
 // A key that takes the two values of an enum, by their option_name (first: the default's).
-#define CGDEM_CHOICE(field, first, second)                                                   \
-  {option_name(first), option_name(second)},                                                 \
+#define CGDEM_CHOICE(field, first, second)                                                         \
+  {option_name(first), option_name(second)},                                                       \
       [](Config& c, const Value& v) { c.field = v.text == option_name(second) ? second : first; }, \
       [](const Config& c) { return toml_string(option_name(c.field)); }
 
 const std::vector<KeySpec>& schema() {
   static const std::vector<KeySpec> table = {
       // [units] -------------------------------------------------------------
-      {"units.length", Kind::si_only, Dimension::length, "\"200.9 um\"",
-       "Scaled unit of length: the mean bead diameter D.", {0, kInf, true, "must be positive"}, {},
+      {"units.length",
+       Kind::si_only,
+       Dimension::length,
+       "\"200.9 um\"",
+       "Scaled unit of length: the mean bead diameter D.",
+       {0, kInf, true, "must be positive"},
+       {},
        [](Config& c, const Value& v) { c.units.length_m = v.number; },
        [](const Config& c) { return toml_string(num(c.units.length_m) + " m"); }},
-      {"units.mass", Kind::si_only, Dimension::mass, "\"10.8 ug\"",
-       "Scaled unit of mass: the mean bead mass m.", {0, kInf, true, "must be positive"}, {},
+      {"units.mass",
+       Kind::si_only,
+       Dimension::mass,
+       "\"10.8 ug\"",
+       "Scaled unit of mass: the mean bead mass m.",
+       {0, kInf, true, "must be positive"},
+       {},
        [](Config& c, const Value& v) { c.units.mass_kg = v.number; },
        [](const Config& c) { return toml_string(num(c.units.mass_kg) + " kg"); }},
-      {"units.stiffness", Kind::si_only, Dimension::stiffness, "\"57.6 kN/m\"",
+      {"units.stiffness",
+       Kind::si_only,
+       Dimension::stiffness,
+       "\"57.6 kN/m\"",
        "Scaled unit of stiffness: the default glass normal stiffness k_n^glass.",
-       {0, kInf, true, "must be positive"}, {},
+       {0, kInf, true, "must be positive"},
+       {},
        [](Config& c, const Value& v) { c.units.stiffness_n_per_m = v.number; },
        [](const Config& c) { return toml_string(num(c.units.stiffness_n_per_m) + " N/m"); }},
       // [material] ------------------------------------------------------------
-      {"material.bond_diameter", Kind::number, Dimension::length, "\"75.4 um\"",
-       "Diameter d of a polymer bridge.", {0, 1, true, "must lie in (0, 1) bead diameters"}, {},
+      {"material.bond_diameter",
+       Kind::number,
+       Dimension::length,
+       "\"75.4 um\"",
+       "Diameter d of a polymer bridge.",
+       {0, 1, true, "must lie in (0, 1) bead diameters"},
+       {},
        CGDEM_NUMBER(material.bond_diameter)},
-      {"material.bond_normal_stiffness", Kind::number, Dimension::stiffness, "\"5.76 kN/m\"",
-       "Bond normal stiffness k_n^bond.", {0, kInf, true, "must be positive"}, {},
+      {"material.bond_normal_stiffness",
+       Kind::number,
+       Dimension::stiffness,
+       "\"5.76 kN/m\"",
+       "Bond normal stiffness k_n^bond.",
+       {0, kInf, true, "must be positive"},
+       {},
        CGDEM_NUMBER(material.bond_normal_stiffness)},
-      {"material.bond_tangential_stiffness", Kind::number, Dimension::stiffness, "\"0.32 kN/m\"",
-       "Bond tangential stiffness k_t^bond.", {0, kInf, false, "must be non-negative"}, {},
+      {"material.bond_tangential_stiffness",
+       Kind::number,
+       Dimension::stiffness,
+       "\"0.32 kN/m\"",
+       "Bond tangential stiffness k_t^bond.",
+       {0, kInf, false, "must be non-negative"},
+       {},
        CGDEM_NUMBER(material.bond_tangential_stiffness)},
-      {"material.stiffness_ratio", Kind::number, Dimension::dimensionless, "10.0",
+      {"material.stiffness_ratio",
+       Kind::number,
+       Dimension::dimensionless,
+       "10.0",
        "k_n^glass / k_n^bond. The model uses 10 (not the real ratio) to keep the time step "
        "affordable; 20, 50, 100 are studied too.",
-       {1, kInf, false, "must be at least 1"}, {},
+       {1, kInf, false, "must be at least 1"},
+       {},
        CGDEM_NUMBER(material.stiffness_ratio)},
-      {"material.glass_tangential_ratio", Kind::number, Dimension::dimensionless, "0.056423611111111112",
-       "k_t^glass / k_n^glass (3.25 kN/m / 57.6 kN/m).", {0, 1, false, "must lie in [0, 1]"}, {},
+      {"material.glass_tangential_ratio",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.056423611111111112",
+       "k_t^glass / k_n^glass (3.25 kN/m / 57.6 kN/m).",
+       {0, 1, false, "must lie in [0, 1]"},
+       {},
        CGDEM_NUMBER(material.glass_tangential_ratio)},
-      {"material.friction", Kind::number, Dimension::dimensionless, "0.5",
+      {"material.friction",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.5",
        "Coulomb friction coefficient mu of glass-glass contacts.",
-       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(material.friction)},
-      {"material.surface_energy", Kind::number, Dimension::stiffness, "\"7 J/m^2\"",
-       "Interfacial (peeling) energy G of a bond.", {0, kInf, true, "must be positive"}, {},
+       {0, kInf, false, "must be non-negative"},
+       {},
+       CGDEM_NUMBER(material.friction)},
+      {"material.surface_energy",
+       Kind::number,
+       Dimension::stiffness,
+       "\"7 J/m^2\"",
+       "Interfacial (peeling) energy G of a bond.",
+       {0, kInf, true, "must be positive"},
+       {},
        CGDEM_NUMBER(material.surface_energy)},
-      {"material.damping", Kind::number, Dimension::damping, "0.5",
+      {"material.damping",
+       Kind::number,
+       Dimension::damping,
+       "0.5",
        "Dissipation rate zeta (force per relative velocity). Decision of docs/model.md section 6: "
        "0.5 gives a restitution coefficient of about 0.30.",
-       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(material.damping)},
-      {"material.polydispersity", Kind::number, Dimension::dimensionless, "0.01",
+       {0, kInf, false, "must be non-negative"},
+       {},
+       CGDEM_NUMBER(material.damping)},
+      {"material.polydispersity",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.01",
        "Standard deviation of the bead diameters relative to their mean (Gaussian).",
-       {0, 0.2, false, "must lie in [0, 0.2]"}, {}, CGDEM_NUMBER(material.polydispersity)},
+       {0, 0.2, false, "must lie in [0, 0.2]"},
+       {},
+       CGDEM_NUMBER(material.polydispersity)},
       // [bond] ----------------------------------------------------------------
-      {"bond.modulus", Kind::modulus, Dimension::stress, "\"1.8 MPa\"",
+      {"bond.modulus",
+       Kind::modulus,
+       Dimension::stress,
+       "\"1.8 MPa\"",
        "Young's modulus E_p of the bond material in the Griffith criterion: a stress (one value "
        "for all bonds, default bulk cured PDMS) or \"from-stiffness\" (E_p = k_n^bond l / (pi "
        "d^2/4) per bond).",
-       {0, kInf, true, "must be positive"}, {},
+       {0, kInf, true, "must be positive"},
+       {},
        [](Config& c, const Value& v) {
          if (v.text == "from-stiffness") {
            c.bond.modulus_rule = BondModulusRule::from_stiffness;
@@ -171,65 +240,128 @@ const std::vector<KeySpec>& schema() {
          }
        },
        [](const Config& c) {
-         return c.bond.modulus_rule == BondModulusRule::from_stiffness ? toml_string("from-stiffness")
-                                                                       : num(c.bond.modulus);
+         return c.bond.modulus_rule == BondModulusRule::from_stiffness
+                    ? toml_string("from-stiffness")
+                    : num(c.bond.modulus);
        }},
-      {"bond.cap_height", Kind::choice, Dimension::dimensionless, "\"mean-diameter\"",
+      {"bond.cap_height",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"mean-diameter\"",
        "Diameter that sets w, the cap height under a bond: \"mean-diameter\" (D = 1, docs/model.md "
        "Decision) or \"pair-mean\" ((D_i + D_j)/2).",
-       {}, CGDEM_CHOICE(bond.cap_height, CapHeightRule::mean_diameter, CapHeightRule::pair_mean)},
-      {"bond.shear_in_contact", Kind::choice, Dimension::dimensionless, "\"spring\"",
+       {},
+       CGDEM_CHOICE(bond.cap_height, CapHeightRule::mean_diameter, CapHeightRule::pair_mean)},
+      {"bond.shear_in_contact",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"spring\"",
        "The bond's tangential spring while its beads overlap: \"spring\" (it acts beside the "
        "glass contact, energy-consistent) or \"none\" (the publication's wording: silent "
        "while s_b keeps integrating, which creates energy when the contact opens).",
-       {}, {"spring", "none"},
+       {},
+       {"spring", "none"},
        [](Config& c, const Value& v) { c.bond.shear_in_contact = v.text == "spring"; },
        [](const Config& c) { return toml_string(c.bond.shear_in_contact ? "spring" : "none"); }},
       // [sample] --------------------------------------------------------------
-      {"sample.phi", Kind::number, Dimension::dimensionless, "0.58",
+      {"sample.phi",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.58",
        "Target packing fraction of the cylinder.",
        {0.01, 0.62, false, "must lie in [0.01, 0.62]: denser random packings are not reachable"},
-       {}, CGDEM_NUMBER(sample.phi)},
-      {"sample.seed", Kind::integer, Dimension::dimensionless, "1",
+       {},
+       CGDEM_NUMBER(sample.phi)},
+      {"sample.seed",
+       Kind::integer,
+       Dimension::dimensionless,
+       "1",
        "Seed of the portable random generator (positions and diameters).",
-       {0, 9.2e18, false, "must be a non-negative integer"}, {},
+       {0, 9.2e18, false, "must be a non-negative integer"},
+       {},
        [](Config& c, const Value& v) { c.sample.seed = static_cast<std::uint64_t>(v.integer); },
        [](const Config& c) { return std::to_string(c.sample.seed); }},
-      {"sample.protocol", Kind::choice, Dimension::dimensionless, "\"compress-expand\"",
+      {"sample.protocol",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"compress-expand\"",
        "How the packing is grown (docs/model.md, Sample preparation): \"compress-expand\" (exact "
        "projections to phi (1 + sample.expansion), then every diameter scaled back: no pair left "
        "in contact; reproduces the published Z and modulus best) or \"grow\" (over-relaxed "
        "projections to phi itself: about 60 % of the bonds at phi = 0.58 start in contact).",
-       {}, CGDEM_CHOICE(sample.protocol, PackingProtocol::compress_expand, PackingProtocol::grow)},
-      {"sample.expansion", Kind::number, Dimension::dimensionless, "0.03",
+       {},
+       CGDEM_CHOICE(sample.protocol, PackingProtocol::compress_expand, PackingProtocol::grow)},
+      {"sample.expansion",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.03",
        "compress-expand: the packing is grown to phi (1 + expansion) and its diameters scaled back "
        "by (1 + expansion)^(-1/3), which opens every gap by about expansion / 3 bead diameters.",
-       {0, 0.2, false, "must lie in [0, 0.2]"}, {}, CGDEM_NUMBER(sample.expansion)},
-      {"sample.radius", Kind::number, Dimension::length, "\"2.11 mm\"",
-       "Radius R of the cylinder.", {0, kInf, true, "must be positive"}, {},
+       {0, 0.2, false, "must lie in [0, 0.2]"},
+       {},
+       CGDEM_NUMBER(sample.expansion)},
+      {"sample.radius",
+       Kind::number,
+       Dimension::length,
+       "\"2.11 mm\"",
+       "Radius R of the cylinder.",
+       {0, kInf, true, "must be positive"},
+       {},
        CGDEM_NUMBER(sample.radius)},
-      {"sample.height", Kind::number, Dimension::length, "\"5.91 mm\"",
-       "Height H of the cylinder.", {0, kInf, true, "must be positive"}, {},
+      {"sample.height",
+       Kind::number,
+       Dimension::length,
+       "\"5.91 mm\"",
+       "Height H of the cylinder.",
+       {0, kInf, true, "must be positive"},
+       {},
        CGDEM_NUMBER(sample.height)},
-      {"sample.bond_cutoff", Kind::number, Dimension::length, "0.1",
+      {"sample.bond_cutoff",
+       Kind::number,
+       Dimension::length,
+       "0.1",
        "Every pair with an initial surface gap below this gets a bond.",
-       {0, 1, false, "must lie in [0, 1] bead diameters"}, {}, CGDEM_NUMBER(sample.bond_cutoff)},
-      {"sample.select", Kind::choice, Dimension::dimensionless, "\"centre\"",
+       {0, 1, false, "must lie in [0, 1] bead diameters"},
+       {},
+       CGDEM_NUMBER(sample.bond_cutoff)},
+      {"sample.select",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"centre\"",
        "Which particles the cylinder keeps: \"centre\" (centre inside, docs/model.md Decision) or "
        "\"entire\" (sphere entirely inside).",
-       {}, CGDEM_CHOICE(sample.select, SelectRule::centre, SelectRule::entire)},
-      {"sample.box_margin", Kind::number, Dimension::length, "1.0",
+       {},
+       CGDEM_CHOICE(sample.select, SelectRule::centre, SelectRule::entire)},
+      {"sample.box_margin",
+       Kind::number,
+       Dimension::length,
+       "1.0",
        "Margin between the cylinder and the side of the periodic packing box.",
-       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(sample.box_margin)},
-      {"sample.overlap_tolerance", Kind::number, Dimension::length, "1e-4",
+       {0, kInf, false, "must be non-negative"},
+       {},
+       CGDEM_NUMBER(sample.box_margin)},
+      {"sample.overlap_tolerance",
+       Kind::number,
+       Dimension::length,
+       "1e-4",
        "Largest overlap the packing may leave between two beads.",
-       {0, 0.01, true, "must lie in (0, 0.01]"}, {}, CGDEM_NUMBER(sample.overlap_tolerance)},
-      {"sample.from", Kind::text, Dimension::dimensionless, "\"\"",
+       {0, 0.01, true, "must lie in (0, 0.01]"},
+       {},
+       CGDEM_NUMBER(sample.overlap_tolerance)},
+      {"sample.from",
+       Kind::text,
+       Dimension::dimensionless,
+       "\"\"",
        "A user's packing (CSV of x, y, z, diameter with a unit header) instead of a generated "
        "one; empty: generate.",
-       {}, {}, [](Config& c, const Value& v) { c.sample.from = v.text; },
+       {},
+       {},
+       [](Config& c, const Value& v) { c.sample.from = v.text; },
        [](const Config& c) { return toml_string(c.sample.from); }},
-      {"sample.from_cylinder", Kind::choice, Dimension::dimensionless, "\"infer\"",
+      {"sample.from_cylinder",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"infer\"",
        "The cylinder of an imported packing: \"infer\" (axis through the centre of the smallest "
        "circle holding the bead centres; radius that circle's (sample.select = \"centre\") or "
        "the farthest bead surface's (\"entire\", for a packing measured in a mould); faces at the "
@@ -237,82 +369,164 @@ const std::vector<KeySpec>& schema() {
        "(sample.radius and sample.height, axis and bottom face at sample.from_origin; beads "
        "outside by sample.select are left out). Either way the packing fraction is that of a "
        "generated sample: bead volume over pi R^2 H.",
-       {}, CGDEM_CHOICE(sample.from_cylinder, ImportCylinder::infer, ImportCylinder::config)},
-      {"sample.from_origin", Kind::number_list, Dimension::dimensionless, "[0.0, 0.0, 0.0]",
+       {},
+       CGDEM_CHOICE(sample.from_cylinder, ImportCylinder::infer, ImportCylinder::config)},
+      {"sample.from_origin",
+       Kind::number_list,
+       Dimension::dimensionless,
+       "[0.0, 0.0, 0.0]",
        "sample.from_cylinder = \"config\": x and y of the cylinder's axis and z of its bottom "
        "face, in the file's frame (bead diameters, after the file's units are applied).",
-       {}, {},
+       {},
+       {},
        [](Config& c, const Value& v) { c.sample.from_origin = v.list; },
        [](const Config& c) { return list_text(c.sample.from_origin); }},
-      {"sample.from_overlap", Kind::choice, Dimension::dimensionless, "\"error\"",
+      {"sample.from_overlap",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"error\"",
        "Overlaps of an imported packing beyond sample.overlap_tolerance: \"error\" (refuse the "
        "file, naming the pair) or \"accept\" (keep them: those pairs start pre-compressed).",
-       {}, CGDEM_CHOICE(sample.from_overlap, ImportOverlap::error, ImportOverlap::accept)},
-      {"sample.target_z", Kind::number, Dimension::dimensionless, "0.0",
+       {},
+       CGDEM_CHOICE(sample.from_overlap, ImportOverlap::error, ImportOverlap::accept)},
+      {"sample.target_z",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.0",
        "If positive, choose the bond cutoff that yields this mean number of bonds per particle.",
-       {0, 30, false, "must lie in [0, 30]"}, {}, CGDEM_NUMBER(sample.target_z)},
+       {0, 30, false, "must lie in [0, 30]"},
+       {},
+       CGDEM_NUMBER(sample.target_z)},
       // [loading] -------------------------------------------------------------
-      {"loading.velocity", Kind::number, Dimension::velocity, "\"46.4 mm/s\"",
+      {"loading.velocity",
+       Kind::number,
+       Dimension::velocity,
+       "\"46.4 mm/s\"",
        "Velocity v of the bottom layer (the top layer is fixed).",
-       {0, 0.1, true, "must lie in (0, 0.1] (scaled; faster is not a quasi-static test)"}, {},
+       {0, 0.1, true, "must lie in (0, 0.1] (scaled; faster is not a quasi-static test)"},
+       {},
        CGDEM_NUMBER(loading.velocity)},
-      {"loading.final_strain", Kind::number, Dimension::dimensionless, "0.30",
-       "Stop at this strain.", {0, 0.9, true, "must lie in (0, 0.9]"}, {},
+      {"loading.final_strain",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.30",
+       "Stop at this strain.",
+       {0, 0.9, true, "must lie in (0, 0.9]"},
+       {},
        CGDEM_NUMBER(loading.final_strain)},
-      {"loading.stop_fraction", Kind::number, Dimension::dimensionless, "0.0",
+      {"loading.stop_fraction",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.0",
        "If positive, stop once the stress has fallen below this fraction of its peak, a peak "
        "that lies at least 0.002 of strain behind (so the first rows, where residual packing "
        "overlaps and the start of the loading give small stresses, never count as the peak).",
-       {0, 1, false, "must lie in [0, 1)"}, {}, CGDEM_NUMBER(loading.stop_fraction)},
-      {"loading.ends", Kind::choice, Dimension::dimensionless, "\"clamped\"",
+       {0, 1, false, "must lie in [0, 1)"},
+       {},
+       CGDEM_NUMBER(loading.stop_fraction)},
+      {"loading.ends",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"clamped\"",
        "\"clamped\": rigid clamped layers (docs/model.md Decision); \"platens\": flat frictionless "
        "platens, no clamping.",
-       {}, CGDEM_CHOICE(loading.ends, EndRule::clamped, EndRule::platens)},
-      {"loading.clamp_depth", Kind::number, Dimension::length, "2.5",
+       {},
+       CGDEM_CHOICE(loading.ends, EndRule::clamped, EndRule::platens)},
+      {"loading.clamp_depth",
+       Kind::number,
+       Dimension::length,
+       "2.5",
        "Particles with centres within this distance of a face are clamped to it.",
-       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(loading.clamp_depth)},
+       {0, kInf, false, "must be non-negative"},
+       {},
+       CGDEM_NUMBER(loading.clamp_depth)},
       // [run] -----------------------------------------------------------------
-      {"run.threads", Kind::integer, Dimension::dimensionless, "0",
+      {"run.threads",
+       Kind::integer,
+       Dimension::dimensionless,
+       "0",
        "OpenMP threads; 0 = all cores. Results do not depend on it.",
-       {0, 4096, false, "must lie in [0, 4096]"}, {},
+       {0, 4096, false, "must lie in [0, 4096]"},
+       {},
        [](Config& c, const Value& v) { c.run.threads = static_cast<int>(v.integer); },
        [](const Config& c) { return std::to_string(c.run.threads); }},
-      {"run.timestep", Kind::number, Dimension::time, "0.0",
+      {"run.timestep",
+       Kind::number,
+       Dimension::time,
+       "0.0",
        "Time step dt; 0 = t_c / dt_fraction with t_c = pi sqrt(m_eff / k_n^glass), m_eff = 1/2.",
-       {0, kInf, false, "must be non-negative"}, {}, CGDEM_NUMBER(run.timestep)},
-      {"run.dt_fraction", Kind::number, Dimension::dimensionless, "50.0",
+       {0, kInf, false, "must be non-negative"},
+       {},
+       CGDEM_NUMBER(run.timestep)},
+      {"run.dt_fraction",
+       Kind::number,
+       Dimension::dimensionless,
+       "50.0",
        "dt = t_c / dt_fraction when run.timestep = 0.",
-       {5, kInf, false, "must be at least 5 (dt <= t_c/5; stability needs dt < t_c/pi)"}, {},
+       {5, kInf, false, "must be at least 5 (dt <= t_c/5; stability needs dt < t_c/pi)"},
+       {},
        CGDEM_NUMBER(run.dt_fraction)},
-      {"run.skin", Kind::number, Dimension::length, "0.1",
+      {"run.skin",
+       Kind::number,
+       Dimension::length,
+       "0.1",
        "Pair-list skin: the list is rebuilt when a particle has moved more than skin/2.",
-       {0, 2, true, "must lie in (0, 2]"}, {}, CGDEM_NUMBER(run.skin)},
-      {"run.particle_order", Kind::choice, Dimension::dimensionless, "\"morton\"",
+       {0, 2, true, "must lie in (0, 2]"},
+       {},
+       CGDEM_NUMBER(run.skin)},
+      {"run.particle_order",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"morton\"",
        "Order of the particles (and of the force sums): \"morton\" (the reference) or "
        "\"slabs\" (faster on two threads and for large samples; the same physics with other "
        "round-off, see README).",
-       {}, CGDEM_CHOICE(run.particle_order, ParticleOrder::morton, ParticleOrder::slabs)},
-      {"run.steps_at_once", Kind::integer, Dimension::dimensionless, "0",
+       {},
+       CGDEM_CHOICE(run.particle_order, ParticleOrder::morton, ParticleOrder::slabs)},
+      {"run.steps_at_once",
+       Kind::integer,
+       Dimension::dimensionless,
+       "0",
        "On one thread, steps run at once, each sweep over the particles a little behind the "
        "one before, so that they share the cache; 1: one after the other; 0: 4 for large "
        "samples in the slab order, else 1. Results do not depend on it.",
-       {0, 64, false, "must lie in [0, 64]"}, {},
+       {0, 64, false, "must lie in [0, 64]"},
+       {},
        [](Config& c, const Value& v) { c.run.steps_at_once = static_cast<int>(v.integer); },
        [](const Config& c) { return std::to_string(c.run.steps_at_once); }},
       // [output] --------------------------------------------------------------
-      {"output.series_interval", Kind::number, Dimension::dimensionless, "1e-4",
-       "Strain between rows of series.csv.", {0, 1, true, "must lie in (0, 1]"}, {},
+      {"output.series_interval",
+       Kind::number,
+       Dimension::dimensionless,
+       "1e-4",
+       "Strain between rows of series.csv.",
+       {0, 1, true, "must lie in (0, 1]"},
+       {},
        CGDEM_NUMBER(output.series_interval)},
-      {"output.snapshots", Kind::number_list, Dimension::dimensionless,
-       "[0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3]", "Strains at which to write snapshots.",
-       {0, 1, false, "each must lie in [0, 1]"}, {},
+      {"output.snapshots",
+       Kind::number_list,
+       Dimension::dimensionless,
+       "[0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3]",
+       "Strains at which to write snapshots.",
+       {0, 1, false, "each must lie in [0, 1]"},
+       {},
        [](Config& c, const Value& v) { c.output.snapshots = v.list; },
        [](const Config& c) { return list_text(c.output.snapshots); }},
-      {"output.checkpoint_interval", Kind::number, Dimension::dimensionless, "0.01",
+      {"output.checkpoint_interval",
+       Kind::number,
+       Dimension::dimensionless,
+       "0.01",
        "Strain between checkpoints (also written on SIGINT/SIGTERM); 0 = only on signals.",
-       {0, 1, false, "must lie in [0, 1]"}, {}, CGDEM_NUMBER(output.checkpoint_interval)},
-      {"output.vtk", Kind::boolean, Dimension::dimensionless, "true",
-       "Also write each snapshot as a .vtu file for ParaView.", {}, {},
+       {0, 1, false, "must lie in [0, 1]"},
+       {},
+       CGDEM_NUMBER(output.checkpoint_interval)},
+      {"output.vtk",
+       Kind::boolean,
+       Dimension::dimensionless,
+       "true",
+       "Also write each snapshot as a .vtu file for ParaView.",
+       {},
+       {},
        [](Config& c, const Value& v) { c.output.vtk = v.boolean; },
        [](const Config& c) { return std::string(c.output.vtk ? "true" : "false"); }},
   };
@@ -322,8 +536,12 @@ const std::vector<KeySpec>& schema() {
 #undef CGDEM_NUMBER
 #undef CGDEM_CHOICE
 
-std::string_view section_of(std::string_view key) { return key.substr(0, key.find('.')); }
-std::string_view name_of(std::string_view key) { return key.substr(key.find('.') + 1); }
+std::string_view section_of(std::string_view key) {
+  return key.substr(0, key.find('.'));
+}
+std::string_view name_of(std::string_view key) {
+  return key.substr(key.find('.') + 1);
+}
 
 const KeySpec* find_spec(std::string_view key) {
   for (const auto& s : schema()) {
@@ -344,22 +562,29 @@ struct Origin {
 
 std::string type_name(const toml::node& n) {
   switch (n.type()) {
-    case toml::node_type::string: return "a string";
-    case toml::node_type::integer: return "an integer";
-    case toml::node_type::floating_point: return "a number";
-    case toml::node_type::boolean: return "a boolean";
-    case toml::node_type::array: return "an array";
-    case toml::node_type::table: return "a table";
-    default: return "a date/time";
+    case toml::node_type::string:
+      return "a string";
+    case toml::node_type::integer:
+      return "an integer";
+    case toml::node_type::floating_point:
+      return "a number";
+    case toml::node_type::boolean:
+      return "a boolean";
+    case toml::node_type::array:
+      return "an array";
+    case toml::node_type::table:
+      return "a table";
+    default:
+      return "a date/time";
   }
 }
 
-double number_of(const KeySpec& s, const toml::node& n, const UnitSystem& units,
-                 const Origin& o) {
+double number_of(const KeySpec& s, const toml::node& n, const UnitSystem& units, const Origin& o) {
   if (n.is_integer() || n.is_floating_point()) {
     if (s.kind == Kind::si_only) {
-      fail(o, s.key, "defines the unit system and needs an SI value with a unit, e.g. " +
-                         std::string(s.default_toml));
+      fail(o, s.key,
+           "defines the unit system and needs an SI value with a unit, e.g. " +
+               std::string(s.default_toml));
     }
     return *n.value<double>();
   }
@@ -387,8 +612,7 @@ void check_range(const KeySpec& s, double v, const Origin& o) {
   if (!ok) fail(o, s.key, fmt::format("value {} is out of range: {}", v, r.why));
 }
 
-Value parse_value(const KeySpec& s, const toml::node& n, const UnitSystem& units,
-                  const Origin& o) {
+Value parse_value(const KeySpec& s, const toml::node& n, const UnitSystem& units, const Origin& o) {
   Value v;
   switch (s.kind) {
     case Kind::number:
@@ -469,11 +693,13 @@ void collect_table(const toml::table& root, std::string_view origin_name,
     const auto line = node.source().begin.line;
     const Origin o{fmt::format("{}:{}", origin_name, line)};
     if (section == "sweep") {
-      fail(o, section, "a study file (it has a [sweep] table): run it with `cgdem sweep FILE --out DIR`");
+      fail(o, section,
+           "a study file (it has a [sweep] table): run it with `cgdem sweep FILE --out DIR`");
     }
     if (!node.is_table()) {
-      fail(o, section, "is not a known section (expected [units], [material], [bond], "
-                       "[sample], [loading], [run] or [output])");
+      fail(o, section,
+           "is not a known section (expected [units], [material], [bond], "
+           "[sample], [loading], [run] or [output])");
     }
     for (auto&& [k, v] : *node.as_table()) {
       const std::string key = section + "." + std::string(k.str());
@@ -531,7 +757,8 @@ Config parse_config(std::string_view text, std::string_view origin,
     try {
       t = toml::parse(std::string_view("v = " + value));
     } catch (const toml::parse_error&) {
-      t = toml::parse(std::string_view("v = " + toml_string(value)));  // a bare word: take it as a string
+      t = toml::parse(
+          std::string_view("v = " + toml_string(value)));  // a bare word: take it as a string
     }
     set_tables.push_back(std::move(t));
     items.push_back({spec, std::as_const(set_tables.back())["v"], o});

@@ -14,15 +14,15 @@ namespace cgdem {
 
 /// docs/model.md section 1 (scaled: D = 1, m = 1, k_n^glass(default) = 1).
 struct MaterialParams {
-  double stiffness_ratio = 10.0;                  ///< k_n^glass / k_n^bond (config key)
-  double glass_tangential_ratio = 0.0564236;     ///< k_t^glass / k_n^glass (config key)
-  double glass_normal_stiffness = 1.0;           ///< k_n^glass = stiffness_ratio k_n^bond (derived)
+  double stiffness_ratio = 10.0;              ///< k_n^glass / k_n^bond (config key)
+  double glass_tangential_ratio = 0.0564236;  ///< k_t^glass / k_n^glass (config key)
+  double glass_normal_stiffness = 1.0;        ///< k_n^glass = stiffness_ratio k_n^bond (derived)
   double glass_tangential_stiffness = 0.0564236;  ///< k_t^glass (derived)
-  double bond_normal_stiffness = 0.1;            ///< k_n^bond
+  double bond_normal_stiffness = 0.1;             ///< k_n^bond
   double bond_tangential_stiffness = 0.00555556;  ///< k_t^bond
-  double bond_diameter = 0.375311;               ///< d
+  double bond_diameter = 0.375311;                ///< d
   double friction = 0.5;                          ///< mu
-  double surface_energy = 1.21528e-4;            ///< G (interfacial peeling energy)
+  double surface_energy = 1.21528e-4;             ///< G (interfacial peeling energy)
   double damping = 0.5;                           ///< zeta (docs/model.md section 6, Decision)
   double polydispersity = 0.01;                   ///< std of D_i / mean
 };
@@ -80,21 +80,21 @@ enum class ImportOverlap {
 };
 
 struct SampleParams {
-  double phi = 0.58;            ///< target packing fraction
+  double phi = 0.58;  ///< target packing fraction
   std::uint64_t seed = 1;
   PackingProtocol protocol = PackingProtocol::compress_expand;
-  double expansion = 0.03;      ///< compress_expand: relative overshoot of phi
-  double radius = 10.5027;      ///< R
-  double height = 29.4177;      ///< H
-  double bond_cutoff = 0.1;     ///< bond every pair with initial gap below this
+  double expansion = 0.03;   ///< compress_expand: relative overshoot of phi
+  double radius = 10.5027;   ///< R
+  double height = 29.4177;   ///< H
+  double bond_cutoff = 0.1;  ///< bond every pair with initial gap below this
   SelectRule select = SelectRule::centre;
-  double box_margin = 1.0;      ///< packing box side = 2 R + 2 margin
+  double box_margin = 1.0;          ///< packing box side = 2 R + 2 margin
   double overlap_tolerance = 1e-4;  ///< largest overlap left by the packing (in D)
-  std::string from;             ///< a user's packing file instead of a generated one
+  std::string from;                 ///< a user's packing file instead of a generated one
   ImportCylinder from_cylinder = ImportCylinder::infer;
   std::vector<double> from_origin{0.0, 0.0, 0.0};  ///< config: axis x, y and bottom z in the file
   ImportOverlap from_overlap = ImportOverlap::error;
-  double target_z = 0.0;        ///< >0: choose the cutoff that yields this mean Z
+  double target_z = 0.0;  ///< >0: choose the cutoff that yields this mean Z
 };
 
 /// End layers (docs/model.md section 6).
@@ -104,11 +104,11 @@ enum class EndRule {
 };
 
 struct LoadingParams {
-  double velocity = 1e-4;        ///< v of the bottom layer
+  double velocity = 1e-4;  ///< v of the bottom layer
   double final_strain = 0.30;
-  double stop_fraction = 0.0;    ///< >0: stop when the stress falls below this fraction of its peak
+  double stop_fraction = 0.0;  ///< >0: stop when the stress falls below this fraction of its peak
   EndRule ends = EndRule::clamped;
-  double clamp_depth = 2.5;      ///< clamped layer thickness (from each face)
+  double clamp_depth = 2.5;  ///< clamped layer thickness (from each face)
 };
 
 /// The order of the particles in memory, which is also the order of the
@@ -120,19 +120,19 @@ enum class ParticleOrder {
 };
 
 struct RunParams {
-  int threads = 0;               ///< 0: all cores
-  double timestep = 0.0;         ///< dt; 0: t_c / dt_fraction
+  int threads = 0;        ///< 0: all cores
+  double timestep = 0.0;  ///< dt; 0: t_c / dt_fraction
   double dt_fraction = 50.0;
-  double skin = 0.1;             ///< pair-list skin
+  double skin = 0.1;  ///< pair-list skin
   ParticleOrder particle_order = ParticleOrder::morton;
-  int steps_at_once = 0;         ///< one thread: steps run at once; 0: automatic, 1: one by one
+  int steps_at_once = 0;  ///< one thread: steps run at once; 0: automatic, 1: one by one
 };
 
 struct OutputParams {
-  double series_interval = 1e-4;          ///< strain between rows of series.csv
+  double series_interval = 1e-4;  ///< strain between rows of series.csv
   std::vector<double> snapshots{0.0, 0.01, 0.02, 0.05, 0.1, 0.2, 0.3};
-  double checkpoint_interval = 0.01;      ///< strain between checkpoints (0: none)
-  bool vtk = true;                        ///< also write .vtu snapshots for ParaView
+  double checkpoint_interval = 0.01;  ///< strain between checkpoints (0: none)
+  bool vtk = true;                    ///< also write .vtu snapshots for ParaView
 };
 
 /// The whole study configuration, resolved.

@@ -12,8 +12,8 @@
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
-#include "cgdem/io/csv_meta.hpp"
 #include "cgdem/io/config.hpp"
+#include "cgdem/io/csv_meta.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/version.hpp"
 
@@ -82,8 +82,8 @@ void write_sample(const std::filesystem::path& dir, const Sample& s, const Confi
   csv += "id,x,y,z,diameter\n";
   for (std::size_t i = 0; i < p.size(); ++i) {
     const Vec3& r = p.position[i];
-    csv += fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i], r.x, r.y, r.z,
-                       p.diameter[i]);
+    csv +=
+        fmt::format("{},{:.17g},{:.17g},{:.17g},{:.17g}\n", p.id[i], r.x, r.y, r.z, p.diameter[i]);
   }
   write_file_atomic(dir / "particles.csv", csv);
   write_csv_meta(dir / "particles.csv",
@@ -120,17 +120,17 @@ void write_sample(const std::filesystem::path& dir, const Sample& s, const Confi
   j["std_diameter"] = st.std_diameter;
   j["max_overlap"] = st.max_overlap;
   // The packing protocol made the sample; an imported packing has none.
-  j["protocol"] = s.target_packing_fraction > 0.0 ? option_name(config.sample.protocol) : "imported";
+  j["protocol"] =
+      s.target_packing_fraction > 0.0 ? option_name(config.sample.protocol) : "imported";
   j["contact_gap"] = SampleStats::kContactGap;
   j["bonds_in_contact"] = st.bonds_in_contact;
   j["bonds_in_contact_fraction"] = st.bonds_in_contact_fraction;
   j["contacts_per_particle"] = st.contacts_per_particle;
   j["min_rest_gap"] = st.min_rest_gap;
   j["median_rest_gap"] = st.median_rest_gap;
-  j["rest_gap_histogram"] = {
-      {"edges", std::vector<double>(std::begin(SampleStats::kGapEdges),
-                                    std::end(SampleStats::kGapEdges))},
-      {"counts", st.rest_gap_counts}};
+  j["rest_gap_histogram"] = {{"edges", std::vector<double>(std::begin(SampleStats::kGapEdges),
+                                                           std::end(SampleStats::kGapEdges))},
+                             {"counts", st.rest_gap_counts}};
   const auto extra = nlohmann::ordered_json::parse(extra_json);
   for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
   j["config"] = nlohmann::ordered_json::parse(resolved_json(config));
@@ -213,15 +213,16 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
     const auto it = meta.find(key);
     if (it == meta.end() || !it->is_number() || !std::isfinite(it->get<double>()) ||
         it->get<double>() < lo || it->get<double>() > hi) {
-      throw InputError(fmt::format("{}: field '{}' must be a number in [{:g}, {:g}]", meta_name,
-                                   key, lo, hi));
+      throw InputError(
+          fmt::format("{}: field '{}' must be a number in [{:g}, {:g}]", meta_name, key, lo, hi));
     }
     return it->get<double>();
   };
   auto count = [&](const char* key) {
     const auto it = meta.find(key);
     if (it == meta.end() || !it->is_number_unsigned()) {
-      throw InputError(fmt::format("{}: field '{}' must be a non-negative integer", meta_name, key));
+      throw InputError(
+          fmt::format("{}: field '{}' must be a non-negative integer", meta_name, key));
     }
     return it->get<std::uint64_t>();
   };
@@ -249,32 +250,30 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
                    }
                    s.particles.add(pid, {v[1], v[2], v[3]}, v[4]);
                  });
-  for_data_lines(dir / "bonds.csv", "i,j,rest_gap",
-                 [&](std::string_view line, const std::string& where) {
-                   const auto v = parse_numbers(line, 3, where);
-                   if (!is_index(v[0]) || !is_index(v[1])) {
-                     throw InputError(where + ": i and j must be integer particle ids");
-                   }
-                   // A rest gap lies between the overlap tolerance and the cutoff.
-                   if (!(v[2] >= -kMaxRestOverlap && v[2] <= s.bond_cutoff + 1e-9)) {
-                     throw InputError(fmt::format(
-                         "{}: rest gap {} D outside [-{}, bond_cutoff = {}] D", where, v[2],
-                         kMaxRestOverlap, s.bond_cutoff));
-                   }
-                   const auto a = index.find(static_cast<std::uint32_t>(v[0]));
-                   const auto b = index.find(static_cast<std::uint32_t>(v[1]));
-                   if (a == index.end() || b == index.end() || a->second == b->second) {
-                     throw InputError(where + ": bond between unknown or identical particles");
-                   }
-                   Bond bd;
-                   bd.i = std::min(a->second, b->second);
-                   bd.j = std::max(a->second, b->second);
-                   bd.rest_gap = v[2];
-                   bd.length = bond_length(bd.rest_gap, s.particles.diameter[bd.i],
-                                           s.particles.diameter[bd.j], material.bond_diameter,
-                                           bond.cap_height);
-                   s.bonds.push_back(bd);
-                 });
+  for_data_lines(
+      dir / "bonds.csv", "i,j,rest_gap", [&](std::string_view line, const std::string& where) {
+        const auto v = parse_numbers(line, 3, where);
+        if (!is_index(v[0]) || !is_index(v[1])) {
+          throw InputError(where + ": i and j must be integer particle ids");
+        }
+        // A rest gap lies between the overlap tolerance and the cutoff.
+        if (!(v[2] >= -kMaxRestOverlap && v[2] <= s.bond_cutoff + 1e-9)) {
+          throw InputError(fmt::format("{}: rest gap {} D outside [-{}, bond_cutoff = {}] D", where,
+                                       v[2], kMaxRestOverlap, s.bond_cutoff));
+        }
+        const auto a = index.find(static_cast<std::uint32_t>(v[0]));
+        const auto b = index.find(static_cast<std::uint32_t>(v[1]));
+        if (a == index.end() || b == index.end() || a->second == b->second) {
+          throw InputError(where + ": bond between unknown or identical particles");
+        }
+        Bond bd;
+        bd.i = std::min(a->second, b->second);
+        bd.j = std::max(a->second, b->second);
+        bd.rest_gap = v[2];
+        bd.length = bond_length(bd.rest_gap, s.particles.diameter[bd.i], s.particles.diameter[bd.j],
+                                material.bond_diameter, bond.cap_height);
+        s.bonds.push_back(bd);
+      });
   std::sort(s.bonds.begin(), s.bonds.end(),
             [](const Bond& x, const Bond& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
   for (std::size_t k = 1; k < s.bonds.size(); ++k) {

@@ -23,8 +23,8 @@ struct SampleStats {
   static constexpr double kContactGap = 1e-3;
   /// Edges of the rest-gap histogram (D): overlaps, near contact on a log
   /// scale, then steps of 0.01 up to the largest cutoff a sample may use.
-  static constexpr double kGapEdges[] = {-1.0,  0.0,  1e-4, 1e-3, 0.005, 0.01, 0.02, 0.03,
-                                         0.04,  0.05, 0.06, 0.07, 0.08,  0.09, 0.1,  1.0};
+  static constexpr double kGapEdges[] = {-1.0, 0.0,  1e-4, 1e-3, 0.005, 0.01, 0.02, 0.03,
+                                         0.04, 0.05, 0.06, 0.07, 0.08,  0.09, 0.1,  1.0};
   std::size_t n_particles = 0;
   double packing_fraction = 0.0;  ///< of the cylinder: sum of bead volumes / (pi R^2 H)
   std::size_t n_bonds = 0;
@@ -32,11 +32,11 @@ struct SampleStats {
   double std_bonds_per_particle = 0.0;
   double mean_diameter = 0.0;
   double std_diameter = 0.0;
-  double max_overlap = 0.0;       ///< largest overlap between two beads (D)
-  std::size_t bonds_in_contact = 0;     ///< bonds with rest gap < kContactGap
+  double max_overlap = 0.0;                ///< largest overlap between two beads (D)
+  std::size_t bonds_in_contact = 0;        ///< bonds with rest gap < kContactGap
   double bonds_in_contact_fraction = 0.0;  ///< bonds_in_contact / n_bonds
-  double contacts_per_particle = 0.0;   ///< 2 bonds_in_contact / N
-  double min_rest_gap = 0.0;            ///< smallest rest gap (negative: overlap)
+  double contacts_per_particle = 0.0;      ///< 2 bonds_in_contact / N
+  double min_rest_gap = 0.0;               ///< smallest rest gap (negative: overlap)
   double median_rest_gap = 0.0;
   /// counts[k]: bonds with kGapEdges[k] <= rest gap < kGapEdges[k + 1].
   std::vector<std::size_t> rest_gap_counts;

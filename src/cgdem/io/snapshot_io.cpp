@@ -1,11 +1,11 @@
 #include "cgdem/io/snapshot_io.hpp"
 
-#include <charconv>
 #include <fmt/format.h>
 
+#include <charconv>
 #include <cstring>
-#include <type_traits>
 #include <string>
+#include <type_traits>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
@@ -54,8 +54,8 @@ Snapshot make_snapshot(const Particles& p, const std::vector<int>& z, std::uint6
 void write_snapshot_npy(const std::filesystem::path& path, const Snapshot& s) {
   // NPY format 1.0: magic, version, little-endian header length, header dict
   // padded with spaces to a multiple of 64 bytes and ending in '\n'.
-  std::string header = fmt::format("{{'descr': {}, 'fortran_order': False, 'shape': ({},), }}",
-                                   kDescr, s.id.size());
+  std::string header =
+      fmt::format("{{'descr': {}, 'fortran_order': False, 'shape': ({},), }}", kDescr, s.id.size());
   const std::size_t total = 10 + header.size() + 1;
   header.append((64 - total % 64) % 64, ' ');
   header += '\n';
@@ -104,13 +104,18 @@ Snapshot read_snapshot_npy(const std::filesystem::path& path) {
   }
   const std::size_t body = data.size() - 10 - hlen;
   if (body != n * kRecord) {
-    throw InputError(fmt::format("{}: {} bytes of records for a shape of {} particles: the file is "
-                                 "truncated or corrupted",
-                                 path.string(), body, n));
+    throw InputError(
+        fmt::format("{}: {} bytes of records for a shape of {} particles: the file is "
+                    "truncated or corrupted",
+                    path.string(), body, n));
   }
   Snapshot s;
-  s.id.resize(n); s.position0.resize(n); s.position.resize(n); s.diameter.resize(n);
-  s.bonds.resize(n); s.family.resize(n);
+  s.id.resize(n);
+  s.position0.resize(n);
+  s.position.resize(n);
+  s.diameter.resize(n);
+  s.bonds.resize(n);
+  s.family.resize(n);
   for (std::size_t i = 0; i < n; ++i) {
     s.id[i] = get<std::uint32_t>(p);
     s.position0[i] = {get<double>(p), get<double>(p), get<double>(p)};
@@ -189,7 +194,8 @@ std::string unstructured_grid(std::string_view comment, const std::vector<Vec3>&
                               const std::string& cell_data) {
   const std::size_t cells = connectivity.size() / static_cast<std::size_t>(per_cell);
   std::vector<std::int64_t> offsets(cells);
-  for (std::size_t c = 0; c < cells; ++c) offsets[c] = static_cast<std::int64_t>((c + 1) * per_cell);
+  for (std::size_t c = 0; c < cells; ++c)
+    offsets[c] = static_cast<std::int64_t>((c + 1) * per_cell);
   const std::vector<std::uint8_t> types(cells, cell_type);
   std::string out =
       "<?xml version=\"1.0\"?>\n<VTKFile type=\"UnstructuredGrid\" version=\"1.0\" "
@@ -242,19 +248,19 @@ void write_bonds_vtu(const std::filesystem::path& path, const Snapshot& s, const
   }
   const std::string cd = data_array("rest_gap", b.rest_gap) + data_array("stretch", b.stretch) +
                          data_array("energy_fraction", b.energy_fraction);
-  write_file_atomic(path, unstructured_grid(fmt::format("cgdem intact bonds: step {} strain {:.6g}",
-                                                        s.step, s.strain),
-                                            s.position, conn, 2, kVtkLine,
-                                            data_array("id", s.id), cd));
+  write_file_atomic(
+      path,
+      unstructured_grid(fmt::format("cgdem intact bonds: step {} strain {:.6g}", s.step, s.strain),
+                        s.position, conn, 2, kVtkLine, data_array("id", s.id), cd));
 }
 
 void write_breaks_vtu(const std::filesystem::path& path, const BreakPoints& b) {
   const std::string pd = data_array("strain", b.strain) +
                          data_array("normal_energy", b.normal_energy) +
                          data_array("tangential_energy", b.tangential_energy);
-  write_file_atomic(path, unstructured_grid("cgdem breaks so far (midpoints of the pairs)",
-                                            b.position, iota_cells(b.position.size()), 1,
-                                            kVtkVertex, pd, ""));
+  write_file_atomic(path,
+                    unstructured_grid("cgdem breaks so far (midpoints of the pairs)", b.position,
+                                      iota_cells(b.position.size()), 1, kVtkVertex, pd, ""));
 }
 
 void write_pvd(const std::filesystem::path& path, const std::vector<double>& strains,
@@ -293,7 +299,8 @@ BreakPoints read_break_points(const std::filesystem::path& breaks_csv) {
       if (std::from_chars(line.data() + p, line.data() + q, v[k]).ec != std::errc{}) break;
       p = q + 1;
     }
-    if (k != 11) throw InputError(breaks_csv.string() + ": malformed row '" + std::string(line) + "'");
+    if (k != 11)
+      throw InputError(breaks_csv.string() + ": malformed row '" + std::string(line) + "'");
     b.position.push_back({v[5], v[6], v[7]});
     b.strain.push_back(v[2]);
     b.normal_energy.push_back(v[9]);

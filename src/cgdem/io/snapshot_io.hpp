@@ -68,8 +68,9 @@ void write_pvd(const std::filesystem::path& path, const std::vector<double>& str
                const std::vector<std::string>& files);
 
 /// Builds a snapshot of `particles` with `bonds_per_particle` intact bonds each.
-[[nodiscard]] Snapshot make_snapshot(const Particles& particles, const std::vector<int>& bonds_per_particle,
-                                     std::uint64_t step, double strain);
+[[nodiscard]] Snapshot make_snapshot(const Particles& particles,
+                                     const std::vector<int>& bonds_per_particle, std::uint64_t step,
+                                     double strain);
 
 /// Writes `path` (.npy), atomically.
 void write_snapshot_npy(const std::filesystem::path& path, const Snapshot& s);

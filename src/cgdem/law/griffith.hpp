@@ -28,11 +28,11 @@ namespace cgdem {
 ///   (delta_n - delta_0)^2 + |s_b|^2 / 12 >= 2 G l / E_p.
 /// The threshold 2 G l / E_p is precomputed per bond (`threshold`).
 struct Griffith {
-  double surface_energy;   ///< G
-  double bond_diameter;    ///< d
+  double surface_energy;         ///< G
+  double bond_diameter;          ///< d
   double bond_normal_stiffness;  ///< k_n^bond (for the from-stiffness rule)
   BondModulusRule rule;
-  double modulus;          ///< E_p when rule == material
+  double modulus;  ///< E_p when rule == material
 
   /// E_p of a bond of length l.
   [[nodiscard]] double young_modulus(double l) const noexcept {

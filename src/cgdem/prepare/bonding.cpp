@@ -149,7 +149,8 @@ double cutoff_for_mean_z(const Particles& particles, double target_z) {
   const std::size_t n = particles.size();
   if (n < 2) throw InputError("bond cutoff for a target Z: the sample has fewer than 2 particles");
   if (!(target_z >= 0.0)) {
-    throw InputError(fmt::format("bond cutoff for a target Z: Z = {} must be non-negative", target_z));
+    throw InputError(
+        fmt::format("bond cutoff for a target Z: Z = {} must be non-negative", target_z));
   }
   constexpr double kMaxCutoff = 1.0;
   std::vector<double> g;

@@ -12,8 +12,8 @@ namespace cgdem {
 /// below `cutoff` (overlapping pairs included), with rest gap, pillar length
 /// (law/griffith.hpp bond_length) and zero tangential displacement; sorted by
 /// (i, j). Cell list: O(N). No periodicity (the cylinder is not periodic).
-[[nodiscard]] Bonds bond_pairs(const Particles& particles, double cutoff,
-                               double bond_diameter, CapHeightRule cap_rule);
+[[nodiscard]] Bonds bond_pairs(const Particles& particles, double cutoff, double bond_diameter,
+                               CapHeightRule cap_rule);
 
 /// The same by an O(N^2) search, for tests.
 [[nodiscard]] Bonds bond_pairs_brute_force(const Particles& particles, double cutoff,

@@ -71,8 +71,8 @@ std::vector<Column> parse_header(std::string_view line, const std::string& where
     if (const std::size_t open = field.find('['); open != std::string_view::npos) {
       const std::size_t close = field.find(']', open);
       if (close == std::string_view::npos || !trim(field.substr(close + 1)).empty()) {
-        throw InputError(fmt::format("{}: bad column '{}': write a unit as 'name [unit]'", where,
-                                     field));
+        throw InputError(
+            fmt::format("{}: bad column '{}': write a unit as 'name [unit]'", where, field));
       }
       name = trim(field.substr(0, open));
       const std::string_view unit = trim(field.substr(open + 1, close - open - 1));
@@ -92,10 +92,11 @@ std::vector<Column> parse_header(std::string_view line, const std::string& where
     const bool radius = key == "radius";
     const auto it = std::find(kColumns.begin(), kColumns.end(), radius ? "diameter" : key);
     if (it == kColumns.end()) {
-      throw InputError(fmt::format("{}: unknown column '{}' (expected the header "
-                                   "'x,y,z,diameter' or 'x,y,z,radius', optionally with units: "
-                                   "'x [mm],...')",
-                                   where, name));
+      throw InputError(
+          fmt::format("{}: unknown column '{}' (expected the header "
+                      "'x,y,z,diameter' or 'x,y,z,radius', optionally with units: "
+                      "'x [mm],...')",
+                      where, name));
     }
     const auto q = static_cast<std::size_t>(it - kColumns.begin());
     if (seen[q]) {
@@ -107,14 +108,15 @@ std::vector<Column> parse_header(std::string_view line, const std::string& where
   }
   for (std::size_t q = 0; q < kColumns.size(); ++q) {
     if (!seen[q]) {
-      throw InputError(fmt::format("{}: missing column '{}' (expected the header "
-                                   "'x,y,z,diameter' or 'x,y,z,radius')",
-                                   where, q == 3 ? "diameter' or 'radius" : kColumns[q]));
+      throw InputError(
+          fmt::format("{}: missing column '{}' (expected the header "
+                      "'x,y,z,diameter' or 'x,y,z,radius')",
+                      where, q == 3 ? "diameter' or 'radius" : kColumns[q]));
     }
   }
   // A unit on one column only applies to all; otherwise every column needs one.
-  const auto with_unit = std::count_if(cols.begin(), cols.end(),
-                                       [](const Column& c) { return c.unit_m.has_value(); });
+  const auto with_unit =
+      std::count_if(cols.begin(), cols.end(), [](const Column& c) { return c.unit_m.has_value(); });
   if (with_unit == 1) {
     const auto one = std::find_if(cols.begin(), cols.end(),
                                   [](const Column& c) { return c.unit_m.has_value(); });
@@ -232,8 +234,8 @@ Particles read_packing_csv(const std::filesystem::path& path, const UnitSystem& 
     }
     for (std::size_t q = 0; q < 3; ++q) {
       if (std::abs(v[q]) > kMaxImportCoordinate) {
-        throw InputError(fmt::format("{}: {} = {} is {:.4g} D from the origin, beyond {:g} D", where,
-                                     kColumns[q], raw[q], v[q], kMaxImportCoordinate));
+        throw InputError(fmt::format("{}: {} = {} is {:.4g} D from the origin, beyond {:g} D",
+                                     where, kColumns[q], raw[q], v[q], kMaxImportCoordinate));
       }
     }
     if (out.size() >= 0xFFFFFFFFu) throw InputError(where + ": too many beads");

@@ -171,10 +171,14 @@ struct Growth {
           const double ddz = r[i].z - r[j].z;
           double sx = 0.0;
           double sy = 0.0;
-          if (ddx > hx) sx = box.lx;
-          else if (ddx < -hx) sx = -box.lx;
-          if (ddy > hy) sy = box.ly;
-          else if (ddy < -hy) sy = -box.ly;
+          if (ddx > hx)
+            sx = box.lx;
+          else if (ddx < -hx)
+            sx = -box.lx;
+          if (ddy > hy)
+            sy = box.ly;
+          else if (ddy < -hy)
+            sy = -box.ly;
           ddx -= sx;
           ddy -= sy;
           const double h = 0.5 * (d[i] + d[j]);
@@ -194,7 +198,8 @@ struct Growth {
   /// 2 max|dr| + (s - s_built) D_max must stay below the skin.
   void ensure_list() {
     double max_dr2 = 0.0;
-    for (std::size_t i = 0; i < r.size(); ++i) max_dr2 = std::max(max_dr2, norm2(r[i] - r_built[i]));
+    for (std::size_t i = 0; i < r.size(); ++i)
+      max_dr2 = std::max(max_dr2, norm2(r[i] - r_built[i]));
     if (2.0 * std::sqrt(max_dr2) + (s - s_built) * d_max >= kSkin) build();
   }
 
@@ -395,9 +400,12 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
     } while (max_overlap > kStepOverlap && k < kStepSweeps);
     report(max_overlap, false);
     if (g.s >= s_end) break;
-    if (k <= 2) growth = std::min(growth * 1.5, kMaxGrowth);
-    else if (k >= kStepSweeps) growth *= 0.5;
-    else if (k > 8) growth *= 0.8;
+    if (k <= 2)
+      growth = std::min(growth * 1.5, kMaxGrowth);
+    else if (k >= kStepSweeps)
+      growth *= 0.5;
+    else if (k > 8)
+      growth *= 0.8;
     if (g.sweeps > kMaxGrowthSweeps || growth < kMinGrowth) {
       // Jammed. Beyond the drawn size (compress_expand) the expansion simply
       // starts from here: relaxed at s = 1, the drawn diameters fit.

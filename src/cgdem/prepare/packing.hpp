@@ -30,10 +30,10 @@ struct PackingProgress {
 };
 
 struct PackingOptions {
-  double phi = 0.58;              ///< target packing fraction of the box
+  double phi = 0.58;  ///< target packing fraction of the box
   PackingProtocol protocol = PackingProtocol::compress_expand;
-  double expansion = 0.03;        ///< compress_expand: relative overshoot of phi
-  double polydispersity = 0.01;   ///< std/mean of the Gaussian diameters
+  double expansion = 0.03;       ///< compress_expand: relative overshoot of phi
+  double polydispersity = 0.01;  ///< std/mean of the Gaussian diameters
   std::uint64_t seed = 1;
   double overlap_tolerance = 1e-4;  ///< largest overlap left at the end (D)
   /// Called about every 0.5 s and once at the end; may be empty.

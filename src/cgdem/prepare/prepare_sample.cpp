@@ -5,7 +5,6 @@
 #include <algorithm>
 
 #include "cgdem/core/error.hpp"
-
 #include "cgdem/prepare/bonding.hpp"
 #include "cgdem/prepare/cylinder.hpp"
 #include "cgdem/prepare/import.hpp"
@@ -19,12 +18,12 @@ namespace {
 /// by its data rows (ids are the rows, counted from 0, until the cut).
 void check_overlaps(const Particles& p, const SampleParams& sp, const Config& config) {
   if (sp.from_overlap == ImportOverlap::accept) return;
-  const Bonds overlapping = bond_pairs(p, -sp.overlap_tolerance, config.material.bond_diameter,
-                                       config.bond.cap_height);
+  const Bonds overlapping =
+      bond_pairs(p, -sp.overlap_tolerance, config.material.bond_diameter, config.bond.cap_height);
   if (overlapping.empty()) return;
-  const auto worst = std::min_element(
-      overlapping.begin(), overlapping.end(),
-      [](const Bond& a, const Bond& b) { return a.rest_gap < b.rest_gap; });
+  const auto worst =
+      std::min_element(overlapping.begin(), overlapping.end(),
+                       [](const Bond& a, const Bond& b) { return a.rest_gap < b.rest_gap; });
   throw InputError(fmt::format(
       "{}: {} pair(s) of beads overlap by more than sample.overlap_tolerance = {:g} D; the worst, "
       "the beads of data rows {} and {}, by {:.4g} D. Correct the file, or set "

@@ -20,7 +20,7 @@ namespace cgdem {
 /// `from` is opened as given (relative to the working directory).
 /// Throws InputError (bad packing file, unreachable target_z) or
 /// SimulationError (unreachable phi).
-[[nodiscard]] Sample prepare_sample(const Config& config,
-                                    const std::function<void(const PackingProgress&)>& progress = {});
+[[nodiscard]] Sample prepare_sample(
+    const Config& config, const std::function<void(const PackingProgress&)>& progress = {});
 
 }  // namespace cgdem

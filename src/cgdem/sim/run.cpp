@@ -5,13 +5,13 @@
 
 #include <algorithm>
 #include <array>
-#include <functional>
-#include <optional>
 #include <chrono>
 #include <cmath>
+#include <functional>
 #include <limits>
 #include <nlohmann/json.hpp>
 #include <numbers>
+#include <optional>
 #include <sstream>
 #include <utility>
 
@@ -128,8 +128,8 @@ void write_snapshot_vtk(const std::filesystem::path& snap_dir, const std::string
   BondSnapshot b;
   for (const Bond& bd : sim.bonds()) {
     if (!bd.intact) continue;
-    const double gap = norm(p.position[bd.j] - p.position[bd.i]) -
-                       0.5 * (p.diameter[bd.i] + p.diameter[bd.j]);
+    const double gap =
+        norm(p.position[bd.j] - p.position[bd.i]) - 0.5 * (p.diameter[bd.i] + p.diameter[bd.j]);
     const double dr = gap - bd.rest_gap;
     b.i.push_back(bd.i);
     b.j.push_back(bd.j);
@@ -150,14 +150,14 @@ void check_driver_state(const DriverState& d, const Simulation& sim, const Confi
   const std::uint64_t step = sim.step_count();
   const std::uint64_t final_step = step_at_strain(sim, c.loading.final_strain);
   auto fail = [&](const std::string& why) {
-    throw InputError(fmt::format("{}: {} (step {}); the checkpoint is not this run's", file.string(),
-                                 why, step));
+    throw InputError(fmt::format("{}: {} (step {}); the checkpoint is not this run's",
+                                 file.string(), why, step));
   };
   if (step > final_step) fail(fmt::format("beyond the final step {}", final_step));
   // Rows are written at every step_at_strain(k interval) reached, and at the final step.
   std::uint64_t rows = 0;
-  while (rows <= final_step && step_at_strain(sim, static_cast<double>(rows) *
-                                                       c.output.series_interval) <= step) {
+  while (rows <= final_step &&
+         step_at_strain(sim, static_cast<double>(rows) * c.output.series_interval) <= step) {
     ++rows;
   }
   if (d.next_row != rows && !(step == final_step && d.next_row == rows + 1)) {
@@ -370,8 +370,8 @@ namespace {
 
 /// What a run directory holds besides its lock.
 constexpr std::array<const char*, 10> kRunEntries{
-    "config.toml",    "sample",       "series.csv", "series.meta.json", "breaks.csv",
-    "breaks.meta.json", "checkpoint.bin", "summary.json", "snapshots",      "analysis"};
+    "config.toml",      "sample",         "series.csv",   "series.meta.json", "breaks.csv",
+    "breaks.meta.json", "checkpoint.bin", "summary.json", "snapshots",        "analysis"};
 
 /// The old run of a directory, moved into DIR/.replaced while a new one
 /// starts: put back if the new run fails before its first checkpoint,

@@ -43,7 +43,7 @@ struct RunOptions {
 
 /// The outcome of a run (summary.json holds the same).
 struct RunSummary {
-  std::string status;   ///< "completed", "stopped" (stress fell), "interrupted", "failed"
+  std::string status;  ///< "completed", "stopped" (stress fell), "interrupted", "failed"
   std::string message;
   std::size_t n_particles = 0;
   double packing_fraction = 0.0;
@@ -54,7 +54,8 @@ struct RunSummary {
   double peak_stress = 0.0;
   double peak_strain = 0.0;
   std::uint64_t broken_bonds = 0;
-  std::size_t escaped_particles = 0;  ///< beads that left the sample (Simulation::escaped_particles)
+  std::size_t escaped_particles =
+      0;  ///< beads that left the sample (Simulation::escaped_particles)
   double wall_seconds = 0.0;
   double particle_steps_per_second = 0.0;
   int threads = 1;

@@ -1262,8 +1262,8 @@ std::size_t Simulation::escaped_particles() const {
   std::size_t n = 0;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     const Vec3& r = p_.position[i];
-    const bool outside = r.x * r.x + r.y * r.y > r_out * r_out || r.z < -margin ||
-                         r.z > cylinder_.height + margin;
+    const bool outside =
+        r.x * r.x + r.y * r.y > r_out * r_out || r.z < -margin || r.z > cylinder_.height + margin;
     n += p_.family[i] == Family::free && !bonded[i] && outside ? 1 : 0;
   }
   return n;

@@ -21,16 +21,16 @@ enum class Family : std::uint8_t {
 /// Invariant: every array has size(); use resize/permute/erase_if, which move
 /// all fields together.
 struct Particles {
-  std::vector<std::uint32_t> id;   ///< stable identity (index in the prepared sample)
-  std::vector<Vec3> position;      ///< r_i
-  std::vector<Vec3> position0;     ///< r_i at the start of the test (Lagrangian frame)
-  std::vector<Vec3> velocity;      ///< v_i
-  std::vector<Vec3> omega;         ///< angular velocity w_i
-  std::vector<Vec3> force;         ///< F_i of the current step
-  std::vector<Vec3> torque;        ///< T_i of the current step
-  std::vector<double> diameter;    ///< D_i
-  std::vector<double> mass;        ///< m_i = D_i^3
-  std::vector<double> inertia;     ///< I_i = m_i D_i^2 / 10
+  std::vector<std::uint32_t> id;  ///< stable identity (index in the prepared sample)
+  std::vector<Vec3> position;     ///< r_i
+  std::vector<Vec3> position0;    ///< r_i at the start of the test (Lagrangian frame)
+  std::vector<Vec3> velocity;     ///< v_i
+  std::vector<Vec3> omega;        ///< angular velocity w_i
+  std::vector<Vec3> force;        ///< F_i of the current step
+  std::vector<Vec3> torque;       ///< T_i of the current step
+  std::vector<double> diameter;   ///< D_i
+  std::vector<double> mass;       ///< m_i = D_i^3
+  std::vector<double> inertia;    ///< I_i = m_i D_i^2 / 10
   std::vector<Family> family;
 
   [[nodiscard]] std::size_t size() const noexcept { return position.size(); }
@@ -68,21 +68,45 @@ struct Particles {
       auto copy = v;
       for (std::size_t k = 0; k < order.size(); ++k) v[k] = copy[order[k]];
     };
-    apply(id); apply(position); apply(position0); apply(velocity); apply(omega); apply(force);
-    apply(torque); apply(diameter); apply(mass); apply(inertia); apply(family);
+    apply(id);
+    apply(position);
+    apply(position0);
+    apply(velocity);
+    apply(omega);
+    apply(force);
+    apply(torque);
+    apply(diameter);
+    apply(mass);
+    apply(inertia);
+    apply(family);
   }
 
   void resize(std::size_t n) {
-    id.resize(n); position.resize(n); position0.resize(n); velocity.resize(n); omega.resize(n);
-    force.resize(n); torque.resize(n); diameter.resize(n); mass.resize(n);
-    inertia.resize(n); family.resize(n);
+    id.resize(n);
+    position.resize(n);
+    position0.resize(n);
+    velocity.resize(n);
+    omega.resize(n);
+    force.resize(n);
+    torque.resize(n);
+    diameter.resize(n);
+    mass.resize(n);
+    inertia.resize(n);
+    family.resize(n);
   }
 
  private:
   void move_entry(std::size_t from, std::size_t to) {
-    id[to] = id[from]; position[to] = position[from]; position0[to] = position0[from]; velocity[to] = velocity[from];
-    omega[to] = omega[from]; force[to] = force[from]; torque[to] = torque[from];
-    diameter[to] = diameter[from]; mass[to] = mass[from]; inertia[to] = inertia[from];
+    id[to] = id[from];
+    position[to] = position[from];
+    position0[to] = position0[from];
+    velocity[to] = velocity[from];
+    omega[to] = omega[from];
+    force[to] = force[from];
+    torque[to] = torque[from];
+    diameter[to] = diameter[from];
+    mass[to] = mass[from];
+    inertia[to] = inertia[from];
     family[to] = family[from];
   }
 };

@@ -15,7 +15,9 @@ namespace cgdem {
 struct Cylinder {
   double radius = 10.5;
   double height = 29.4;
-  [[nodiscard]] double volume() const noexcept { return std::numbers::pi * radius * radius * height; }
+  [[nodiscard]] double volume() const noexcept {
+    return std::numbers::pi * radius * radius * height;
+  }
 };
 
 /// Particles (positions, diameters; at rest) and bonds with their rest gaps.

@@ -493,9 +493,10 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   const int code = rc == -1 ? -1 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 128);
   if (code == 0) return "written by " + script.string();
   if (code == 3) return "skipped: " + options.python + " has no numpy/matplotlib";
-  return fmt::format("failed: {} exited with status {} (its messages are above); the data and "
-                     "report.md are written",
-                     script.string(), code);
+  return fmt::format(
+      "failed: {} exited with status {} (its messages are above); the data and "
+      "report.md are written",
+      script.string(), code);
 }
 
 }  // namespace cgdem::study
