@@ -37,6 +37,7 @@ set(CGDEM_REGRESSION_TESTS
   regression/test_blowup.cpp
   regression/test_cli.cpp
   regression/test_consistency.cpp
+  regression/test_reference_stepper.cpp
   regression/test_faults.cpp
   regression/test_fuzz.cpp
   regression/test_regression.cpp

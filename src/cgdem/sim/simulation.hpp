@@ -103,6 +103,8 @@ class Simulation {
   [[nodiscard]] Bonds& bonds() noexcept;
   [[nodiscard]] const PairList& pairs() const noexcept { return list_; }
   [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
+  /// How many times the pair list has been built.
+  [[nodiscard]] std::uint64_t pair_list_builds() const noexcept { return list_.builds; }
   /// The breaking rule of the bonds (docs/model.md section 4).
   [[nodiscard]] const Griffith& griffith() const noexcept { return griffith_; }
   [[nodiscard]] const Loading& loading() const noexcept { return loading_; }
