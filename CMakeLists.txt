@@ -64,6 +64,7 @@ set(CGDEM_CORE_SOURCES
   src/cgdem/io/config.cpp
   src/cgdem/io/csv_meta.cpp
   src/cgdem/io/dir_lock.cpp
+  src/cgdem/io/figure_script.cpp
   src/cgdem/io/sample_io.cpp
   src/cgdem/io/snapshot_io.cpp
   src/cgdem/neighbor/pair_list.cpp

@@ -17,6 +17,7 @@
 #include "cgdem/analysis/analysis_writer.hpp"
 #include "cgdem/analysis/analyze_run.hpp"
 #include "cgdem/analysis/run_reader.hpp"
+#include "cgdem/io/figure_script.hpp"
 #include "commands.hpp"
 
 namespace cgdem::cli {
@@ -25,66 +26,14 @@ namespace {
 
 namespace fs = std::filesystem;
 
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// The plotting script: --plot-script, $CGDEM_PLOT_SCRIPT, beside the
-/// executable (installed or in a build tree inside the source tree), or the
-/// source tree this file was compiled from.
-fs::path find_plot_script(const std::string& given) {
-  if (!given.empty()) return given;
-  if (const char* env = std::getenv("CGDEM_PLOT_SCRIPT")) return env;
-  std::vector<fs::path> candidates;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path d = exe.parent_path();
-    candidates.push_back(d / ".." / "share" / "cgdem" / "plot_analysis.py");
-    candidates.push_back(d / "python" / "plot_analysis.py");
-    candidates.push_back(d / ".." / "python" / "plot_analysis.py");
-  }
-  // apps/cgdem/cmd_analyze.cpp -> <source>/python/plot_analysis.py
-  const fs::path self = __FILE__;
-  candidates.push_back(self.parent_path().parent_path().parent_path() / "python" /
-                       "plot_analysis.py");
-  for (const auto& c : candidates) {
-    if (fs::exists(c, ec)) return fs::weakly_canonical(c, ec);
-  }
-  return {};
-}
-
 analysis::FigureStatus make_figures(const fs::path& out, const std::string& python,
                                     const std::string& script_opt) {
   analysis::FigureStatus f;
-  const fs::path script = find_plot_script(script_opt);
-  if (script.empty()) {
-    f.status = "skipped";
-    f.message = "python/plot_analysis.py not found (give --plot-script or set CGDEM_PLOT_SCRIPT)";
-    return f;
-  }
-  if (!fs::exists(python)) {
-    f.status = "skipped";
-    f.message = python + " not found: figures skipped (the data files are complete)";
-    return f;
-  }
-  const std::string cmd =
-      shell_quote(python) + " " + shell_quote(script.string()) + " " + shell_quote(out.string());
-  std::fflush(stdout);
-  const int rc = std::system(cmd.c_str());
-  const int code = rc == -1 ? -1 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 128);
-  if (code == 0) {
-    f.status = "written";
-    f.message = "by " + script.string();
-  } else if (code == 3) {
-    f.status = "skipped";
-    f.message = python + " has no numpy/matplotlib: figures skipped (the data files are complete)";
-  } else {
-    f.status = "failed";
-    f.message = fmt::format("{} exited with status {}", script.string(), code);
-  }
+  const fs::path script = find_figure_script("plot_analysis.py", script_opt, "CGDEM_PLOT_SCRIPT");
+  const ScriptOutcome r = run_figure_script(python, script, out, "plot_analysis.py",
+                                            "--plot-script or CGDEM_PLOT_SCRIPT");
+  f.status = r.status;
+  f.message = r.message;
   std::error_code ec;
   if (f.status == "written" && fs::is_directory(out / "figures", ec)) {
     for (const auto& e : fs::directory_iterator(out / "figures", ec)) {

@@ -13,6 +13,7 @@
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/figure_script.hpp"
 #include "cgdem/version.hpp"
 
 namespace cgdem::study {
@@ -95,36 +96,6 @@ json fit_json(const PowerLawFit& f, const BootstrapResult& b) {
           {"cov_log_prefactor_exponent", num(f.covariance)},
           {"r_squared", num(f.r_squared)},
           {"n_points", f.n}};
-}
-
-std::string shell_quote(const std::string& s) {
-  std::string q = "'";
-  for (char c : s) q += c == '\'' ? std::string("'\\''") : std::string(1, c);
-  return q + "'";
-}
-
-/// python/plot_report.py: $CGDEM_REPORT_SCRIPT, beside the executable, or in
-/// the source tree this file was compiled from.
-fs::path find_script(const fs::path& given) {
-  if (!given.empty()) return given;
-  if (const char* env = std::getenv("CGDEM_REPORT_SCRIPT")) return env;
-  std::vector<fs::path> candidates;
-  std::error_code ec;
-  const fs::path exe = fs::read_symlink("/proc/self/exe", ec);
-  if (!ec) {
-    const fs::path d = exe.parent_path();
-    candidates.push_back(d / ".." / "share" / "cgdem" / "plot_report.py");
-    candidates.push_back(d / "python" / "plot_report.py");
-    candidates.push_back(d / ".." / "python" / "plot_report.py");
-  }
-  // src/cgdem/study/report.cpp -> <source>/python/plot_report.py
-  const fs::path self = __FILE__;
-  candidates.push_back(self.parent_path().parent_path().parent_path().parent_path() / "python" /
-                       "plot_report.py");
-  for (const auto& c : candidates) {
-    if (fs::exists(c, ec)) return fs::weakly_canonical(c, ec);
-  }
-  return {};
 }
 
 }  // namespace
@@ -482,21 +453,12 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
 
   // Figures --------------------------------------------------------------------------
   if (!options.figures) return "skipped (--no-figures)";
-  const fs::path script = find_script(options.plot_script);
-  std::error_code ec;
-  if (script.empty()) return "skipped: python/plot_report.py not found (set CGDEM_REPORT_SCRIPT)";
-  if (!fs::exists(options.python, ec)) return "skipped: " + options.python + " not found";
-  const std::string cmd = shell_quote(options.python) + " " + shell_quote(script.string()) + " " +
-                          shell_quote(dir.string());
-  std::fflush(stdout);
-  const int rc = std::system(cmd.c_str());
-  const int code = rc == -1 ? -1 : (WIFEXITED(rc) ? WEXITSTATUS(rc) : 128);
-  if (code == 0) return "written by " + script.string();
-  if (code == 3) return "skipped: " + options.python + " has no numpy/matplotlib";
-  return fmt::format(
-      "failed: {} exited with status {} (its messages are above); the data and "
-      "report.md are written",
-      script.string(), code);
+  const fs::path script =
+      find_figure_script("plot_report.py", options.plot_script, "CGDEM_REPORT_SCRIPT");
+  const ScriptOutcome outcome =
+      run_figure_script(options.python, script, dir, "plot_report.py", "CGDEM_REPORT_SCRIPT");
+  if (outcome.status == "written") return "written " + outcome.message;
+  return outcome.status + ": " + outcome.message;
 }
 
 }  // namespace cgdem::study
