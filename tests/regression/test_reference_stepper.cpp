@@ -7,8 +7,10 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <cctype>
 #include <string>
 #include <unordered_map>
+#include <vector>
 
 #include "cgdem/sim/simulation.hpp"
 #include "reference_stepper.hpp"
@@ -22,6 +24,7 @@ struct Case {
   const char* order;
   int steps_at_once;
   const char* ends;
+  const char* material = "";  ///< an extra --set, or ""
 };
 
 class Oracle : public ::testing::TestWithParam<Case> {};
@@ -30,10 +33,12 @@ TEST_P(Oracle, EngineFollowsTheReferenceStepper) {
   const Case k = GetParam();
   // Fast loading (strain 0.06 in 600 steps) so that bonds break and the pair
   // list is rebuilt within a few hundred steps.
-  const Config c = test::small_config({"loading.velocity=0.02",
-                                       std::string("run.particle_order=\"") + k.order + "\"",
-                                       "run.steps_at_once=" + std::to_string(k.steps_at_once),
-                                       std::string("loading.ends=\"") + k.ends + "\""});
+  std::vector<std::string> sets = {"loading.velocity=0.02",
+                                   std::string("run.particle_order=\"") + k.order + "\"",
+                                   "run.steps_at_once=" + std::to_string(k.steps_at_once),
+                                   std::string("loading.ends=\"") + k.ends + "\""};
+  if (*k.material) sets.emplace_back(k.material);
+  const Config c = test::small_config(sets);
   const Sample sample = prepare_sample(c);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(k.threads);
@@ -79,11 +84,21 @@ INSTANTIATE_TEST_SUITE_P(
     ::testing::Values(Case{1, "morton", 1, "clamped"}, Case{2, "morton", 1, "clamped"},
                       Case{1, "slabs", 1, "clamped"}, Case{2, "slabs", 1, "clamped"},
                       Case{1, "slabs", 4, "clamped"}, Case{1, "morton", 4, "clamped"},
-                      Case{1, "morton", 1, "platens"}, Case{2, "slabs", 1, "platens"}),
+                      Case{1, "morton", 1, "platens"}, Case{2, "slabs", 1, "platens"},
+                      // The laws' edge cases: no friction, no tangential springs, no dashpots.
+                      Case{2, "morton", 1, "clamped", "material.friction=0"},
+                      Case{2, "morton", 1, "clamped", "material.glass_tangential_ratio=0"},
+                      Case{1, "morton", 1, "clamped", "material.bond_tangential_stiffness=0"},
+                      Case{2, "morton", 1, "clamped", "material.damping=0"}),
     [](const auto& param_info) {
       const Case& k = param_info.param;
-      return std::to_string(k.threads) + "threads_" + k.order + "_at_once" +
-             std::to_string(k.steps_at_once) + "_" + k.ends;
+      std::string name = std::to_string(k.threads) + "threads_" + k.order + "_at_once" +
+                         std::to_string(k.steps_at_once) + "_" + k.ends;
+      if (*k.material) name += "_";
+      for (const char* c = k.material; *c && *c != '='; ++c) {
+        name += std::isalnum(static_cast<unsigned char>(*c)) ? *c : '_';
+      }
+      return name;
     });
 
 }  // namespace

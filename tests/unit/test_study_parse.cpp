@@ -3,9 +3,12 @@
 
 #include <gtest/gtest.h>
 
+#include <filesystem>
 #include <string>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/config.hpp"
 #include "cgdem/study/study.hpp"
 
 namespace cgdem::study {
@@ -111,3 +114,29 @@ TEST(Study, ConfigErrorsKeepTheirLineNumbers) {
 
 }  // namespace
 }  // namespace cgdem::study
+
+namespace cgdem {
+namespace {
+
+TEST(Examples, EveryExampleFileIsAValidConfigurationOrStudy) {
+  // The examples are documentation a user runs: each must load, every case
+  // of a study must resolve to a valid configuration.
+  std::size_t n = 0;
+  for (const auto& e :
+       std::filesystem::directory_iterator(std::string(CGDEM_SOURCE_DIR) + "/examples")) {
+    if (e.path().extension() != ".toml") continue;
+    ++n;
+    const std::string text = read_file(e.path());
+    if (text.find("[sweep]") != std::string::npos) {
+      const study::Study s = study::load_study(e.path());
+      EXPECT_FALSE(s.cases.empty()) << e.path();
+      for (const auto& c : s.cases) EXPECT_NO_THROW(validate(study::case_config(s, c))) << e.path();
+    } else {
+      EXPECT_NO_THROW(validate(load_config(e.path()))) << e.path();
+    }
+  }
+  EXPECT_GE(n, 4u);
+}
+
+}  // namespace
+}  // namespace cgdem
