@@ -23,8 +23,8 @@ namespace {
 /// same operations as the scalar code, so every particle gets the bits it
 /// would get there, vectorised or not. (GCC vectorises the passes without the
 /// drift; the one with it, whose loads of the start positions are under a
-/// condition, stays scalar, which is faster than GCC's vector version with
-/// the loads made unconditional: 0.90x on the whole step, bench/ab.sh.)
+/// condition, stays scalar: GCC's vector version of it, with the loads made
+/// unconditional, costs the step more than the scalar loop.)
 /// Returns the largest squared move since the list was built (kNext), else 0.
 template <bool kTorques, bool kKick, bool kNext>
 double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, double h, double dt,

@@ -84,10 +84,9 @@ struct Xyz8 {
 // they are, then one transpose in two-source permutes. (The transpose only
 // moves numbers, so combining before or after it gives the same bits; before,
 // it is one transpose instead of two.) GCC would gather each component
-// element by element (24 loads and 21 inserts a particle array). The offsets
-// are computed from the 32-bit indices in general registers, at each load: as
-// a vector (3 i for 8 pairs at once, shared by x, v and u) they had to be
-// moved out of it one by one, which was 0.965x on the whole step.
+// element by element. The offsets are computed from the 32-bit indices in
+// general registers, at each load: a vector of them would have to be moved
+// out of it one by one.
 template <class Op>
 [[gnu::always_inline]] inline Xyz8 load_pairs8(const double* base, const std::uint32_t* fi,
                                                const std::uint32_t* se, Op op) noexcept {
@@ -199,7 +198,7 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
 
   // The indices widened to 64 bits first: with every value in the loops 64
   // bits wide, the vectoriser packs 8 lanes per register rather than 16 and
-  // keeps them in registers (measured: 15-20 % faster than 32-bit indices).
+  // keeps them in registers.
   alignas(64) std::uint64_t second64[PairBlock::kSize];
   for (std::size_t q = 0; q < m; ++q) second64[q] = second[q];
   // Intermediate values of each pair, handed from one loop to the next.
@@ -220,9 +219,8 @@ void block_loop(const PairInteraction& law, const PairKernelData& p, std::size_t
   // work of one pair is a long chain of dependent square roots and
   // divisions; in one loop, one pair's body fills the processor's window of
   // instructions and the chains of successive pairs hardly overlap. A short
-  // body lets several pairs' chains run at once (measured: 1.10x on the
-  // whole step). The values handed over are stored and reloaded unchanged,
-  // so the arithmetic, and every bit of the result, is that of one loop.
+  // body lets several pairs' chains run at once. The values handed over are stored and reloaded
+  // unchanged, so the arithmetic, and every bit of the result, is that of one loop.
 #pragma omp simd
   for (std::size_t q = 0; q < m; ++q) {
     // (1) Geometry: d = r_i - r_j, n = d / r, gap = r - (D_i + D_j) / 2.

@@ -291,15 +291,9 @@ void Simulation::advance(std::uint64_t n) {
   const int nthreads = omp_get_max_threads();
   const auto nt = static_cast<std::size_t>(nthreads);
   ensure_partition(nthreads);
-  // Several steps at once pay where the particle data no longer fit in
-  // cache but the window of particles the steps of a group share does: a
-  // step trails the one before by max_lag_ particles, the largest index
-  // distance between partners (about a slab in the slab order; along a
-  // Morton curve, N/2). Measured on one thread in the slab order
-  // (bench/ab.sh): 1.05x at 2.7e4 particles, 1.13x at 4e4, 1.11x at 1.1e5,
-  // where the window of 4 steps is about 8 MB; 0.96x at 1.1e4, where all
-  // is in cache anyway; 1.03 (0.94-1.10) at 3e5 (15 MB); no gain at 1e6
-  // (about 33 MB).
+  // Several steps at once pay where the particle data no longer fit in cache but the window the
+  // steps of a group share does: a step trails the one before by max_lag_ particles, the largest
+  // index distance between partners (about a slab in the slab order; along a Morton curve, N/2).
   int at_once = 1;
   if (nthreads == 1 && n > 1 && steps_at_once_ != 1 && p_.size() > 0) {
     at_once = steps_at_once_;
@@ -613,12 +607,8 @@ void Simulation::prepare_partition(int nthreads) {
 void Simulation::rebalance() {
   // Every thread's speed (work per busy second) over the last steps; the new
   // shares make the threads equally busy, moved halfway there so that noise
-  // does not make them swing. A change of less than 0.2 % keeps the split.
-  // (With 1 %, the default sample on two threads kept one thread 5-11 us a
-  // step slower than the other, about 2 % of a step, and it came last at
-  // the barrier in 87-96 % of the steps; with 0.2 % the two are within 1.3
-  // us on average. A new split costs about 120 us, and comes about every
-  // 180 steps.)
+  // does not make them swing. A change of less than 0.2 % keeps the split: a coarser threshold
+  // leaves one thread behind at most barriers, and a new split has a cost of its own.
   const std::size_t nt = busy_.size();
   std::vector<double> speed(nt);
   double sum = 0.0;
@@ -688,9 +678,7 @@ void Simulation::write_halo(std::size_t tid, std::uint64_t step, Vec3* x, Vec3* 
   // The copies are written with non-temporal stores: the other core holds
   // these lines from two steps ago (the same half of the halo), and such a
   // store neither reads the line first nor waits for it to come over; the
-  // other thread then reads the copies from memory. (cgdem bench --phases,
-  // 1e4 particles on two threads: the finishing pass with the copies took
-  // 34-36 us a step with plain stores, 28-32 with these.) The fence orders
+  // other thread then reads the copies from memory. The fence orders
   // them before the barrier that ends the step.
   const std::size_t h = halo_src_.size();
   const std::size_t base = p_.size() + (step & 1) * h;
@@ -748,7 +736,7 @@ inline void add_to_second(PairSums& sj, const V8& pair) noexcept {
 // it (j < hi). A function of its own, without calls in it, so that the
 // compiler keeps `si` in a register through the loop (inlined into its
 // caller, whose calls of the kernel clobber every vector register, GCC kept
-// it in memory: 0.966x on the whole step).
+// it in memory).
 [[gnu::noinline]] void add_block(const PairBlock& blk, const std::uint32_t* first,
                                  const std::uint32_t* second, std::uint32_t k0, std::uint32_t m,
                                  std::uint32_t hi, PairSums* sums, std::uint32_t& run_i,
@@ -787,10 +775,8 @@ std::size_t sweep_block(const PairInteraction& law, const PairKernelData& data, 
   // What the next block reads, fetched while this one is evaluated: its
   // second partners are scattered (the hardware prefetcher does not see
   // them coming) and its per-pair arrays are many streams at once. A
-  // quarter of the block before the kernel, the rest after it (measured
-  // against all of them before it: one thread at 1e5 particles 1.04-1.08x,
-  // two threads at 1e4 1.02x; probably because some 330 cache lines asked
-  // for at once fill the queue of misses that the kernel's loads need).
+  // quarter of the block before the kernel, the rest after it: the kernel's
+  // own loads then do not wait behind the prefetches in the queue of misses.
   const std::uint32_t next_m = k0 + m < k_end ? std::min(kBlock, k_end - k0 - m) : 0;
   const std::uint32_t early = std::min(next_m, kBlock / 4);
   if (early > 0) prefetch_block(data, k0 + m, early, sums_fetch, false, hi);
@@ -1039,12 +1025,7 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   // gathers from (x, v, u and the sums) outgrow the caches. While they fit,
   // the prefetches cost more than they save, on any number of threads (the
   // other threads' particles are read in the halo, a few per cent of the
-  // pairs). Measured on the 2-core machine of bench/ (bench/ab.sh), without
-  // them: on one thread 1.01-1.06x at 1e4 particles, 1.02x at 2e4, 0.96x at
-  // 3.5e4, 0.74x at 6e4, 0.76x at 1e5; on two threads 1.052 (1.029-1.078)
-  // at 1e4 and 1.086 (1.028-1.100) at 2e4. (Before the halo, when threads
-  // read each other's particles where their owners wrote them, two threads
-  // without them ran 0.89x at 1e4.)
+  // pairs).
   const bool fetch_particles = gathered_beyond_cache(p_.size());
   const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
   const PairInteraction law = law_;
@@ -1064,8 +1045,7 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   if (ghost.size() > 0) ghost_data.first = ghost_first_[tid][parity].data();  // in the halo
   // Their first particles belong to another thread, whose core wrote them
   // in the last finishing pass: each is a miss, so they are prefetched too,
-  // from the first block on (cgdem bench --phases, 1e4 particles on two
-  // threads: ghosts 27.5 -> 18.7 us a step).
+  // from the first block on.
   if (ghost.size() > 0)
     prefetch_block(ghost_data, 0, std::min<std::size_t>(PairBlock::kSize, ghost.size()), sums_fetch,
                    true);
