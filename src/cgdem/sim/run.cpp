@@ -172,196 +172,257 @@ void check_driver_state(const DriverState& d, const Simulation& sim, const Confi
 /// loading.stop_fraction acts only on a peak at least this much strain behind.
 constexpr double kStopWindow = 0.002;
 
-/// The run loop shared by a fresh and a resumed run.
-RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& series,
-                 AppendLog& breaks, const RunOptions& opt,
-                 const std::function<void()>& after_checkpoint = {}) {
-  const auto t_start = Clock::now();
-  const std::filesystem::path snap_dir = opt.dir / "snapshots";
-  const std::uint64_t start_step = sim.step_count();
-  const std::uint64_t final_step = step_at_strain(sim, c.loading.final_strain);
-  const double n = static_cast<double>(sim.particles().size());
-  const auto& snaps = c.output.snapshots;
-  RunSummary s;
-  s.n_particles = sim.particles().size();
-  double vol = 0.0;
-  for (double dd : sim.particles().diameter) vol += std::numbers::pi / 6.0 * dd * dd * dd;
-  s.packing_fraction = vol / sim.cylinder().volume();
-  s.n_bonds = std::as_const(sim).bonds().size();  // const: no edit, no rebuild
-  s.mean_bonds_per_particle = n > 0 ? 2.0 * static_cast<double>(s.n_bonds) / n : 0.0;
-  s.threads = omp_get_max_threads();
-  s.dt = sim.dt();
+/// The run loop shared by a fresh and a resumed run: it advances the
+/// simulation from one due output to the next and writes the series, the
+/// breaks, the snapshots, the checkpoints and the summary.
+class RunDriver {
+ public:
+  RunDriver(const Config& c, Simulation& sim, DriverState d, AppendLog& series, AppendLog& breaks,
+            const RunOptions& opt, std::function<void()> after_checkpoint)
+      : c_(c),
+        sim_(sim),
+        d_(d),
+        series_(series),
+        breaks_(breaks),
+        opt_(opt),
+        after_checkpoint_(std::move(after_checkpoint)),
+        snap_dir_(opt.dir / "snapshots"),
+        start_step_(sim.step_count()),
+        final_step_(step_at_strain(sim, c.loading.final_strain)),
+        n_(static_cast<double>(sim.particles().size())) {}
 
-  auto finish = [&](std::string status, std::string message) {
-    series.flush();
-    breaks.flush();
-    const double session = std::chrono::duration<double>(Clock::now() - t_start).count();
-    s.status = std::move(status);
-    s.message = std::move(message);
-    s.steps = sim.step_count();
-    s.final_strain = sim.strain();
-    s.peak_stress = d.peak_stress;
-    s.peak_strain = d.peak_strain;
-    s.broken_bonds = d.n_breaks;
-    s.escaped_particles = sim.escaped_particles();
-    s.wall_seconds = d.wall_seconds + session;
-    s.particle_steps_per_second =
-        session > 0 ? n * static_cast<double>(sim.step_count() - start_step) / session : 0.0;
-    write_summary(opt.dir, s, c);
-    return s;
-  };
-  auto checkpoint = [&] {
-    series.flush();
-    breaks.flush();
-    DriverState now = d;
-    now.series_bytes = series.length();
-    now.breaks_bytes = breaks.length();
-    now.wall_seconds =
-        d.wall_seconds + std::chrono::duration<double>(Clock::now() - t_start).count();
-    write_checkpoint(opt.dir / "checkpoint.bin", sim, now);
-    if (after_checkpoint) after_checkpoint();
-  };
-  // The steps at which the next row, snapshot and checkpoint are due (none:
-  // the largest step).
-  constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
-  auto row_step = [&] {
-    return step_at_strain(sim, static_cast<double>(d.next_row) * c.output.series_interval);
-  };
-  auto snapshot_step = [&] {
-    return d.next_snapshot < snaps.size() && snaps[d.next_snapshot] <= c.loading.final_strain
-               ? step_at_strain(sim, snaps[d.next_snapshot])
+  RunSummary run() {
+    describe_sample();
+    std::filesystem::create_directories(snap_dir_);
+    if (sim_.step_count() == 0) {
+      if (d_.next_row == 0) record_row();
+      while (snapshot_due()) write_snapshot();
+    }
+    try {
+      while (sim_.step_count() < final_step_) {
+        if (interrupted()) {
+          checkpoint();
+          return finish("interrupted", fmt::format("interrupted at step {}; continue with "
+                                                   "`cgdem run --resume {}`",
+                                                   sim_.step_count(), opt_.dir.string()));
+        }
+        advance_chunk();
+        if (sim_.step_count() >= row_step() || sim_.step_count() == final_step_) {
+          const Observables o = record_row();
+          series_.flush();
+          breaks_.flush();
+          if (stress_has_fallen(o)) {
+            while (snapshot_due()) write_snapshot();
+            checkpoint();
+            return finish("stopped", fmt::format("the stress fell below {} of its peak",
+                                                 c_.loading.stop_fraction));
+          }
+          report_progress(o);
+        }
+        while (snapshot_due()) write_snapshot();
+        if (sim_.step_count() >= checkpoint_step()) {
+          ++d_.next_checkpoint;
+          checkpoint();
+        }
+      }
+    } catch (const SimulationError& e) {
+      finish("failed", e.what());
+      throw;
+    }
+    checkpoint();
+    return finish("completed", "reached the final strain");
+  }
+
+ private:
+  static constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
+  static constexpr double kChunkSeconds = 0.1;
+  static constexpr double kMaxChunkWork = 1e7;  // particle-steps
+
+  [[nodiscard]] double seconds_since(Clock::time_point t) const {
+    return std::chrono::duration<double>(Clock::now() - t).count();
+  }
+
+  void describe_sample() {
+    const Particles& p = sim_.particles();
+    s_.n_particles = p.size();
+    double vol = 0.0;
+    for (double dd : p.diameter) vol += std::numbers::pi / 6.0 * dd * dd * dd;
+    s_.packing_fraction = vol / sim_.cylinder().volume();
+    s_.n_bonds = std::as_const(sim_).bonds().size();  // const: no edit, no rebuild
+    s_.mean_bonds_per_particle = n_ > 0 ? 2.0 * static_cast<double>(s_.n_bonds) / n_ : 0.0;
+    s_.threads = omp_get_max_threads();
+    s_.dt = sim_.dt();
+  }
+
+  [[nodiscard]] bool interrupted() const {
+    return (opt_.interrupt && *opt_.interrupt) ||
+           (opt_.stop_after_steps > 0 && sim_.step_count() - start_step_ >= opt_.stop_after_steps);
+  }
+
+  // The steps at which the next row, snapshot and checkpoint are due (none: kNever).
+  [[nodiscard]] std::uint64_t row_step() const {
+    return step_at_strain(sim_, static_cast<double>(d_.next_row) * c_.output.series_interval);
+  }
+  [[nodiscard]] std::uint64_t snapshot_step() const {
+    const auto& snaps = c_.output.snapshots;
+    return d_.next_snapshot < snaps.size() && snaps[d_.next_snapshot] <= c_.loading.final_strain
+               ? step_at_strain(sim_, snaps[d_.next_snapshot])
                : kNever;
-  };
-  auto checkpoint_step = [&] {
-    return c.output.checkpoint_interval > 0.0
+  }
+  [[nodiscard]] std::uint64_t checkpoint_step() const {
+    return c_.output.checkpoint_interval > 0.0
                ? step_at_strain(
-                     sim, static_cast<double>(d.next_checkpoint) * c.output.checkpoint_interval)
+                     sim_, static_cast<double>(d_.next_checkpoint) * c_.output.checkpoint_interval)
                : kNever;
-  };
-  auto snapshot_due = [&] { return sim.step_count() >= snapshot_step(); };
-  auto write_snapshot = [&] {
-    breaks.flush();  // the breaks file of the snapshot reads it back
-    const Snapshot snap =
-        make_snapshot(sim.particles(), sim.bonds_per_particle(), sim.step_count(), sim.strain());
-    const std::string stem = fmt::format("snap_{:04d}", d.next_snapshot);
-    write_snapshot_npy(snap_dir / (stem + ".npy"), snap);
-    if (c.output.vtk) write_snapshot_vtk(snap_dir, stem, sim, opt.dir / "breaks.csv");
-    // index.csv and the .pvd collections are rewritten whole, from the
-    // snapshots written so far.
+  }
+  [[nodiscard]] bool snapshot_due() const { return sim_.step_count() >= snapshot_step(); }
+
+  /// Advances to the next step at which something is written, or by a chunk
+  /// of about kChunkSeconds of wall time (advance() is faster over many steps
+  /// than step() one at a time, and bit for bit the same): the interrupt flag
+  /// and the health are checked after every chunk, so a signal is answered
+  /// and a blow-up caught within a fraction of a second.
+  void advance_chunk() {
+    const std::uint64_t at = sim_.step_count();
+    std::uint64_t stop = std::min({final_step_, row_step(), snapshot_step(), checkpoint_step()});
+    if (opt_.stop_after_steps > 0) stop = std::min(stop, start_step_ + opt_.stop_after_steps);
+    stop = std::max(std::min(stop, at + chunk_), at + 1);
+    const auto t_chunk = Clock::now();
+    sim_.advance(stop - at);
+    const double per_step = seconds_since(t_chunk) / static_cast<double>(stop - at);
+    chunk_ = static_cast<std::uint64_t>(
+        std::clamp(kChunkSeconds / std::max(per_step, 1e-12), 1.0, kMaxChunkWork / n_));
+    sim_.check_health();
+    for (const auto& e : sim_.take_breaks()) {
+      breaks_.append(break_row(e));
+      ++d_.n_breaks;
+    }
+  }
+
+  Observables record_row() {
+    const Observables o = sim_.observe();
+    series_.append(series_row(o, c_));
+    if (o.stress > d_.peak_stress) {
+      d_.peak_stress = o.stress;
+      d_.peak_strain = o.strain;
+    }
+    ++d_.next_row;
+    return o;
+  }
+
+  /// loading.stop_fraction: a peak counts once it lies kStopWindow of strain
+  /// behind; the stress at the first rows (residual packing overlaps, the
+  /// start of the loading) is not a peak, and by then the elastic rise has
+  /// passed it.
+  [[nodiscard]] bool stress_has_fallen(const Observables& o) const {
+    return c_.loading.stop_fraction > 0.0 && d_.peak_stress > 0.0 &&
+           o.strain >= d_.peak_strain + kStopWindow &&
+           o.stress < c_.loading.stop_fraction * d_.peak_stress;
+  }
+
+  void report_progress(const Observables& o) {
+    const auto now = Clock::now();
+    if (!opt_.progress || now - last_report_ <= std::chrono::seconds(1)) return;
+    last_report_ = now;
+    const double el = seconds_since(t_start_);
+    const double done = static_cast<double>(sim_.step_count() - start_step_);
+    RunProgress p;
+    p.strain = o.strain;
+    p.final_strain = c_.loading.final_strain;
+    p.stress = o.stress;
+    p.stress_mpa = c_.units.to_si(o.stress, Dimension::stress) / 1e6;
+    p.breaks = d_.n_breaks;
+    p.particle_steps_per_second = el > 0 ? n_ * done / el : 0.0;
+    p.eta_seconds =
+        done > 0 ? el * static_cast<double>(final_step_ - sim_.step_count()) / done : 0.0;
+    opt_.progress(p);
+  }
+
+  void write_snapshot() {
+    breaks_.flush();  // the breaks file of the snapshot reads it back
+    const Snapshot snap = make_snapshot(sim_.particles(), sim_.bonds_per_particle(),
+                                        sim_.step_count(), sim_.strain());
+    const std::string stem = fmt::format("snap_{:04d}", d_.next_snapshot);
+    write_snapshot_npy(snap_dir_ / (stem + ".npy"), snap);
+    if (c_.output.vtk) write_snapshot_vtk(snap_dir_, stem, sim_, opt_.dir / "breaks.csv");
+    write_snapshot_index();
+    ++d_.next_snapshot;
+  }
+
+  /// index.csv and the .pvd collections, rewritten whole from the snapshots
+  /// written so far (the one being written included).
+  void write_snapshot_index() const {
     std::string index = "index,step,strain,snapshot\n";
     std::vector<double> strains;
     std::vector<std::string> particles, bonds, broken;
-    for (std::uint64_t k = 0; k <= d.next_snapshot; ++k) {
-      const std::uint64_t at = step_at_strain(sim, snaps[k]);
-      const double strain = sim.loading().strain(static_cast<double>(at) * sim.dt());
+    for (std::uint64_t k = 0; k <= d_.next_snapshot; ++k) {
+      const std::uint64_t at = step_at_strain(sim_, c_.output.snapshots[k]);
+      const double strain = sim_.loading().strain(static_cast<double>(at) * sim_.dt());
       index += fmt::format("{},{},{:.10g},snap_{:04d}.npy\n", k, at, strain, k);
       strains.push_back(strain);
       particles.push_back(fmt::format("snap_{:04d}.vtu", k));
       bonds.push_back(fmt::format("snap_{:04d}_bonds.vtu", k));
       broken.push_back(fmt::format("snap_{:04d}_breaks.vtu", k));
     }
-    write_file_atomic(snap_dir / "index.csv", index);
-    if (c.output.vtk) {
-      write_pvd(snap_dir / "particles.pvd", strains, particles);
-      write_pvd(snap_dir / "bonds.pvd", strains, bonds);
-      write_pvd(snap_dir / "breaks.pvd", strains, broken);
+    write_file_atomic(snap_dir_ / "index.csv", index);
+    if (c_.output.vtk) {
+      write_pvd(snap_dir_ / "particles.pvd", strains, particles);
+      write_pvd(snap_dir_ / "bonds.pvd", strains, bonds);
+      write_pvd(snap_dir_ / "breaks.pvd", strains, broken);
     }
-    ++d.next_snapshot;
-  };
-  auto record_row = [&] {
-    const Observables o = sim.observe();
-    series.append(series_row(o, c));
-    if (o.stress > d.peak_stress) {
-      d.peak_stress = o.stress;
-      d.peak_strain = o.strain;
-    }
-    ++d.next_row;
-    return o;
-  };
+  }
 
-  std::filesystem::create_directories(snap_dir);
-  if (sim.step_count() == 0) {
-    if (d.next_row == 0) record_row();
-    while (snapshot_due()) write_snapshot();
+  void checkpoint() {
+    series_.flush();
+    breaks_.flush();
+    DriverState now = d_;
+    now.series_bytes = series_.length();
+    now.breaks_bytes = breaks_.length();
+    now.wall_seconds = d_.wall_seconds + seconds_since(t_start_);
+    write_checkpoint(opt_.dir / "checkpoint.bin", sim_, now);
+    if (after_checkpoint_) after_checkpoint_();
   }
-  auto last_report = Clock::now();
-  constexpr double kChunkSeconds = 0.1;
-  constexpr double kMaxChunkWork = 1e7;  // particle-steps
-  std::uint64_t chunk = 1;
-  try {
-    while (sim.step_count() < final_step) {
-      if ((opt.interrupt && *opt.interrupt) ||
-          (opt.stop_after_steps > 0 && sim.step_count() - start_step >= opt.stop_after_steps)) {
-        checkpoint();
-        return finish("interrupted", fmt::format("interrupted at step {}; continue with "
-                                                 "`cgdem run --resume {}`",
-                                                 sim.step_count(), opt.dir.string()));
-      }
-      // Advance to the next step at which something is written, or by a chunk
-      // of about kChunkSeconds of wall time (advance() is faster over many
-      // steps than step() one at a time, and bit for bit the same): the
-      // interrupt flag and the health are checked after every chunk, so a
-      // signal is answered and a blow-up caught within a fraction of a second.
-      const std::uint64_t at = sim.step_count();
-      std::uint64_t stop = std::min({final_step, row_step(), snapshot_step(), checkpoint_step()});
-      if (opt.stop_after_steps > 0) stop = std::min(stop, start_step + opt.stop_after_steps);
-      stop = std::min(stop, at + chunk);
-      const auto t_chunk = Clock::now();
-      sim.advance(std::max(stop, at + 1) - at);
-      const double took = std::chrono::duration<double>(Clock::now() - t_chunk).count();
-      const double per_step = took / static_cast<double>(std::max(stop, at + 1) - at);
-      chunk = static_cast<std::uint64_t>(
-          std::clamp(kChunkSeconds / std::max(per_step, 1e-12), 1.0, kMaxChunkWork / n));
-      sim.check_health();
-      for (const auto& e : sim.take_breaks()) {
-        breaks.append(break_row(e));
-        ++d.n_breaks;
-      }
-      const bool last = sim.step_count() == final_step;
-      if (sim.step_count() >= row_step() || last) {
-        const Observables o = record_row();
-        series.flush();
-        breaks.flush();
-        // A peak counts once it lies kStopWindow of strain behind: the stress
-        // at the first rows (residual packing overlaps, the start of the
-        // loading) is not a peak, and by then the elastic rise has passed it.
-        if (c.loading.stop_fraction > 0.0 && d.peak_stress > 0.0 &&
-            o.strain >= d.peak_strain + kStopWindow &&
-            o.stress < c.loading.stop_fraction * d.peak_stress) {
-          while (snapshot_due()) write_snapshot();
-          checkpoint();
-          return finish("stopped", fmt::format("the stress fell below {} of its peak",
-                                               c.loading.stop_fraction));
-        }
-        const auto now = Clock::now();
-        if (opt.progress && now - last_report > std::chrono::seconds(1)) {
-          last_report = now;
-          const double el = std::chrono::duration<double>(now - t_start).count();
-          const double done = static_cast<double>(sim.step_count() - start_step);
-          RunProgress p;
-          p.strain = o.strain;
-          p.final_strain = c.loading.final_strain;
-          p.stress = o.stress;
-          p.stress_mpa = c.units.to_si(o.stress, Dimension::stress) / 1e6;
-          p.breaks = d.n_breaks;
-          p.particle_steps_per_second = el > 0 ? n * done / el : 0.0;
-          p.eta_seconds =
-              done > 0 ? el * static_cast<double>(final_step - sim.step_count()) / done : 0.0;
-          opt.progress(p);
-        }
-      }
-      while (snapshot_due()) write_snapshot();
-      if (sim.step_count() >= checkpoint_step()) {
-        ++d.next_checkpoint;
-        checkpoint();
-      }
-    }
-  } catch (const SimulationError& e) {
-    finish("failed", e.what());
-    throw;
+
+  RunSummary finish(std::string status, std::string message) {
+    series_.flush();
+    breaks_.flush();
+    const double session = seconds_since(t_start_);
+    s_.status = std::move(status);
+    s_.message = std::move(message);
+    s_.steps = sim_.step_count();
+    s_.final_strain = sim_.strain();
+    s_.peak_stress = d_.peak_stress;
+    s_.peak_strain = d_.peak_strain;
+    s_.broken_bonds = d_.n_breaks;
+    s_.escaped_particles = sim_.escaped_particles();
+    s_.wall_seconds = d_.wall_seconds + session;
+    s_.particle_steps_per_second =
+        session > 0 ? n_ * static_cast<double>(sim_.step_count() - start_step_) / session : 0.0;
+    write_summary(opt_.dir, s_, c_);
+    return s_;
   }
-  checkpoint();
-  return finish("completed", "reached the final strain");
+
+  const Config& c_;
+  Simulation& sim_;
+  DriverState d_;
+  AppendLog& series_;
+  AppendLog& breaks_;
+  const RunOptions& opt_;
+  std::function<void()> after_checkpoint_;
+  const std::filesystem::path snap_dir_;
+  const std::uint64_t start_step_;
+  const std::uint64_t final_step_;
+  const double n_;
+  const Clock::time_point t_start_ = Clock::now();
+  Clock::time_point last_report_ = Clock::now();
+  std::uint64_t chunk_ = 1;
+  RunSummary s_;
+};
+
+RunSummary drive(const Config& c, Simulation& sim, DriverState d, AppendLog& series,
+                 AppendLog& breaks, const RunOptions& opt,
+                 std::function<void()> after_checkpoint = {}) {
+  return RunDriver(c, sim, d, series, breaks, opt, std::move(after_checkpoint)).run();
 }
 
 }  // namespace
