@@ -8,6 +8,8 @@
 #include <limits>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/io/checkpoint.hpp"
+#include "cgdem/io/sample_io.hpp"
 #include "cgdem/sim/simulation.hpp"
 #include "small_run.hpp"
 
@@ -105,6 +107,43 @@ TEST(Blowup, ABeadFarAwayDoesNotBreakThePairList) {
   EXPECT_NO_THROW(sim.advance(100));
   EXPECT_NO_THROW(sim.check_health());
   EXPECT_EQ(sim.escaped_particles(), 1u);
+}
+
+}  // namespace
+}  // namespace cgdem
+
+namespace cgdem {
+namespace {
+
+TEST(Blowup, KineticEnergyBeyondTheWorkOfTheLoadingIsCaught) {
+  // A checkpoint whose beads move at 0.5 D per unit time (0.02 D a step,
+  // within the step check), a kinetic energy the loading never supplied:
+  // the energy audit at the next series row stops the resumed run, and what
+  // was written is kept.
+  const Config c = test::small_config();
+  RunOptions o;
+  o.dir = test::scratch("blowup_energy");
+  o.stop_after_steps = 10;
+  ASSERT_EQ(run_compression(c, prepare_sample(c), o).status, "interrupted");
+  {
+    Simulation sim(read_sample(o.dir / "sample", c.material, c.bond), c);
+    const DriverState d = read_checkpoint(o.dir / "checkpoint.bin", sim);
+    for (std::size_t i = 0; i < sim.particles().size(); ++i) {
+      if (sim.particles().family[i] == Family::free) sim.particles().velocity[i] = {0.5, 0.0, 0.0};
+    }
+    write_checkpoint(o.dir / "checkpoint.bin", sim, d);
+  }
+  o.stop_after_steps = 0;
+  try {
+    (void)resume_compression(o);
+    FAIL() << "no error";
+  } catch (const SimulationError& e) {
+    EXPECT_NE(std::string(e.what()).find("exceeds the work the loading has done"),
+              std::string::npos)
+        << e.what();
+  }
+  EXPECT_NE(read_file(o.dir / "summary.json").find("\"failed\""), std::string::npos);
+  EXPECT_TRUE(std::filesystem::exists(o.dir / "series.csv"));
 }
 
 }  // namespace

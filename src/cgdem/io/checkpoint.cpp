@@ -138,6 +138,11 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
   for (std::uint64_t v : {d.series_bytes, d.breaks_bytes, d.n_breaks}) driver.put(v);
   driver.put(d.wall_seconds);
   w.field("driver", driver);
+  Payload energy;
+  energy.put(d.work);
+  energy.put(d.last_row_stress);
+  energy.put(d.last_row_strain);
+  w.field("energy", energy);
   const std::uint64_t hash = fnv1a(w.out.data(), w.out.size());
   w.out.append(reinterpret_cast<const char*>(&hash), 8);
   write_file_atomic(path, w.out);
@@ -238,6 +243,15 @@ DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) 
   d.n_breaks = r.get<std::uint64_t>();
   d.wall_seconds = r.get<double>();
   r.expect_end();
+  FieldReader e(field("energy"), where("energy"));
+  d.work = e.get<double>();
+  d.last_row_stress = e.get<double>();
+  d.last_row_strain = e.get<double>();
+  e.expect_end();
+  if (!std::isfinite(d.work) || !std::isfinite(d.last_row_stress) ||
+      !std::isfinite(d.last_row_strain)) {
+    throw InputError(where("energy") + ": a value is not finite");
+  }
   if (d.n_breaks != broken) {
     throw InputError(fmt::format("{}: {} breaks recorded but {} bonds broken", where("driver"),
                                  d.n_breaks, broken));

@@ -22,6 +22,11 @@ struct DriverState {
   std::uint64_t breaks_bytes = 0;
   std::uint64_t n_breaks = 0;
   double wall_seconds = 0.0;  ///< time spent in earlier sessions of the run
+  // The work done by the loading so far (trapezoid over the rows of stress
+  // and strain), for the energy audit, and the last row it was summed to.
+  double work = 0.0;
+  double last_row_stress = 0.0;
+  double last_row_strain = 0.0;
 };
 
 /// Writes `path` atomically.

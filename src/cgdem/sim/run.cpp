@@ -237,6 +237,8 @@ class RunDriver {
   static constexpr std::uint64_t kNever = std::numeric_limits<std::uint64_t>::max();
   static constexpr double kChunkSeconds = 0.1;
   static constexpr double kMaxChunkWork = 1e7;  // particle-steps
+  static constexpr double kKineticSlack = 2.0;
+  static constexpr double kKineticFloor = 100.0;  // times N v^2 (unit masses)
 
   [[nodiscard]] double seconds_since(Clock::time_point t) const {
     return std::chrono::duration<double>(Clock::now() - t).count();
@@ -301,6 +303,7 @@ class RunDriver {
 
   Observables record_row() {
     const Observables o = sim_.observe();
+    audit_energy(o);
     series_.append(series_row(o, c_));
     if (o.stress > d_.peak_stress) {
       d_.peak_stress = o.stress;
@@ -308,6 +311,31 @@ class RunDriver {
     }
     ++d_.next_row;
     return o;
+  }
+
+  /// The energy audit, at every row: the kinetic energy of the free beads
+  /// cannot exceed the work the loading has done (the dashpots only take
+  /// energy away), counted as the stress on the top face times its area
+  /// over the displacement. Twice that, plus a floor of 100 N m v^2 for the
+  /// start-up (the work is measured on the face the load reaches last), is
+  /// exceeded only by an integration that creates energy.
+  void audit_energy(const Observables& o) {
+    const double area = std::numbers::pi * sim_.cylinder().radius * sim_.cylinder().radius;
+    if (d_.next_row > 0) {
+      d_.work += 0.5 * (o.stress + d_.last_row_stress) * area * sim_.cylinder().height *
+                 (o.strain - d_.last_row_strain);
+    }
+    d_.last_row_stress = o.stress;
+    d_.last_row_strain = o.strain;
+    const double v = c_.loading.velocity;
+    const double floor = kKineticFloor * n_ * v * v;
+    if (o.kinetic_energy > kKineticSlack * std::max(d_.work, 0.0) + floor) {
+      throw SimulationError(fmt::format(
+          "the kinetic energy {:.4g} at step {} (strain {:.5f}) exceeds the work the loading has "
+          "done ({:.4g}): the integration creates energy; use a smaller time step "
+          "(run.dt_fraction, run.timestep)",
+          o.kinetic_energy, o.step, o.strain, d_.work));
+    }
   }
 
   /// loading.stop_fraction: a peak counts once it lies kStopWindow of strain
