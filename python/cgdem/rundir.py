@@ -19,7 +19,8 @@ class Run:
     `series` and `breaks` (structured arrays, the columns of series.csv and
     breaks.csv), `summary` and `config` (dicts), `analysis` (the analysis
     summary, or None before `cgdem analyze`), `snapshots` (index.csv), and
-    `snapshot(k)` (the k-th .npy snapshot).
+    `snapshot(k)` (the k-th .npy snapshot); `frame(name)` gives any table as
+    a pandas DataFrame.
     """
 
     def __init__(self, path):
@@ -66,6 +67,18 @@ class Run:
     @property
     def snapshots(self):
         return read_table(self.path / "snapshots" / "index.csv")
+
+    def frame(self, name):
+        """A table as a pandas DataFrame: 'series', 'breaks', 'snapshots' or an
+        analysis table ('stress_strain', 'activity', ...)."""
+        import pandas
+
+        files = {"series": "series.csv", "breaks": "breaks.csv",
+                 "snapshots": "snapshots/index.csv"}
+        path = self.path / files.get(name, f"analysis/{name}.csv")
+        if not path.exists():
+            raise FileNotFoundError(f"{path} does not exist")
+        return pandas.read_csv(path)
 
     def snapshot(self, k):
         """Snapshot k as a structured array (id, x0, y0, z0, x, y, z, diameter, bonds, family)."""

@@ -118,3 +118,8 @@ def test_run_reader_and_figures(run_dir):
         assert ax.has_data(), plot.__name__
     with pytest.raises(FileNotFoundError):
         cg.Run(pathlib.Path(run_dir) / "sample")
+    pd = pytest.importorskip("pandas")
+    frame = run.frame("series")
+    assert isinstance(frame, pd.DataFrame) and len(frame) == len(series)
+    np.testing.assert_array_equal(frame["stress_mpa"].to_numpy(), series["stress_mpa"])
+    assert len(run.frame("activity")) > 0
