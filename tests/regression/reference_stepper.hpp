@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cgdem/boundary/loading.hpp"
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/law/pair_interaction.hpp"
 #include "cgdem/sim/simulation.hpp"
 #include "cgdem/state/sample.hpp"

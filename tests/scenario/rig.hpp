@@ -8,7 +8,7 @@
 #include <cstddef>
 #include <cstdint>
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/state/bonds.hpp"
 #include "cgdem/state/particles.hpp"

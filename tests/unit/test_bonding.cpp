@@ -10,7 +10,7 @@
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/core/rng.hpp"
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/prepare/bonding.hpp"
 #include "cgdem/prepare/cylinder.hpp"

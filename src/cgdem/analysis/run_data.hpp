@@ -10,7 +10,7 @@
 #include <vector>
 
 #include "cgdem/core/vec3.hpp"
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/sample.hpp"
 
 namespace cgdem::analysis {

@@ -4,7 +4,7 @@
 /// layers moving rigidly (top fixed, bottom up at v), or flat frictionless
 /// platens. Prescribed motion is a function of time.
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/particles.hpp"
 #include "cgdem/state/sample.hpp"
 

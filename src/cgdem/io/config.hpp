@@ -9,7 +9,7 @@
 #include <string_view>
 #include <vector>
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 
 namespace cgdem {
 

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/sample.hpp"
 
 namespace cgdem {

@@ -6,7 +6,7 @@
 #include <numbers>
 
 #include "cgdem/core/vec3.hpp"
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 
 namespace cgdem {
 

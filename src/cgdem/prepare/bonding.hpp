@@ -2,7 +2,7 @@
 /// \file bonding.hpp
 /// Bonding every pair within the cutoff gap (docs/model.md section 5, step 3).
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/bonds.hpp"
 #include "cgdem/state/particles.hpp"
 

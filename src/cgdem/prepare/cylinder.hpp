@@ -2,7 +2,7 @@
 /// \file cylinder.hpp
 /// The cylinder cut (docs/model.md section 5, step 2).
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/particles.hpp"
 #include "cgdem/state/sample.hpp"
 

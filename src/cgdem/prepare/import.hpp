@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "cgdem/core/units.hpp"
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/particles.hpp"
 #include "cgdem/state/sample.hpp"
 

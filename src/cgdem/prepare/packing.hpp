@@ -9,7 +9,7 @@
 #include <cstdint>
 #include <functional>
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/particles.hpp"
 
 namespace cgdem {

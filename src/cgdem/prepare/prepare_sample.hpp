@@ -4,7 +4,7 @@
 
 #include <functional>
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/prepare/packing.hpp"
 #include "cgdem/state/sample.hpp"
 

@@ -15,7 +15,7 @@
 #include <functional>
 #include <string>
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/state/sample.hpp"
 
 namespace cgdem {

@@ -9,7 +9,7 @@
 #include <vector>
 
 #include "cgdem/boundary/loading.hpp"
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/law/pair_interaction.hpp"
 #include "cgdem/neighbor/pair_list.hpp"

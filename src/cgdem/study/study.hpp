@@ -20,7 +20,7 @@
 #include <string_view>
 #include <vector>
 
-#include "cgdem/io/params.hpp"
+#include "cgdem/core/params.hpp"
 
 namespace cgdem::study {
 
