@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "cgdem/core/error.hpp"
-#include "cgdem/core/rng.hpp"
 #include "cgdem/core/params.hpp"
+#include "cgdem/core/rng.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/prepare/bonding.hpp"
 #include "cgdem/prepare/cylinder.hpp"

@@ -11,8 +11,8 @@
 #include <string>
 
 #include "cgdem/core/error.hpp"
-#include "cgdem/core/units.hpp"
 #include "cgdem/core/params.hpp"
+#include "cgdem/core/units.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/import.hpp"
 #include "cgdem/prepare/packing.hpp"

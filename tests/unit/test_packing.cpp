@@ -13,8 +13,8 @@
 #include <vector>
 
 #include "cgdem/core/error.hpp"
-#include "cgdem/io/config.hpp"
 #include "cgdem/core/params.hpp"
+#include "cgdem/io/config.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/bonding.hpp"
 #include "cgdem/prepare/cylinder.hpp"

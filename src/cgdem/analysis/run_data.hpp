@@ -9,8 +9,8 @@
 #include <string>
 #include <vector>
 
-#include "cgdem/core/vec3.hpp"
 #include "cgdem/core/params.hpp"
+#include "cgdem/core/vec3.hpp"
 #include "cgdem/state/sample.hpp"
 
 namespace cgdem::analysis {

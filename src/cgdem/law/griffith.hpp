@@ -5,8 +5,8 @@
 #include <cmath>
 #include <numbers>
 
-#include "cgdem/core/vec3.hpp"
 #include "cgdem/core/params.hpp"
+#include "cgdem/core/vec3.hpp"
 
 namespace cgdem {
 

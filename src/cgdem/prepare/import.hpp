@@ -4,8 +4,8 @@
 
 #include <filesystem>
 
-#include "cgdem/core/units.hpp"
 #include "cgdem/core/params.hpp"
+#include "cgdem/core/units.hpp"
 #include "cgdem/state/particles.hpp"
 #include "cgdem/state/sample.hpp"
 
