@@ -127,11 +127,13 @@ TEST(Blowup, KineticEnergyBeyondTheWorkOfTheLoadingIsCaught) {
   ASSERT_EQ(run_compression(c, prepare_sample(c), o).status, "interrupted");
   {
     Simulation sim(read_sample(o.dir / "sample", c.material, c.bond), c);
-    const DriverState d = read_checkpoint(o.dir / "checkpoint.bin", sim);
+    Checkpoint cp =
+        read_checkpoint(o.dir / "checkpoint.bin",
+                        {sim.particles().size(), std::as_const(sim).bonds().size(), sim.dt()});
     for (std::size_t i = 0; i < sim.particles().size(); ++i) {
-      if (sim.particles().family[i] == Family::free) sim.particles().velocity[i] = {0.5, 0.0, 0.0};
+      if (sim.particles().family[i] == Family::free) cp.state.velocity[i] = {0.5, 0.0, 0.0};
     }
-    write_checkpoint(o.dir / "checkpoint.bin", sim, d);
+    write_checkpoint(o.dir / "checkpoint.bin", cp.state, cp.driver);
   }
   o.stop_after_steps = 0;
   try {

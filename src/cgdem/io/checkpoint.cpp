@@ -8,6 +8,7 @@
 #include <string>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/core/vec3.hpp"
 #include "cgdem/io/atomic_file.hpp"
 
 namespace cgdem {
@@ -105,27 +106,26 @@ void read_vec3s(const std::string& bytes, std::vector<Vec3>& v, double limit,
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
+void write_checkpoint(const std::filesystem::path& path, const DynamicState& state,
                       const DriverState& d) {
   Writer w;
-  const Particles& p = sim.particles();
   Payload clock;
-  clock.put(sim.step_count());
-  clock.put(sim.time());
+  clock.put(state.step);
+  clock.put(state.time);
   w.field("clock", clock);
-  w.field("position", vec3s(p.position));
-  w.field("velocity", vec3s(p.velocity));
-  w.field("omega", vec3s(p.omega));
-  w.field("force", vec3s(p.force));
-  w.field("torque", vec3s(p.torque));
+  w.field("position", vec3s(state.position));
+  w.field("velocity", vec3s(state.velocity));
+  w.field("omega", vec3s(state.omega));
+  w.field("force", vec3s(state.force));
+  w.field("torque", vec3s(state.torque));
   Payload bonds;
-  for (const auto& b : sim.bonds()) {
-    bonds.put(b.s_b);
-    bonds.put(static_cast<std::uint64_t>(b.intact));
+  for (std::size_t k = 0; k < state.bond_s_b.size(); ++k) {
+    bonds.put(state.bond_s_b[k]);
+    bonds.put(static_cast<std::uint64_t>(state.bond_intact[k]));
   }
   w.field("bonds", bonds);
   Payload history;
-  for (const auto& h : sim.contact_history()) {
+  for (const auto& h : state.contacts) {
     history.put(static_cast<std::uint64_t>(h.i));
     history.put(static_cast<std::uint64_t>(h.j));
     history.put(h.s_c);
@@ -148,7 +148,7 @@ void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
   write_file_atomic(path, w.out);
 }
 
-DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) {
+Checkpoint read_checkpoint(const std::filesystem::path& path, const CheckpointShape& shape) {
   const std::string data = read_file(path);
   const std::string name = path.string();
   if (data.size() >= 8 && std::memcmp(data.data(), kMagicV1, 8) == 0) {
@@ -188,43 +188,52 @@ DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) 
   const auto time = clock.get<double>();
   clock.expect_end();
   // The clock must be the step count's: t = n dt (to rounding over n steps).
-  const double t_step = static_cast<double>(step) * sim.dt();
+  const double t_step = static_cast<double>(step) * shape.dt;
   if (!std::isfinite(time) || time < 0.0 ||
       std::abs(time - t_step) > 1e-9 * std::max(1.0, t_step)) {
     throw InputError(fmt::format("{}: step {} and time {} do not agree with dt = {}",
-                                 where("clock"), step, time, sim.dt()));
+                                 where("clock"), step, time, shape.dt));
   }
-  Particles& p = sim.particles();
+  Checkpoint out;
+  DynamicState& st = out.state;
+  st.step = step;
+  st.time = time;
+  const std::size_t n = shape.n_particles;
+  for (auto* v : {&st.position, &st.velocity, &st.omega, &st.force, &st.torque}) v->resize(n);
   constexpr double kLimit = 1e6;  // D, D per unit time, ...: far beyond any sound state
-  read_vec3s(field("position"), p.position, kLimit, where("position"));
-  read_vec3s(field("velocity"), p.velocity, kLimit, where("velocity"));
-  read_vec3s(field("omega"), p.omega, kLimit, where("omega"));
-  read_vec3s(field("force"), p.force, 1e300, where("force"));
-  read_vec3s(field("torque"), p.torque, 1e300, where("torque"));
+  read_vec3s(field("position"), st.position, kLimit, where("position"));
+  read_vec3s(field("velocity"), st.velocity, kLimit, where("velocity"));
+  read_vec3s(field("omega"), st.omega, kLimit, where("omega"));
+  read_vec3s(field("force"), st.force, 1e300, where("force"));
+  read_vec3s(field("torque"), st.torque, 1e300, where("torque"));
 
   const std::string& bond_bytes = field("bonds");
-  if (bond_bytes.size() != sim.bonds().size() * 32) {
+  if (bond_bytes.size() != shape.n_bonds * 32) {
     throw InputError(fmt::format("{} holds {} bonds, the sample has {}", where("bonds"),
-                                 bond_bytes.size() / 32, sim.bonds().size()));
+                                 bond_bytes.size() / 32, shape.n_bonds));
   }
   FieldReader bonds(bond_bytes, where("bonds"));
   std::uint64_t broken = 0;
-  for (auto& b : sim.bonds()) {
-    b.s_b = bonds.get_vec3();
+  st.bond_s_b.resize(shape.n_bonds);
+  st.bond_intact.resize(shape.n_bonds);
+  for (std::size_t k = 0; k < shape.n_bonds; ++k) {
+    st.bond_s_b[k] = bonds.get_vec3();
     const auto intact = bonds.get<std::uint64_t>();
-    if (!is_finite(b.s_b) || intact > 1) throw InputError(where("bonds") + ": a bond is corrupted");
-    b.intact = intact == 1;
-    broken += b.intact ? 0 : 1;
+    if (!is_finite(st.bond_s_b[k]) || intact > 1) {
+      throw InputError(where("bonds") + ": a bond is corrupted");
+    }
+    st.bond_intact[k] = static_cast<std::uint8_t>(intact);
+    broken += intact == 1 ? 0 : 1;
   }
 
   const std::string& hist_bytes = field("contacts");
   if (hist_bytes.size() % 40 != 0) throw InputError(where("contacts") + ": malformed");
   FieldReader hist(hist_bytes, where("contacts"));
-  std::vector<Simulation::ContactHistory> history(hist_bytes.size() / 40);
-  for (auto& h : history) {
+  st.contacts.resize(hist_bytes.size() / 40);
+  for (auto& h : st.contacts) {
     const auto i = hist.get<std::uint64_t>(), j = hist.get<std::uint64_t>();
     h.s_c = hist.get_vec3();
-    if (i >= j || j >= p.size() || !is_finite(h.s_c)) {
+    if (i >= j || j >= n || !is_finite(h.s_c)) {
       throw InputError(where("contacts") + ": a contact names no pair of the sample");
     }
     h.i = static_cast<std::uint32_t>(i);
@@ -232,7 +241,7 @@ DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) 
   }
 
   FieldReader r(field("driver"), where("driver"));
-  DriverState d;
+  DriverState& d = out.driver;
   d.next_row = r.get<std::uint64_t>();
   d.next_snapshot = r.get<std::uint64_t>();
   d.next_checkpoint = r.get<std::uint64_t>();
@@ -260,8 +269,7 @@ DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim) 
       !std::isfinite(d.wall_seconds) || d.wall_seconds < 0.0) {
     throw InputError(where("driver") + ": a value is not finite");
   }
-  sim.restore(step, time, history);
-  return d;
+  return out;
 }
 
 }  // namespace cgdem

@@ -4,10 +4,11 @@
 /// histories, clock) and the state of its writers, in one binary file written
 /// atomically, so that a resumed run continues exactly.
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
 
-#include "cgdem/sim/simulation.hpp"
+#include "cgdem/state/dynamic_state.hpp"
 
 namespace cgdem {
 
@@ -29,12 +30,24 @@ struct DriverState {
   double last_row_strain = 0.0;
 };
 
-/// Writes `path` atomically.
-void write_checkpoint(const std::filesystem::path& path, const Simulation& sim,
+/// What a checkpoint must match: the sample's sizes and the time step.
+struct CheckpointShape {
+  std::size_t n_particles = 0;
+  std::size_t n_bonds = 0;
+  double dt = 0.0;
+};
+
+/// Writes `path` atomically (format 2: named fields and a checksum).
+void write_checkpoint(const std::filesystem::path& path, const DynamicState& state,
                       const DriverState& driver);
 
-/// Restores `sim` (built from the same sample and configuration) and returns
-/// the writers' state. Throws InputError if the file does not match.
-[[nodiscard]] DriverState read_checkpoint(const std::filesystem::path& path, Simulation& sim);
+/// Reads `path`, every field checked (finite, in range, of `shape`). Throws
+/// InputError naming the file and the field if it does not match.
+struct Checkpoint {
+  DynamicState state;
+  DriverState driver;
+};
+[[nodiscard]] Checkpoint read_checkpoint(const std::filesystem::path& path,
+                                         const CheckpointShape& shape);
 
 }  // namespace cgdem

@@ -407,7 +407,7 @@ class RunDriver {
     now.series_bytes = series_.length();
     now.breaks_bytes = breaks_.length();
     now.wall_seconds = d_.wall_seconds + seconds_since(t_start_);
-    write_checkpoint(opt_.dir / "checkpoint.bin", sim_, now);
+    write_checkpoint(opt_.dir / "checkpoint.bin", sim_.state(), now);
     if (after_checkpoint_) after_checkpoint_();
   }
 
@@ -549,7 +549,11 @@ RunSummary resume_compression(const RunOptions& opt) {
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
   const Sample sample = read_sample(opt.dir / "sample", c.material, c.bond);
   Simulation sim(sample, c);
-  const DriverState d = read_checkpoint(opt.dir / "checkpoint.bin", sim);
+  const Checkpoint cp =
+      read_checkpoint(opt.dir / "checkpoint.bin",
+                      {sim.particles().size(), std::as_const(sim).bonds().size(), sim.dt()});
+  sim.restore(cp.state);
+  const DriverState& d = cp.driver;
   check_driver_state(d, sim, c, opt.dir / "checkpoint.bin");
   AppendLog series, breaks;
   series.reopen(opt.dir / "series.csv", d.series_bytes);

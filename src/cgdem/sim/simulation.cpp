@@ -1249,14 +1249,46 @@ std::size_t Simulation::escaped_particles() const {
   return n;
 }
 
-void Simulation::restore(std::uint64_t step, double time,
-                         const std::vector<ContactHistory>& history) {
-  step_ = step;
-  time_ = time;
+DynamicState Simulation::state() const {
+  DynamicState s;
+  s.step = step_;
+  s.time = time_;
+  s.position = p_.position;
+  s.velocity = p_.velocity;
+  s.omega = p_.omega;
+  s.force = p_.force;
+  s.torque = p_.torque;
+  for (const Bond& b : bonds()) {
+    s.bond_s_b.push_back(b.s_b);
+    s.bond_intact.push_back(b.intact ? 1 : 0);
+  }
+  for (std::size_t k = 0; k < list_.size(); ++k) {
+    if (list_.s_c(k) != Vec3{})
+      s.contacts.push_back({list_.first[k], list_.second[k], list_.s_c(k)});
+  }
+  return s;
+}
+
+void Simulation::restore(const DynamicState& s) {
+  if (s.position.size() != p_.size() || s.bond_s_b.size() != bonds_.size()) {
+    throw InputError("the state does not match the sample");
+  }
+  p_.position = s.position;
+  p_.velocity = s.velocity;
+  p_.omega = s.omega;
+  p_.force = s.force;
+  p_.torque = s.torque;
+  Bonds& bonds = this->bonds();
+  for (std::size_t k = 0; k < bonds.size(); ++k) {
+    bonds[k].s_b = s.bond_s_b[k];
+    bonds[k].intact = s.bond_intact[k] != 0;
+  }
+  step_ = s.step;
+  time_ = s.time;
   intact_ = 0;
   for (const auto& b : bonds_) intact_ += b.intact ? 1 : 0;
   rebuild_pairs();
-  for (const auto& h : history) {
+  for (const auto& h : s.contacts) {
     for (std::uint32_t k = list_.offset[h.i]; k < list_.offset[h.i + 1]; ++k) {
       if (list_.second[k] == h.j) {
         list_.set_s_c(k, h.s_c);
@@ -1265,14 +1297,6 @@ void Simulation::restore(std::uint64_t step, double time,
     }
   }
   breaks_.clear();
-}
-
-std::vector<Simulation::ContactHistory> Simulation::contact_history() const {
-  std::vector<ContactHistory> out;
-  for (std::size_t k = 0; k < list_.size(); ++k) {
-    if (list_.s_c(k) != Vec3{}) out.push_back({list_.first[k], list_.second[k], list_.s_c(k)});
-  }
-  return out;
 }
 
 }  // namespace cgdem

@@ -15,6 +15,7 @@
 #include "cgdem/neighbor/pair_list.hpp"
 #include "cgdem/sim/break_event.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
+#include "cgdem/state/dynamic_state.hpp"
 #include "cgdem/state/sample.hpp"
 
 namespace cgdem {
@@ -140,15 +141,10 @@ class Simulation {
   /// Intact bonds of each particle.
   [[nodiscard]] std::vector<int> bonds_per_particle() const;
 
-  /// Restores a checkpointed state: clock and the contact histories (i, j, s_c);
-  /// particles and bonds are set through particles() / bonds() before.
-  struct ContactHistory {
-    std::uint32_t i, j;
-    Vec3 s_c;
-  };
-  void restore(std::uint64_t step, double time, const std::vector<ContactHistory>& history);
-  /// The contact histories that are not zero.
-  [[nodiscard]] std::vector<ContactHistory> contact_history() const;
+  /// The state beyond the sample (a checkpoint's content), and its restoring
+  /// into a simulation built from the same sample and configuration.
+  [[nodiscard]] DynamicState state() const;
+  void restore(const DynamicState& state);
 
  private:
   void rebuild_pairs();
