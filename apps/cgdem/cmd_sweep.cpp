@@ -1,10 +1,7 @@
 /// `cgdem sweep STUDY --out DIR`: every case of a study (pack, run, analyze),
 /// on this machine or over the processes of mpirun; `cgdem sweep --status DIR`.
 
-#include <fcntl.h>
 #include <fmt/core.h>
-#include <sys/file.h>
-#include <unistd.h>
 
 #include <algorithm>
 #include <atomic>
@@ -13,9 +10,11 @@
 #include <ctime>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <thread>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/io/dir_lock.hpp"
 #include "cgdem/study/mpi_sweep.hpp"
 #include "cgdem/study/report.hpp"
 #include "cgdem/study/study.hpp"
@@ -84,20 +83,15 @@ int print_status(const fs::path& dir) {
   return kOk;
 }
 
-/// Holds an exclusive lock on DIR/sweep.lock for the life of the process, so
-/// that two sweeps never work on one directory at once.
+/// Holds the directory lock of DIR (the one `run` and `pack` take) for the
+/// life of the process, so that two sweeps never work on one directory at once.
 void lock_directory(const fs::path& out) {
-  fs::create_directories(out);
-  const fs::path lock = out / "sweep.lock";
-  const int fd = ::open(lock.c_str(), O_RDWR | O_CREAT, 0644);
-  if (fd < 0) throw InputError("cannot open " + lock.string());
-  if (::flock(fd, LOCK_EX | LOCK_NB) != 0) {
-    ::close(fd);
-    throw InputError(
-        fmt::format("another `cgdem sweep` is working on {} (see cgdem sweep --status {})",
-                    out.string(), out.string()));
+  static std::optional<DirectoryLock> held;
+  try {
+    held.emplace(out, "sweep");
+  } catch (const InputError& e) {
+    throw InputError(fmt::format("{} (see cgdem sweep --status {})", e.what(), out.string()));
   }
-  // The descriptor stays open (and locked) until the process exits.
 }
 
 }  // namespace
