@@ -18,11 +18,24 @@ using json = nlohmann::ordered_json;
 
 namespace {
 
-std::string preamble(const RunData& run, std::string_view what) {
-  return fmt::format(
-      "# cgdem {} analyze: {}\n# run: {}\n# lengths in bead diameters D = {:.6g} m; stress "
-      "in scaled units of {:.6g} MPa unless the column ends in _mpa\n",
-      kVersion, what, run.dir.string(), run.config.units.length_m, run.mpa_per_stress);
+/// One analysis table: what it holds (its NAME.meta.json description) and
+/// its CSV text, header line first.
+struct Table {
+  std::vector<std::string> about;
+  std::string text;
+  Table& operator+=(std::string_view more) {
+    text += more;
+    return *this;
+  }
+};
+
+Table preamble(const RunData& run, std::string_view what) {
+  return {{fmt::format("cgdem {} analyze: {}", kVersion, what),
+           fmt::format("run: {}", run.dir.string()),
+           fmt::format("lengths in bead diameters D = {:.6g} m; stress in scaled units of {:.6g} "
+                       "MPa unless the column ends in _mpa",
+                       run.config.units.length_m, run.mpa_per_stress)},
+          {}};
 }
 
 /// Stress (MPa) at strain `e`, linearly interpolated on the curve (NaN outside it).
@@ -42,14 +55,16 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
                                             const AnalysisReport& a, const AnalyzeOptions& o) {
   fs::create_directories(out);
   std::vector<std::string> files;
-  auto emit = [&](const std::string& name, const std::string& text) {
-    write_csv_with_meta(out / name, text);  // the "# " preamble goes to NAME.meta.json
+  auto emit = [&](const std::string& name, const Table& t) {
+    write_file_atomic(out / name, t.text);
+    write_csv_meta(out / name, t.about);
     files.push_back(name);
   };
   if (a.has_stress) {
-    std::string t = preamble(run, "stress-strain curve and the fitted line (docs/model.md 7.1)");
-    t += fmt::format("# fit: E = {:.6g} (scaled) = {:.6g} MPa over strain [{:.6g}, {:.6g}]\n",
-                     a.fit.modulus, a.modulus_mpa, a.fit.strain_lo, a.fit.strain_hi);
+    Table t = preamble(run, "stress-strain curve and the fitted line (docs/model.md 7.1)");
+    t.about.push_back(
+        fmt::format("fit: E = {:.6g} (scaled) = {:.6g} MPa over strain [{:.6g}, {:.6g}]",
+                    a.fit.modulus, a.modulus_mpa, a.fit.strain_lo, a.fit.strain_hi));
     t += "strain,stress,stress_mpa,fit_mpa\n";
     for (std::size_t k = 0; k < a.strain.size(); ++k) {
       const bool in = a.fit.ok && k >= a.fit.first && k <= a.fit.last;
@@ -61,10 +76,9 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     emit("stress_strain.csv", t);
   }
   {
-    std::string t =
-        preamble(run, fmt::format("microcrack activity: bonds broken per strain step of {:g} "
-                                  "(docs/model.md 7.2)",
-                                  o.activity_step));
+    Table t = preamble(run, fmt::format("microcrack activity: bonds broken per strain step of {:g} "
+                                        "(docs/model.md 7.2)",
+                                        o.activity_step));
     t += "strain_lo,strain_hi,strain_mid,breaks,breaks_per_strain,stress_mpa\n";
     for (const ActivityBin& b : a.activity) {
       const double mid = 0.5 * (b.strain_lo + b.strain_hi);
@@ -76,7 +90,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   }
   if (!a.entropy.empty()) {
     const auto& g = o.entropy.grid;
-    std::string t =
+    Table t =
         preamble(run, fmt::format("configuration entropy S = -(1/S_0) sum q ln q of the breaks, "
                                   "{} x {} x {} cells, {} windows, {} frame (docs/model.md 7.3)",
                                   g.nx, g.ny, g.nz, o.entropy.windows,
@@ -93,17 +107,15 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     emit("entropy.csv", t);
   }
   if (!a.snapshots.empty()) {
-    std::string phi =
-        preamble(run,
-                 "Voronoi (radical) local packing fraction phi_l = (pi/6) D^3 / V_cell of "
-                 "the interior beads (docs/model.md 7.4)");
+    Table phi = preamble(run,
+                         "Voronoi (radical) local packing fraction phi_l = (pi/6) D^3 / V_cell of "
+                         "the interior beads (docs/model.md 7.4)");
     phi += "snapshot,strain,id,phi_local\n";
-    std::string ccdf =
-        preamble(run,
-                 "complementary cumulative distribution F(phi_l) = fraction of interior "
-                 "beads with phi_local >= phi");
+    Table ccdf = preamble(run,
+                          "complementary cumulative distribution F(phi_l) = fraction of interior "
+                          "beads with phi_local >= phi");
     ccdf += "snapshot,strain,phi,ccdf\n";
-    std::string med =
+    Table med =
         preamble(run,
                  "median local packing fraction per snapshot; n_* count the beads left out "
                  "(clamped, cell on the free surface, cell touching a clamped bead, no cell)");
@@ -115,14 +127,14 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
         "u_z^uniform of H = {:g}, rigid end layers c = {:g} "
         "(compression_frame.hpp)",
         a.frame.height, a.frame.clamp);
-    std::string prof =
+    Table prof =
         preamble(run,
                  "layers of initial height z0: mean Z (intact bonds), its change since "
                  "the reference snapshot, u_z and u_z - u_z^uniform(z0) (docs/model.md 7.5); " +
                      frame);
     prof +=
         "snapshot,strain,bin,z0_lo,z0_hi,z0_over_h_mid,n,mean_z,mean_dz,mean_uz,mean_uz_residual\n";
-    std::string sec =
+    Table sec =
         preamble(run, fmt::format("cross-sections: beads with |y| <= {:g} (docs/model.md 7.9); "
                                   "d_bonds = Z_i - Z_i(reference), uz_residual = z - z0 - "
                                   "u_z^uniform(z0); {}",
@@ -161,10 +173,9 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     emit("cross_section.csv", sec);
   }
   if (a.has_z_map) {
-    std::string t =
-        preamble(run,
-                 "mean coordination number Z against strain and initial height, from the "
-                 "reference snapshot and the break log (docs/model.md 7.5)");
+    Table t = preamble(run,
+                       "mean coordination number Z against strain and initial height, from the "
+                       "reference snapshot and the break log (docs/model.md 7.5)");
     t += "strain,bin,z0_lo,z0_hi,z0_over_h_mid,mean_z\n";
     const std::size_t nb = a.z_map.z0_edges.size() - 1;
     const double H = run.cylinder.height;
@@ -180,7 +191,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   }
   if (a.has_correlation) {
     const CorrelationMap& m = a.correlation;
-    std::string t =
+    Table t =
         preamble(run, fmt::format("pair correlation of the breaks over (delta, theta): {} pairs of "
                                   "{} breaks; density per D per rad; reference = expected count "
                                   "for as many uniform random points in a cylinder R = {:.6g}, "
@@ -198,7 +209,7 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     }
     emit("correlation.csv", t);
     if (a.signature.ok) {
-      std::string s = preamble(
+      Table s = preamble(
           run, fmt::format("angular signature: g(theta) / g_all over {:g} <= delta <= {:g}, "
                            "folded to [0, pi/2]",
                            a.signature.delta_lo, a.signature.delta_hi));

@@ -22,19 +22,4 @@ void write_csv_meta(const std::filesystem::path& csv, const std::vector<std::str
   write_file_atomic(csv_meta_path(csv), j.dump(2) + "\n");
 }
 
-void write_csv_with_meta(const std::filesystem::path& csv, std::string_view text) {
-  std::vector<std::string> description;
-  std::size_t pos = 0;
-  while (pos < text.size() && text[pos] == '#') {
-    std::size_t end = text.find('\n', pos);
-    if (end == std::string_view::npos) end = text.size();
-    std::string_view line = text.substr(pos + 1, end - pos - 1);
-    if (!line.empty() && line.front() == ' ') line.remove_prefix(1);
-    description.emplace_back(line);
-    pos = end + 1;
-  }
-  write_file_atomic(csv, text.substr(std::min(pos, text.size())));
-  write_csv_meta(csv, description);
-}
-
 }  // namespace cgdem

@@ -8,7 +8,6 @@
 #include <filesystem>
 #include <nlohmann/json.hpp>
 #include <string>
-#include <string_view>
 #include <vector>
 
 namespace cgdem {
@@ -20,9 +19,5 @@ namespace cgdem {
 /// (one string per line) and the fields of `extra`.
 void write_csv_meta(const std::filesystem::path& csv, const std::vector<std::string>& description,
                     const nlohmann::ordered_json& extra = nlohmann::ordered_json::object());
-
-/// Writes `text` to `csv` with its leading "# " comment lines moved into its
-/// metadata file (the description), so that the CSV starts with its header.
-void write_csv_with_meta(const std::filesystem::path& csv, std::string_view text);
 
 }  // namespace cgdem
