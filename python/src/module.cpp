@@ -157,19 +157,9 @@ py::dict observables(const Observables& o, const Config& c) {
   return d;
 }
 
-py::dict summary_dict(const RunSummary& s) {
-  py::dict d;
-  d["status"] = s.status;
-  d["message"] = s.message;
-  d["n_particles"] = s.n_particles;
-  d["n_bonds"] = s.n_bonds;
-  d["steps"] = s.steps;
-  d["final_strain"] = s.final_strain;
-  d["peak_stress"] = s.peak_stress;
-  d["peak_strain"] = s.peak_strain;
-  d["broken_bonds"] = s.broken_bonds;
-  d["wall_seconds"] = s.wall_seconds;
-  return d;
+/// A run's summary as summary.json states it, as a Python dict.
+py::object summary_dict(const RunSummary& s, const Config& c) {
+  return py::module_::import("json").attr("loads")(summary_json(s, c).dump());
 }
 
 }  // namespace
@@ -363,7 +353,7 @@ simulation lives and change as it advances.)")
           py::gil_scoped_release release;
           s = run_compression(c.config, sample ? *sample : made, o);
         }
-        return summary_dict(s);
+        return summary_dict(s, c.config);
       },
       py::arg("config"), py::arg("out"), py::arg("sample") = nullptr, py::arg("overwrite") = false,
       "Runs the compression test into a run directory, as `cgdem run --out` (same files).");
@@ -372,8 +362,12 @@ simulation lives and change as it advances.)")
       [](const std::filesystem::path& dir) {
         RunOptions o;
         o.dir = dir;
-        py::gil_scoped_release release;
-        return summary_dict(resume_compression(o));
+        RunSummary s;
+        {
+          py::gil_scoped_release release;
+          s = resume_compression(o);
+        }
+        return summary_dict(s, load_config(dir / "config.toml"));
       },
       py::arg("dir"), "Continues a run from its checkpoint, as `cgdem run --resume`.");
 }

@@ -84,7 +84,9 @@ std::string break_row(const BreakEvent& e) {
 constexpr const char* kBreakColumns =
     "step,time,strain,id_i,id_j,x,y,z,rest_gap,normal_energy,tangential_energy\n";
 
-void write_summary(const std::filesystem::path& dir, const RunSummary& s, const Config& c) {
+}  // namespace
+
+nlohmann::ordered_json summary_json(const RunSummary& s, const Config& c) {
   nlohmann::ordered_json j;
   j["program"] = "cgdem";
   j["version"] = kVersion;
@@ -110,7 +112,13 @@ void write_summary(const std::filesystem::path& dir, const RunSummary& s, const 
   j["particle_steps_per_second"] = s.particle_steps_per_second;
   j["threads"] = s.threads;
   j["config"] = nlohmann::ordered_json::parse(resolved_json(c));
-  write_file_atomic(dir / "summary.json", j.dump(2) + "\n");
+  return j;
+}
+
+namespace {
+
+void write_summary(const std::filesystem::path& dir, const RunSummary& s, const Config& c) {
+  write_file_atomic(dir / "summary.json", summary_json(s, c).dump(2) + "\n");
 }
 
 /// Writes the VTU files of one snapshot: the particles with their dynamic

@@ -13,6 +13,7 @@
 #include <cstdint>
 #include <filesystem>
 #include <functional>
+#include <nlohmann/json.hpp>
 #include <string>
 
 #include "cgdem/core/params.hpp"
@@ -69,6 +70,9 @@ struct RunSummary {
 /// existing run there is replaced). Throws SimulationError after writing
 /// summary.json if the run blows up.
 RunSummary run_compression(const Config& config, const Sample& sample, const RunOptions& options);
+
+/// What summary.json holds for `summary` of a run of `config`.
+[[nodiscard]] nlohmann::ordered_json summary_json(const RunSummary& summary, const Config& config);
 
 /// Continues the run in options.dir from its checkpoint; its outputs are
 /// identical to an uninterrupted run's.
