@@ -123,3 +123,16 @@ def test_run_reader_and_figures(run_dir):
     assert isinstance(frame, pd.DataFrame) and len(frame) == len(series)
     np.testing.assert_array_equal(frame["stress_mpa"].to_numpy(), series["stress_mpa"])
     assert len(run.frame("activity")) > 0
+
+
+def test_resume_of_a_completed_run_returns_its_summary(tmp_path):
+    # Its checkpoint lies at the final step, whose strain is just past
+    # loading.final_strain; so does its peak while the stress still rises.
+    c = small_config()
+    c["loading.final_strain"] = 0.01
+    summary = cg.run(c, tmp_path / "r")
+    assert summary["peak_strain"] > 0.01
+    again = cg.resume(tmp_path / "r")
+    assert again["status"] == "completed"
+    assert again["peak_stress"] == summary["peak_stress"]
+    assert again["steps"] == summary["steps"]

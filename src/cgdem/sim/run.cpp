@@ -172,8 +172,10 @@ void check_driver_state(const DriverState& d, const Simulation& sim, const Confi
     fail(fmt::format("{} series rows written, {} expected", d.next_row, rows));
   }
   if (d.next_snapshot > c.output.snapshots.size()) fail("more snapshots than configured");
-  if (d.peak_strain > c.loading.final_strain + 1e-9 || d.peak_strain < 0.0) {
-    fail("a peak beyond the final strain");
+  // The peak lies at a row already written: at or before the strain now (the
+  // last row, at the final step, lies just past loading.final_strain).
+  if (d.peak_strain > sim.strain() || d.peak_strain < 0.0) {
+    fail("a peak beyond the strain reached");
   }
 }
 
