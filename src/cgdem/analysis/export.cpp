@@ -36,6 +36,20 @@ int type_of(std::uint8_t family) {
   return static_cast<int>(family) + 1;
 }
 
+/// One line per bead: id (+ `id_offset`), type, x y z, radius, bonds, dx dy dz:
+/// the columns of the XYZ frame and of the dump.
+std::string atom_lines(const Snapshot& s, std::uint32_t id_offset) {
+  std::string out;
+  for (std::size_t i = 0; i < s.id.size(); ++i) {
+    const Vec3& x = s.position[i];
+    const Vec3 u = x - s.position0[i];
+    out += fmt::format("{} {} {:.10g} {:.10g} {:.10g} {:.10g} {} {:.10g} {:.10g} {:.10g}\n",
+                       s.id[i] + id_offset, type_of(s.family[i]), x.x, x.y, x.z,
+                       0.5 * s.diameter[i], s.bonds[i], u.x, u.y, u.z);
+  }
+  return out;
+}
+
 std::string xyz_frame(const RunData& run, const Snapshot& s) {
   const Box b = box_of(run, s);
   const Vec3 e = b.hi - b.lo;
@@ -45,14 +59,7 @@ std::string xyz_frame(const RunData& run, const Snapshot& s) {
       "Properties=id:I:1:type:I:1:pos:R:3:radius:R:1:bonds:I:1:displacement:R:3 "
       "Time={:.10g} step={} strain={:.10g} pbc=\"F F F\"\n",
       e.x, e.y, e.z, b.lo.x, b.lo.y, b.lo.z, s.strain + 0.0, s.step, s.strain + 0.0);
-  for (std::size_t i = 0; i < s.id.size(); ++i) {
-    const Vec3& x = s.position[i];
-    const Vec3 u = x - s.position0[i];
-    out += fmt::format("{} {} {:.10g} {:.10g} {:.10g} {:.10g} {} {:.10g} {:.10g} {:.10g}\n",
-                       s.id[i], type_of(s.family[i]), x.x, x.y, x.z, 0.5 * s.diameter[i],
-                       s.bonds[i], u.x, u.y, u.z);
-  }
-  return out;
+  return out + atom_lines(s, 0);
 }
 
 std::string dump_frame(const RunData& run, const Snapshot& s) {
@@ -63,14 +70,7 @@ std::string dump_frame(const RunData& run, const Snapshot& s) {
       fmt::format("ITEM: BOX BOUNDS ff ff ff\n{:.10g} {:.10g}\n{:.10g} {:.10g}\n{:.10g} {:.10g}\n",
                   b.lo.x, b.hi.x, b.lo.y, b.hi.y, b.lo.z, b.hi.z);
   out += "ITEM: ATOMS id type x y z radius bonds dx dy dz\n";
-  for (std::size_t i = 0; i < s.id.size(); ++i) {
-    const Vec3& x = s.position[i];
-    const Vec3 u = x - s.position0[i];
-    out += fmt::format("{} {} {:.10g} {:.10g} {:.10g} {:.10g} {} {:.10g} {:.10g} {:.10g}\n",
-                       s.id[i] + 1, type_of(s.family[i]), x.x, x.y, x.z, 0.5 * s.diameter[i],
-                       s.bonds[i], u.x, u.y, u.z);
-  }
-  return out;
+  return out + atom_lines(s, 1);
 }
 
 std::string data_file(const RunData& run, const Snapshot& s) {
