@@ -178,7 +178,12 @@ void add_analyze_command(CLI::App& app, int& status) {
             "; {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
             "particle, median rest gap {:.4f} D{}",
             100.0 * st.bonds_in_contact_fraction, st.contact_gap, st.contacts_per_particle,
-            st.median_rest_gap, st.protocol.empty() ? std::string{} : ", protocol " + st.protocol);
+            st.median_rest_gap,
+            st.protocol.empty() ? std::string{}
+                                : ", protocol " + st.protocol +
+                                      (st.seeding.empty() || st.seeding == "imported"
+                                           ? std::string{}
+                                           : " (" + st.seeding + " seeding)"));
       }
       fmt::print("\n");
     }

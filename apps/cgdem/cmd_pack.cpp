@@ -79,9 +79,13 @@ void add_pack_command(CLI::App& app, int& status) {
         opts->out);
     fmt::print(
         "        {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
-        "particle, median rest gap {:.4f} D\n",
+        "particle, median rest gap {:.4f} D{}\n",
         100.0 * st.bonds_in_contact_fraction, SampleStats::kContactGap, st.contacts_per_particle,
-        st.median_rest_gap);
+        st.median_rest_gap,
+        config.sample.from.empty()
+            ? fmt::format(", protocol {} ({} seeding)", option_name(config.sample.protocol),
+                          option_name(config.sample.seeding))
+            : std::string{});
     status = kOk;
   });
 }

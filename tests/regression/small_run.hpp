@@ -1,7 +1,9 @@
 #pragma once
 // The small sample of the regression and consistency tests: about 300 beads
 // (R = 3, H = 8, phi = 0.58), compressed quickly past its peak (at strain
-// about 0.045).
+// about 0.045). Its packing protocol is fixed here, not taken from the
+// defaults, so that the references check the engine alone; the protocols
+// have their own pinned test (test_sample_structure.cpp).
 
 #include <filesystem>
 #include <string>
@@ -19,6 +21,8 @@ inline Config small_config(const std::vector<std::string>& extra = {}) {
                                    "sample.height=8.0",
                                    "sample.phi=0.58",
                                    "sample.seed=7",
+                                   "sample.protocol=\"compress-expand\"",
+                                   "sample.seeding=\"stratified\"",
                                    "loading.clamp_depth=1.5",
                                    "loading.velocity=4e-4",
                                    "loading.final_strain=0.06",

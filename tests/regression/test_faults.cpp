@@ -234,7 +234,8 @@ TEST(Faults, MessagesNameTheKeyOrTheFileAtFault) {
       // A huge cylinder packed without end.
       {"pack --set sample.radius=1000" + out, "sample.radius: a cylinder of radius 1000"},
       {"pack --set sample.phi=1e400" + out, "beyond the range of a double"},
-      {"pack --set sample.protocol=grw" + out, "one of \"compress-expand\", \"grow\""},
+      {"pack --set sample.protocol=grw" + out,
+       "one of \"inflate-expand\", \"compress-expand\", \"grow\""},
       {"run " + std::string(CGDEM_SOURCE_DIR) + "/examples/study_phi.toml" + out,
        "cgdem sweep FILE"},
   };

@@ -109,38 +109,42 @@ TEST(Packing, ParticlesForIsPhiTimesVolumeOverMeanBeadVolume) {
 
 TEST(Packing, NoOverlapBeyondToleranceAndBeadsInsideTheWalls) {
   const PackingBox box{8.0, 9.0, 10.0};
-  for (const auto protocol : {PackingProtocol::compress_expand, PackingProtocol::grow})
-    for (const double phi : {0.35, 0.50, 0.60}) {
-      for (const double tol : {1e-4, 1e-6}) {
-        SCOPED_TRACE(::testing::Message() << option_name(protocol) << ", tolerance " << tol);
-        PackingOptions o;
-        o.phi = phi;
-        o.seed = 7;
-        o.overlap_tolerance = tol;
-        o.protocol = protocol;
-        const Particles p = grow_packing(box, o);
-        ASSERT_EQ(p.size(), particles_for(box, phi, o.polydispersity));
-        // The contract is the tolerance itself, plus 1e-12 for rounding: the
-        // returned positions are wrapped into the box, which changes centre
-        // differences by ~1e-15.
-        EXPECT_LE(brute_force_max_overlap(p, box), tol + 1e-12) << "phi " << phi;
-        for (std::size_t i = 0; i < p.size(); ++i) {
-          const Vec3& r = p.position[i];
-          const double a = 0.5 * p.diameter[i];
-          // The wall clamp sets z = a or z = lz - a exactly.
-          EXPECT_GE(r.z, a);
-          EXPECT_LE(r.z, box.lz - a);
-          EXPECT_GE(r.x, -0.5 * box.lx);
-          EXPECT_LT(r.x, 0.5 * box.lx);
-          EXPECT_GE(r.y, -0.5 * box.ly);
-          EXPECT_LT(r.y, 0.5 * box.ly);
-          EXPECT_EQ(p.id[i], i);
+  for (const auto protocol :
+       {PackingProtocol::inflate_expand, PackingProtocol::compress_expand, PackingProtocol::grow})
+    for (const auto seeding : {Seeding::uniform, Seeding::stratified})
+      for (const double phi : {0.35, 0.50, 0.60}) {
+        for (const double tol : {1e-4, 1e-6}) {
+          SCOPED_TRACE(::testing::Message() << option_name(protocol) << ", " << option_name(seeding)
+                                            << ", tolerance " << tol);
+          PackingOptions o;
+          o.phi = phi;
+          o.seed = 7;
+          o.overlap_tolerance = tol;
+          o.protocol = protocol;
+          o.seeding = seeding;
+          const Particles p = grow_packing(box, o);
+          ASSERT_EQ(p.size(), particles_for(box, phi, o.polydispersity));
+          // The contract is the tolerance itself, plus 1e-12 for rounding: the
+          // returned positions are wrapped into the box, which changes centre
+          // differences by ~1e-15.
+          EXPECT_LE(brute_force_max_overlap(p, box), tol + 1e-12) << "phi " << phi;
+          for (std::size_t i = 0; i < p.size(); ++i) {
+            const Vec3& r = p.position[i];
+            const double a = 0.5 * p.diameter[i];
+            // The wall clamp sets z = a or z = lz - a exactly.
+            EXPECT_GE(r.z, a);
+            EXPECT_LE(r.z, box.lz - a);
+            EXPECT_GE(r.x, -0.5 * box.lx);
+            EXPECT_LT(r.x, 0.5 * box.lx);
+            EXPECT_GE(r.y, -0.5 * box.ly);
+            EXPECT_LT(r.y, 0.5 * box.ly);
+            EXPECT_EQ(p.id[i], i);
+          }
+          // phi of the box, to the scatter of the random total volume.
+          EXPECT_TRUE(near(total_volume(p) / (box.lx * box.ly * box.lz), phi,
+                           box_phi_tolerance(p.size(), o.polydispersity)));
         }
-        // phi of the box, to the scatter of the random total volume.
-        EXPECT_TRUE(near(total_volume(p) / (box.lx * box.ly * box.lz), phi,
-                         box_phi_tolerance(p.size(), o.polydispersity)));
       }
-    }
 }
 
 /// Smallest surface gap between two beads of a packing in `box` (brute force,
@@ -162,27 +166,31 @@ std::pair<double, std::size_t> brute_force_min_gap(const Particles& p, const Pac
   return {lowest, touching};
 }
 
-TEST(Packing, CompressExpandOpensEveryGapAndGrowLeavesPairsTouching) {
-  // compress-expand relaxes at s = (1 + x)^(1/3) to the overlap tolerance and
-  // returns the drawn diameters: every gap is at least (s - 1) h - tol, with
-  // h = (D_i + D_j)/2 >= its smallest value. grow relaxes at s = 1, and the
-  // relaxed pairs end (nearly) touching: many pairs within 1e-3 D.
+TEST(Packing, ExpandingProtocolsOpenEveryGapAndGrowLeavesPairsTouching) {
+  // inflate-expand and compress-expand relax at s = (1 + x)^(1/3) to the
+  // overlap tolerance and return the drawn diameters: every gap is at least
+  // (s - 1) h - tol, with h = (D_i + D_j)/2 >= its smallest value. grow relaxes
+  // at s = 1, and the relaxed pairs end (nearly) touching: many pairs within
+  // 1e-3 D.
   const PackingBox box{8.0, 9.0, 10.0};
   for (const double phi : {0.40, 0.58}) {
-    for (const double x : {0.01, 0.03, 0.06}) {
-      PackingOptions o;
-      o.phi = phi;
-      o.seed = 3;
-      o.expansion = x;
-      const Particles p = grow_packing(box, o);
-      const double d_min = *std::min_element(p.diameter.begin(), p.diameter.end());
-      const double bound = (std::cbrt(1.0 + x) - 1.0) * d_min - o.overlap_tolerance;
-      const auto [gap, touching] = brute_force_min_gap(p, box, 1e-3);
-      EXPECT_GE(gap, bound - 1e-12) << "phi " << phi << ", expansion " << x;
-      EXPECT_EQ(touching, 0u);
-      EXPECT_TRUE(near(total_volume(p) / (box.lx * box.ly * box.lz), phi,
-                       box_phi_tolerance(p.size(), o.polydispersity)));
-    }
+    for (const auto protocol : {PackingProtocol::inflate_expand, PackingProtocol::compress_expand})
+      for (const double x : {0.01, 0.03, 0.06}) {
+        PackingOptions o;
+        o.phi = phi;
+        o.seed = 3;
+        o.expansion = x;
+        o.protocol = protocol;
+        const Particles p = grow_packing(box, o);
+        const double d_min = *std::min_element(p.diameter.begin(), p.diameter.end());
+        const double bound = (std::cbrt(1.0 + x) - 1.0) * d_min - o.overlap_tolerance;
+        const auto [gap, touching] = brute_force_min_gap(p, box, 1e-3);
+        EXPECT_GE(gap, bound - 1e-12)
+            << option_name(protocol) << ", phi " << phi << ", expansion " << x;
+        EXPECT_EQ(touching, 0u);
+        EXPECT_TRUE(near(total_volume(p) / (box.lx * box.ly * box.lz), phi,
+                         box_phi_tolerance(p.size(), o.polydispersity)));
+      }
     PackingOptions o;
     o.phi = phi;
     o.seed = 3;
@@ -195,19 +203,53 @@ TEST(Packing, CompressExpandOpensEveryGapAndGrowLeavesPairsTouching) {
   }
 }
 
-TEST(Packing, CompressExpandNearJammingExpandsAsFarAsItCan) {
+TEST(Packing, ExpandingProtocolsNearJammingExpandAsFarAsTheyCan) {
   // 0.60 (1 + 0.1) = 0.66 lies beyond jamming: the growth stalls on the way,
   // and the drawn diameters, relaxed at s = 1, still fit without overlap.
   const PackingBox box{7.0, 7.0, 7.0};
-  PackingOptions o;
-  o.phi = 0.60;
-  o.seed = 5;
-  o.expansion = 0.1;
-  const Particles p = grow_packing(box, o);
-  EXPECT_LE(brute_force_max_overlap(p, box), o.overlap_tolerance + 1e-12);
-  // A packing beyond jamming is refused as before.
-  o.phi = 0.68;
-  EXPECT_THROW((void)grow_packing(box, o), SimulationError);
+  for (const auto protocol : {PackingProtocol::inflate_expand, PackingProtocol::compress_expand}) {
+    SCOPED_TRACE(option_name(protocol));
+    PackingOptions o;
+    o.phi = 0.60;
+    o.seed = 5;
+    o.expansion = 0.1;
+    o.protocol = protocol;
+    const Particles p = grow_packing(box, o);
+    EXPECT_LE(brute_force_max_overlap(p, box), o.overlap_tolerance + 1e-12);
+    // A packing beyond jamming is refused as before.
+    o.phi = 0.68;
+    EXPECT_THROW((void)grow_packing(box, o), SimulationError);
+  }
+}
+
+TEST(Packing, InflationThatJamsIsGrownStepByStepInstead) {
+  // At phi (1 + x) = 0.618 the points inflated at once do not relax within
+  // the sweep limit; inflate-expand then grows the same points as
+  // compress-expand does, so the two give the same bytes. Well below jamming
+  // the inflation relaxes and gives another packing.
+  const PackingBox box{10.0, 10.0, 10.0};
+  const auto pack = [&](PackingProtocol protocol, double phi) {
+    PackingOptions o;
+    o.phi = phi;
+    o.seed = 2;
+    o.protocol = protocol;
+    return grow_packing(box, o);
+  };
+  const Particles jammed = pack(PackingProtocol::inflate_expand, 0.60);
+  const Particles grown = pack(PackingProtocol::compress_expand, 0.60);
+  ASSERT_EQ(jammed.size(), grown.size());
+  for (std::size_t i = 0; i < jammed.size(); ++i) {
+    ASSERT_EQ(jammed.position[i].x, grown.position[i].x);
+    ASSERT_EQ(jammed.position[i].y, grown.position[i].y);
+    ASSERT_EQ(jammed.position[i].z, grown.position[i].z);
+  }
+  const Particles inflated = pack(PackingProtocol::inflate_expand, 0.45);
+  const Particles stepwise = pack(PackingProtocol::compress_expand, 0.45);
+  ASSERT_EQ(inflated.size(), stepwise.size());
+  std::size_t moved = 0;
+  for (std::size_t i = 0; i < inflated.size(); ++i)
+    moved += norm(inflated.position[i] - stepwise.position[i]) > 0.1 ? 1 : 0;
+  EXPECT_GT(moved, inflated.size() / 2);
 }
 
 TEST(Packing, DefaultBoxAtPhi060HasNoOverlap) {
@@ -225,9 +267,10 @@ TEST(Packing, CylinderPackingFractionIsTheTargetFrom035To060) {
   for (const double phi : {0.35, 0.40, 0.45, 0.50, 0.55, 0.60}) {
     const Sample& s = default_sample(phi);
     const SampleStats st = sample_stats(s);
-    // The requirement of docs/model.md section 5 (within 0.005). The stratified
-    // seeding keeps the scatter over seeds at ~5e-4; the walls in z do not
-    // bias it, as the cylinder spans the box's full height.
+    // The requirement of docs/model.md section 5 (within 0.005). The seeding
+    // puts the expected number of points inside the cylinder, which keeps the
+    // scatter over seeds at ~7e-4; the walls in z do not bias it, as the
+    // cylinder spans the box's full height.
     EXPECT_TRUE(near(st.packing_fraction, phi, 0.0, 0.005)) << "phi " << phi;
     EXPECT_EQ(s.target_packing_fraction, phi);
     EXPECT_EQ(s.seed, 1u);

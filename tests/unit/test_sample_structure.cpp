@@ -64,7 +64,7 @@ void expect_structure_is_the_brute_force_count(const Sample& s) {
 }
 
 TEST(SampleStructure, NumbersAreTheBruteForceCount) {
-  for (const char* protocol : {"compress-expand", "grow"}) {
+  for (const char* protocol : {"inflate-expand", "compress-expand", "grow"}) {
     for (const char* phi : {"0.40", "0.58"}) {
       SCOPED_TRACE(::testing::Message() << protocol << ", phi " << phi);
       const Config c =

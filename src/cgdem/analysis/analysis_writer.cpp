@@ -331,6 +331,7 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
                {"mean_bonds_per_particle", st.mean_bonds_per_particle}};
     if (st.has_contacts) {
       sj["protocol"] = st.protocol;
+      if (!st.seeding.empty()) sj["seeding"] = st.seeding;
       sj["contact_gap"] = st.contact_gap;
       sj["bonds_in_contact_fraction"] = st.bonds_in_contact_fraction;
       sj["contacts_per_particle"] = st.contacts_per_particle;

@@ -61,6 +61,7 @@ struct SampleStructure {
   double mean_bonds_per_particle = 0.0;
   bool has_contacts = false;  ///< the fields below are present (samples of 0.5 and later)
   std::string protocol;       ///< the packing protocol ("" for an imported packing)
+  std::string seeding;        ///< the packing's seeding ("" in samples of older versions)
   double contact_gap = 0.0;   ///< rest gap below which a bond counts as in contact (D)
   double bonds_in_contact_fraction = 0.0;
   double contacts_per_particle = 0.0;

@@ -267,6 +267,7 @@ RunData read_run(const fs::path& dir) {
       st.known = true;
       if (j.contains("bonds_in_contact_fraction")) {
         st.protocol = j.value("protocol", std::string{});
+        st.seeding = j.value("seeding", std::string{});
         st.contact_gap = j.at("contact_gap").get<double>();
         st.bonds_in_contact_fraction = j.at("bonds_in_contact_fraction").get<double>();
         st.contacts_per_particle = j.at("contacts_per_particle").get<double>();

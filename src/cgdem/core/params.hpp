@@ -57,13 +57,25 @@ enum class SelectRule {
 /// How the packing is grown (docs/model.md, "Sample preparation"): the
 /// protocol sets how many pairs start in exact contact, and so the modulus.
 enum class PackingProtocol {
+  /// The random points inflated at once to phi (1 + expansion) and relaxed
+  /// by exact projections, then every diameter scaled back by
+  /// (1 + expansion)^(-1/3): no pair is left in contact, every gap is at
+  /// least ~ expansion / 3 D (the default).
+  inflate_expand,
+  /// As inflate_expand, but the diameters grow step by step from phi = 0.25.
+  compress_expand,
   /// Growth to the target with over-relaxed projections; the final
   /// relaxation leaves many pairs touching (gap below the overlap tolerance).
   grow,
-  /// Growth with exact projections to phi (1 + expansion), then every
-  /// diameter scaled back by (1 + expansion)^(-1/3): no pair is left in
-  /// contact, every gap is at least ~ expansion / 3 D (the default).
-  compress_expand,
+};
+
+/// How the random starting points of a packing are drawn.
+enum class Seeding {
+  /// Independent and uniform in the box (a Poisson pattern of fixed count).
+  uniform,
+  /// A fixed count per cell of about 2 D, uniform inside: fewer close pairs
+  /// at low phi, and the cylinder's packing fraction closer to the box's.
+  stratified,
 };
 
 /// The cylinder of an imported packing (sample.from).
@@ -82,8 +94,9 @@ enum class ImportOverlap {
 struct SampleParams {
   double phi = 0.58;  ///< target packing fraction
   std::uint64_t seed = 1;
-  PackingProtocol protocol = PackingProtocol::compress_expand;
-  double expansion = 0.03;   ///< compress_expand: relative overshoot of phi
+  PackingProtocol protocol = PackingProtocol::inflate_expand;
+  Seeding seeding = Seeding::uniform;
+  double expansion = 0.03;   ///< inflate_expand, compress_expand: relative overshoot of phi
   double radius = 10.5027;   ///< R
   double height = 29.4177;   ///< H
   double bond_cutoff = 0.1;  ///< bond every pair with initial gap below this

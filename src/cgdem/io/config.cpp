@@ -27,7 +27,18 @@ std::string_view option_name(SelectRule r) {
   return r == SelectRule::centre ? "centre" : "entire";
 }
 std::string_view option_name(PackingProtocol r) {
-  return r == PackingProtocol::compress_expand ? "compress-expand" : "grow";
+  switch (r) {
+    case PackingProtocol::inflate_expand:
+      return "inflate-expand";
+    case PackingProtocol::compress_expand:
+      return "compress-expand";
+    case PackingProtocol::grow:
+      break;
+  }
+  return "grow";
+}
+std::string_view option_name(Seeding r) {
+  return r == Seeding::uniform ? "uniform" : "stratified";
 }
 std::string_view option_name(ImportCylinder r) {
   return r == ImportCylinder::infer ? "infer" : "config";
@@ -110,10 +121,22 @@ constexpr double kInf = std::numeric_limits<double>::infinity();
 #define CGDEM_NUMBER(field)                              \
   [](Config& c, const Value& v) { c.field = v.number; }, \
       [](const Config& c) { return num(c.field); }
-// A key that takes the two values of an enum, by their option_name (first: the default's).
-#define CGDEM_CHOICE(field, first, second)                                                         \
-  {option_name(first), option_name(second)},                                                       \
-      [](Config& c, const Value& v) { c.field = v.text == option_name(second) ? second : first; }, \
+// A key that takes the values of an enum, by their option_name (the first: the default's).
+template <class E>
+std::vector<std::string_view> names_of(std::initializer_list<E> values) {
+  std::vector<std::string_view> out;
+  for (E e : values) out.push_back(option_name(e));
+  return out;
+}
+template <class E>
+E choice_of(std::string_view text, std::initializer_list<E> values) {
+  for (E e : values)
+    if (option_name(e) == text) return e;
+  return *values.begin();
+}
+#define CGDEM_CHOICE(field, ...)                                                     \
+  names_of({__VA_ARGS__}),                                                           \
+      [](Config& c, const Value& v) { c.field = choice_of(v.text, {__VA_ARGS__}); }, \
       [](const Config& c) { return toml_string(option_name(c.field)); }
 
 const std::vector<KeySpec>& schema() {
@@ -284,19 +307,32 @@ const std::vector<KeySpec>& schema() {
       {"sample.protocol",
        Kind::choice,
        Dimension::dimensionless,
-       "\"compress-expand\"",
-       "How the packing is grown (docs/model.md, Sample preparation): \"compress-expand\" (exact "
-       "projections to phi (1 + sample.expansion), then every diameter scaled back: no pair left "
-       "in contact; reproduces the published Z and modulus best) or \"grow\" (over-relaxed "
-       "projections to phi itself: about 60 % of the bonds at phi = 0.58 start in contact).",
+       "\"inflate-expand\"",
+       "How the packing is made (docs/model.md, Sample preparation): \"inflate-expand\" (the "
+       "random points inflated at once to phi (1 + sample.expansion) and relaxed by exact "
+       "projections, then every diameter scaled back: no pair left in contact; reproduces the "
+       "published Z and modulus best), \"compress-expand\" (the same, but grown step by step from "
+       "phi = 0.25) or \"grow\" (over-relaxed projections to phi itself: about 60 % of the bonds "
+       "at phi = 0.58 start in contact).",
        {},
-       CGDEM_CHOICE(sample.protocol, PackingProtocol::compress_expand, PackingProtocol::grow)},
+       CGDEM_CHOICE(sample.protocol, PackingProtocol::inflate_expand,
+                    PackingProtocol::compress_expand, PackingProtocol::grow)},
+      {"sample.seeding",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"uniform\"",
+       "How the packing's random starting points are drawn: \"uniform\" (independent, uniform "
+       "in the box) or \"stratified\" (a fixed count per cell of about 2 D: fewer close pairs, "
+       "so a lower Z at low phi; the default of earlier versions).",
+       {},
+       CGDEM_CHOICE(sample.seeding, Seeding::uniform, Seeding::stratified)},
       {"sample.expansion",
        Kind::number,
        Dimension::dimensionless,
        "0.03",
-       "compress-expand: the packing is grown to phi (1 + expansion) and its diameters scaled back "
-       "by (1 + expansion)^(-1/3), which opens every gap by about expansion / 3 bead diameters.",
+       "inflate-expand and compress-expand: the packing is made at phi (1 + expansion) and its "
+       "diameters scaled back by (1 + expansion)^(-1/3), which opens every gap by about "
+       "expansion / 3 bead diameters.",
        {0, 0.2, false, "must lie in [0, 0.2]"},
        {},
        CGDEM_NUMBER(sample.expansion)},

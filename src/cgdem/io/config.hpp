@@ -47,6 +47,7 @@ void validate(const Config& config);
 [[nodiscard]] std::string_view option_name(CapHeightRule r);
 [[nodiscard]] std::string_view option_name(SelectRule r);
 [[nodiscard]] std::string_view option_name(PackingProtocol r);
+[[nodiscard]] std::string_view option_name(Seeding r);
 [[nodiscard]] std::string_view option_name(ImportCylinder r);
 [[nodiscard]] std::string_view option_name(ImportOverlap r);
 [[nodiscard]] std::string_view option_name(EndRule r);

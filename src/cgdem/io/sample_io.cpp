@@ -119,9 +119,10 @@ void write_sample(const std::filesystem::path& dir, const Sample& s, const Confi
   j["mean_diameter"] = st.mean_diameter;
   j["std_diameter"] = st.std_diameter;
   j["max_overlap"] = st.max_overlap;
-  // The packing protocol made the sample; an imported packing has none.
-  j["protocol"] =
-      s.target_packing_fraction > 0.0 ? option_name(config.sample.protocol) : "imported";
+  // The packing protocol and seeding made the sample; an imported packing has none.
+  const bool generated = s.target_packing_fraction > 0.0;
+  j["protocol"] = generated ? option_name(config.sample.protocol) : "imported";
+  j["seeding"] = generated ? option_name(config.sample.seeding) : "imported";
   j["contact_gap"] = SampleStats::kContactGap;
   j["bonds_in_contact"] = st.bonds_in_contact;
   j["bonds_in_contact_fraction"] = st.bonds_in_contact_fraction;

@@ -31,7 +31,7 @@ constexpr double kMinDiameter = 0.1;
 /// enough that the first relaxation is easy, high enough not to waste sweeps.
 constexpr double kStartPhi = 0.25;
 
-/// Target edge of the stratification cells (in D), see seed_positions().
+/// Target edge of the stratification cells (in D), see stratified_positions().
 constexpr double kStrataEdge = 2.0;
 
 /// Verlet skin of the pair list (in D).
@@ -53,7 +53,7 @@ constexpr double kMaxGrowth = 0.05;
 constexpr double kStepOverlap = 0.03;
 constexpr int kStepSweeps = 30;
 constexpr double kGrowthOmega = 1.6;
-/// Exact projections (compress_expand): each relaxed pair ends touching, as
+/// Exact projections (the expanding protocols): each relaxed pair ends touching, as
 /// in Jodrey-Tory; the pairs stay clustered, which raises Z at low phi. A
 /// growth step that needs more than kExactSweeps sweeps (near jamming, where
 /// exact projections converge slowly) goes on over-relaxed.
@@ -67,6 +67,10 @@ constexpr long kFinalSorSweeps = 5000;
 /// every machine; the default box needs ~1,000 and ~300 at phi = 0.60).
 constexpr long kMaxGrowthSweeps = 100'000;
 constexpr long kMaxFinalSweeps = 20'000;
+/// inflate_expand: the most sweeps of the relaxation after the inflation
+/// before it counts as jammed (phi (1 + x) = 0.608 needs ~130; at 0.613 it
+/// does not converge). Beyond, the growth of compress_expand takes over.
+constexpr long kInflateSweeps = 400;
 
 /// A candidate pair of the Verlet list: j's image is at r_j + (sx, sy, 0);
 /// h = (D_i + D_j)/2 is the contact distance at full size.
@@ -272,13 +276,12 @@ double draw_diameter(Rng& rng, double sigma) {
 
 /// Random starting points, stratified: the box is divided into cells of edge
 /// about kStrataEdge; each gets floor(N/M) points and a random choice of
-/// N mod M cells one more, uniformly placed inside. Positions stay as random
-/// as uniform ones at the scale of a bead, but the number of beads in any
-/// large region fluctuates far less than for Poisson points, so the packing
-/// fraction of the cylinder cut from the box is the box's to within ~1e-3 at
-/// every phi (unstratified, it scatters by ~0.003 at phi = 0.35). The points
-/// are then shuffled so that the creation order (ids) carries no position.
-std::vector<Vec3> seed_positions(Rng& rng, const PackingBox& box, std::size_t n) {
+/// N mod M cells one more, uniformly placed inside. The number of beads in
+/// any large region fluctuates far less than for independent points, but a
+/// cell of m points holds only (m - 1)/m of their close pairs: about a fifth
+/// fewer at phi = 0.35 (m ~ 5), which lowers Z there by ~6 %. The points are
+/// then shuffled so that the creation order (ids) carries no position.
+std::vector<Vec3> stratified_positions(Rng& rng, const PackingBox& box, std::size_t n) {
   const auto cells_along = [](double l) {
     return std::max(1, static_cast<int>(std::lround(l / kStrataEdge)));
   };
@@ -319,6 +322,49 @@ std::vector<Vec3> seed_positions(Rng& rng, const PackingBox& box, std::size_t n)
   return pos;
 }
 
+/// Independent random starting points, uniform in the box. With a positive
+/// `radius`, the points inside the cylinder of that radius about the box's
+/// axis are exactly their expected number (the rest uniform outside it), so
+/// that the cylinder cut from the packing holds the box's packing fraction;
+/// the points are then shuffled so that the creation order (ids) carries no
+/// position.
+std::vector<Vec3> uniform_positions(Rng& rng, const PackingBox& box, std::size_t n, double radius) {
+  const double disc = std::numbers::pi * radius * radius;
+  const bool split = radius > 0.0 && disc < box.lx * box.ly;
+  const auto inside_count = split ? static_cast<std::size_t>(std::llround(static_cast<double>(n) *
+                                                                          disc / (box.lx * box.ly)))
+                                  : n;
+  std::vector<Vec3> pos(n);
+  for (std::size_t k = 0; k < n; ++k) {
+    const bool inside = k < inside_count;
+    Vec3& p = pos[k];
+    do {
+      p.x = box.lx * (rng.uniform() - 0.5);
+      p.y = box.ly * (rng.uniform() - 0.5);
+    } while (split && (p.x * p.x + p.y * p.y < radius * radius) != inside);
+    p.z = box.lz * rng.uniform();
+  }
+  if (split) {
+    for (std::size_t k = n; k > 1; --k) {
+      const auto pick = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));
+      std::swap(pos[k - 1], pos[std::min(pick, k - 1)]);
+    }
+  }
+  return pos;
+}
+
+/// The packing at the drawn diameters, wrapped into the box (for the
+/// expanding protocols a uniform shrink from s_end, which only opens gaps).
+Particles finish(Growth& g) {
+  Particles out;
+  for (std::size_t i = 0; i < g.r.size(); ++i) {
+    Vec3 p = g.r[i];
+    g.wrap(p);
+    out.add(static_cast<std::uint32_t>(i), p, g.d[i]);
+  }
+  return out;
+}
+
 }  // namespace
 
 Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
@@ -335,7 +381,8 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   if (!(options.polydispersity >= 0.0 && options.polydispersity <= 0.3)) {
     throw ConfigError("packing: the polydispersity must lie in [0, 0.3]");
   }
-  const bool expand = options.protocol == PackingProtocol::compress_expand;
+  const bool inflate = options.protocol == PackingProtocol::inflate_expand;
+  const bool expand = inflate || options.protocol == PackingProtocol::compress_expand;
   if (expand && !(options.expansion >= 0.0 && options.expansion <= 0.2)) {
     throw ConfigError("packing: the expansion must lie in [0, 0.2]");
   }
@@ -355,7 +402,9 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   if (box.lz < 1.5 * g.d_max || box.lx < 3.0 * g.d_max || box.ly < 3.0 * g.d_max) {
     throw ConfigError("packing: the box must be at least 3 D wide and 1.5 D high");
   }
-  g.r = seed_positions(rng, box, n);
+  g.r = options.seeding == Seeding::uniform
+            ? uniform_positions(rng, box, n, options.cylinder_radius)
+            : stratified_positions(rng, box, n);
 
   double volume = 0.0;
   for (double dia : g.d) volume += std::numbers::pi / 6.0 * dia * dia * dia;
@@ -364,7 +413,7 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
 
   // The growth ends at s_end: the drawn size, or beyond it by the expansion.
   const double s_end = expand ? std::cbrt(1.0 + options.expansion) : 1.0;
-  g.s = std::min(s_end, std::cbrt(kStartPhi / phi_full));
+  g.s = inflate ? s_end : std::min(s_end, std::cbrt(kStartPhi / phi_full));
   g.build();
 
   double last_report = 0.0;
@@ -383,15 +432,30 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
         expand ? " or a smaller sample.expansion" : ""));
   };
 
-  // Growth: grow all diameters by the factor (1 + growth), then relax by
-  // over-relaxed sweeps until the overlaps are below kStepOverlap (at most
-  // kStepSweeps). The step adapts: it grows while a sweep or two suffice and
-  // shrinks when relaxation takes many, which slows the growth down as the
-  // packing nears the target (or jamming).
-  double growth = kFirstGrowth;
+  // Relaxation at the current size until the largest overlap is within the
+  // tolerance (checked over all pairs, not only as met during a sweep), in at
+  // most max_sweeps sweeps. Strong over-relaxation converges fastest; should
+  // it ever cycle, plain projection (omega = 1) takes over.
+  const double tol = options.overlap_tolerance;
   bool backwards = false;
   double max_overlap = 0.0;
-  for (;;) {
+  const auto relax = [&](long max_sweeps) {
+    for (long k = 0; k < max_sweeps; ++k) {
+      max_overlap = g.sweep(k < kFinalSorSweeps ? kFinalOmega : 1.0, backwards);
+      backwards = !backwards;
+      if (max_overlap <= tol) {
+        max_overlap = g.max_overlap();
+        if (max_overlap <= tol) return true;
+      }
+      report(max_overlap, false);
+    }
+    return false;
+  };
+
+  // One growth step's relaxation: sweeps until the overlaps are below
+  // kStepOverlap (at most kStepSweeps); the expanding protocols start each
+  // with exact projections. Returns the sweeps it took.
+  const auto relax_step = [&] {
     int k = 0;
     do {
       max_overlap = g.sweep(expand && k < kExactSweeps ? kExactOmega : kGrowthOmega, backwards);
@@ -399,6 +463,32 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
       ++k;
     } while (max_overlap > kStepOverlap && k < kStepSweeps);
     report(max_overlap, false);
+    return k;
+  };
+
+  // inflate_expand: the points were inflated at once to s_end; relax them
+  // there. Should that jam, the same points are grown step by step from
+  // kStartPhi instead, as by compress_expand.
+  if (inflate) {
+    const std::vector<Vec3> points = g.r;
+    relax_step();
+    if (relax(kInflateSweeps)) {
+      g.s = 1.0;
+      report(g.max_overlap(), true);
+      return finish(g);
+    }
+    g.r = points;
+    g.s = std::min(s_end, std::cbrt(kStartPhi / phi_full));
+    g.build();
+  }
+
+  // Growth: grow all diameters by the factor (1 + growth), then relax. The
+  // step adapts: it grows while a sweep or two suffice and shrinks when
+  // relaxation takes many, which slows the growth down as the packing nears
+  // the target (or jamming).
+  double growth = kFirstGrowth;
+  for (;;) {
+    const int k = relax_step();
     if (g.s >= s_end) break;
     if (k <= 2)
       growth = std::min(growth * 1.5, kMaxGrowth);
@@ -407,8 +497,8 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
     else if (k > 8)
       growth *= 0.8;
     if (g.sweeps > kMaxGrowthSweeps || growth < kMinGrowth) {
-      // Jammed. Beyond the drawn size (compress_expand) the expansion simply
-      // starts from here: relaxed at s = 1, the drawn diameters fit.
+      // Jammed. Beyond the drawn size the expansion simply starts from here:
+      // relaxed at s = 1, the drawn diameters fit.
       if (expand && g.s > 1.0) {
         g.s = 1.0;
         break;
@@ -418,41 +508,16 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
     g.s = std::min(s_end, g.s * (1.0 + growth));
   }
 
-  // Final relaxation at the final size, until the largest overlap is within the
-  // tolerance (checked over all pairs, not only as met during a sweep).
-  // Strong over-relaxation converges fastest; should it ever cycle, plain
-  // projection (omega = 1) takes over.
-  const double tol = options.overlap_tolerance;
-  for (long k = 0;; ++k) {
-    max_overlap = g.sweep(k < kFinalSorSweeps ? kFinalOmega : 1.0, backwards);
-    backwards = !backwards;
-    if (max_overlap <= tol) {
-      max_overlap = g.max_overlap();
-      if (max_overlap <= tol) break;
-    }
-    report(max_overlap, false);
-    if (k >= kMaxFinalSweeps) {
-      if (expand && g.s > 1.0) {  // as for a jammed growth: relax at s = 1 instead
-        g.s = 1.0;
-        k = -1;
-        continue;
-      }
-      give_up(max_overlap);
-    }
+  // Final relaxation at the final size; jammed beyond the drawn size, at s = 1.
+  if (!relax(kMaxFinalSweeps + 1)) {
+    if (!(expand && g.s > 1.0)) give_up(max_overlap);
+    g.s = 1.0;
+    if (!relax(kMaxFinalSweeps + 1)) give_up(max_overlap);
   }
   // The final state, at the drawn size.
   g.s = 1.0;
   report(g.max_overlap(), true);
-
-  // The drawn diameters (for compress_expand a uniform shrink from s_end,
-  // which only opens gaps).
-  Particles out;
-  for (std::size_t i = 0; i < n; ++i) {
-    Vec3 p = g.r[i];
-    g.wrap(p);
-    out.add(static_cast<std::uint32_t>(i), p, g.d[i]);
-  }
-  return out;
+  return finish(g);
 }
 
 }  // namespace cgdem

@@ -31,8 +31,13 @@ struct PackingProgress {
 
 struct PackingOptions {
   double phi = 0.58;  ///< target packing fraction of the box
-  PackingProtocol protocol = PackingProtocol::compress_expand;
-  double expansion = 0.03;       ///< compress_expand: relative overshoot of phi
+  PackingProtocol protocol = PackingProtocol::inflate_expand;
+  Seeding seeding = Seeding::uniform;
+  /// uniform seeding: when positive, the points inside the cylinder of this
+  /// radius about the box's axis are exactly their expected number (the
+  /// sample's cylinder then holds the target phi to ~1e-3).
+  double cylinder_radius = 0.0;
+  double expansion = 0.03;       ///< the expanding protocols: relative overshoot of phi
   double polydispersity = 0.01;  ///< std/mean of the Gaussian diameters
   std::uint64_t seed = 1;
   double overlap_tolerance = 1e-4;  ///< largest overlap left at the end (D)
@@ -44,28 +49,31 @@ struct PackingOptions {
 /// relative std `polydispersity` (expected volume (pi/6)(1 + 3 s^2) each).
 [[nodiscard]] std::size_t particles_for(const PackingBox& box, double phi, double polydispersity);
 
-/// Grows a random, isotropic, overlap-free packing of particles_for() beads
-/// (docs/model.md, "Sample preparation"; a Clarke-Wiley / Jodrey-Tory growth):
+/// Makes a random, isotropic, overlap-free packing of particles_for() beads
+/// (docs/model.md, "Sample preparation"; a Clarke-Wiley / Jodrey-Tory scheme):
 ///  1. diameters D_i ~ Gaussian(1, polydispersity), redrawn beyond 5 sigma
-///     (and below 0.1), then random centres, stratified over cells of ~2 D
-///     (a fixed count per cell, uniform inside) so that the packing fraction
-///     of any large sub-volume, e.g. the cylinder, matches the box's;
-///  2. all diameters scaled by s (from the s giving phi = 0.25) grow step by
-///     step, s <- s (1 + g), each step followed by Gauss-Seidel sweeps of
-///     pairwise projections (each overlapping pair pushed apart along its line
-///     of centres, over-relaxed) and the wall constraint
-///     D_i/2 <= z_i <= lz - D_i/2; g adapts to the sweeps a step needs, so the
-///     growth slows down as the packing approaches the target;
+///     (and below 0.1), then random centres: uniform (`Seeding::uniform`,
+///     with exactly the expected count inside options.cylinder_radius) or a
+///     fixed count per cell of ~2 D (`Seeding::stratified`);
+///  2. all diameters scaled by s are given their size by Gauss-Seidel sweeps
+///     of pairwise projections (each overlapping pair pushed apart along its
+///     line of centres) and the wall constraint D_i/2 <= z_i <= lz - D_i/2:
+///     `inflate_expand` sets s = s_end at once and relaxes there (exact
+///     projections first); should that not converge within a fixed number of
+///     sweeps (jammed), the same points are grown as by compress_expand.
+///     `compress_expand` and `grow` grow s step by step from the s giving
+///     phi = 0.25, s <- s (1 + g), each step followed by sweeps; g adapts to
+///     the sweeps a step needs, so the growth slows down near the target;
 ///  3. at the final size, sweeps until the largest overlap (over all pairs,
 ///     minimum image in x and y) is at most options.overlap_tolerance.
-/// `grow` stops the growth at the drawn diameters (s = 1) and over-relaxes
-/// the projections (factor 1.6); `compress_expand` projects exactly (factor 1)
-/// and grows on to s = (1 + expansion)^(1/3), then returns the drawn
-/// diameters, which opens every gap by (s - 1) (D_i + D_j)/2.
+/// `grow` stops at the drawn diameters (s = 1) and over-relaxes the
+/// projections (factor 1.6); the expanding protocols project exactly (factor
+/// 1) at first and end at s_end = (1 + expansion)^(1/3), then return the
+/// drawn diameters, which opens every gap by (s_end - 1) (D_i + D_j)/2.
 /// Positions are returned wrapped into the box, ids 0..N-1 in creation order.
 /// Single-threaded and deterministic: the same options give the same bytes
 /// (progress reports, timed by the clock, change nothing). Reaches phi = 0.62
-/// on the default box (0.60 in ~1-2 s). Throws ConfigError for a bad box or
+/// on the default box (0.60 in ~1-10 s). Throws ConfigError for a bad box or
 /// options and SimulationError if the target cannot be reached (jammed).
 [[nodiscard]] Particles grow_packing(const PackingBox& box, const PackingOptions& options);
 

@@ -51,6 +51,8 @@ Sample prepare_sample(const Config& config,
     options.polydispersity = config.material.polydispersity;
     options.seed = sp.seed;
     options.protocol = sp.protocol;
+    options.seeding = sp.seeding;
+    options.cylinder_radius = sp.radius;
     options.expansion = sp.expansion;
     options.overlap_tolerance = sp.overlap_tolerance;
     options.progress = progress;
