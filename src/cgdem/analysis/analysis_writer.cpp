@@ -49,6 +49,180 @@ double stress_at(const AnalysisReport& a, double e) {
   return a.stress_mpa[k - 1] + t * (a.stress_mpa[k] - a.stress_mpa[k - 1]);
 }
 
+/// The stress-strain curve and the fitted line.
+Table stress_table(const RunData& run, const AnalysisReport& a) {
+  Table t = preamble(run, "stress-strain curve and the fitted line (docs/model.md 7.1)");
+  t.about.push_back(
+      fmt::format("fit: E = {:.6g} (scaled) = {:.6g} MPa over strain [{:.6g}, {:.6g}]",
+                  a.fit.modulus, a.modulus_mpa, a.fit.strain_lo, a.fit.strain_hi));
+  t += "strain,stress,stress_mpa,fit_mpa\n";
+  for (std::size_t k = 0; k < a.strain.size(); ++k) {
+    const bool in = a.fit.ok && k >= a.fit.first && k <= a.fit.last;
+    const double fit =
+        in ? (a.fit.modulus * a.strain[k] + a.fit.intercept) * run.mpa_per_stress : std::nan("");
+    t += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", a.strain[k], a.stress[k], a.stress_mpa[k],
+                     fit);
+  }
+  return t;
+}
+
+/// Bonds broken per strain step.
+Table activity_table(const RunData& run, const AnalysisReport& a, const AnalyzeOptions& o) {
+  Table t = preamble(run, fmt::format("microcrack activity: bonds broken per strain step of {:g} "
+                                      "(docs/model.md 7.2)",
+                                      o.activity_step));
+  t += "strain_lo,strain_hi,strain_mid,breaks,breaks_per_strain,stress_mpa\n";
+  for (const ActivityBin& b : a.activity) {
+    const double mid = 0.5 * (b.strain_lo + b.strain_hi);
+    t += fmt::format("{:.10g},{:.10g},{:.10g},{},{:.10g},{:.10g}\n", b.strain_lo, b.strain_hi, mid,
+                     b.breaks, static_cast<double>(b.breaks) / (b.strain_hi - b.strain_lo),
+                     stress_at(a, mid));
+  }
+  return t;
+}
+
+/// The configuration entropy of the breaks per strain window.
+Table entropy_table(const RunData& run, const AnalysisReport& a, const AnalyzeOptions& o) {
+  const auto& g = o.entropy.grid;
+  Table t =
+      preamble(run, fmt::format("configuration entropy S = -(1/S_0) sum q ln q of the breaks, "
+                                "{} x {} x {} cells, {} windows, {} frame (docs/model.md 7.3)",
+                                g.nx, g.ny, g.nz, o.entropy.windows,
+                                o.entropy.frame == EntropyFrame::affine ? "affine" : "fixed"));
+  t += "window,strain_lo,strain_hi,strain_mid,n_breaks,occupied_cells,sum,s0,entropy,stress_mpa\n";
+  for (std::size_t w = 0; w < a.entropy.size(); ++w) {
+    const EntropyWindow& x = a.entropy[w];
+    const double mid = 0.5 * (x.strain_lo + x.strain_hi);
+    t += fmt::format("{},{:.10g},{:.10g},{:.10g},{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", w,
+                     x.strain_lo, x.strain_hi, mid, x.n_breaks, x.occupied_cells, x.sum, x.s0,
+                     x.entropy, stress_at(a, mid));
+  }
+  return t;
+}
+
+/// The tables with one block of rows per snapshot: local packing fractions
+/// (values, distribution, medians), layer profiles and the cross-section.
+struct SnapshotTables {
+  Table phi, ccdf, median, profiles, section;
+
+  SnapshotTables(const RunData& run, const AnalysisReport& a, const AnalyzeOptions& o)
+      : phi(preamble(run,
+                     "Voronoi (radical) local packing fraction phi_l = (pi/6) D^3 / V_cell of "
+                     "the interior beads (docs/model.md 7.4)")),
+        ccdf(preamble(run,
+                      "complementary cumulative distribution F(phi_l) = fraction of interior "
+                      "beads with phi_local >= phi")),
+        median(preamble(run,
+                        "median local packing fraction per snapshot; n_* count the beads left out "
+                        "(clamped, cell on the free surface, cell touching a clamped bead, no "
+                        "cell)")) {
+    const std::string frame = fmt::format(
+        "u_z^uniform of H = {:g}, rigid end layers c = {:g} "
+        "(compression_frame.hpp)",
+        a.frame.height, a.frame.clamp);
+    profiles = preamble(run,
+                        "layers of initial height z0: mean Z (intact bonds), its change since "
+                        "the reference snapshot, u_z and u_z - u_z^uniform(z0) (docs/model.md "
+                        "7.5); " +
+                            frame);
+    section = preamble(run, fmt::format("cross-sections: beads with |y| <= {:g} (docs/model.md "
+                                        "7.9); d_bonds = Z_i - Z_i(reference), uz_residual = z - "
+                                        "z0 - u_z^uniform(z0); {}",
+                                        o.slab_half_width, frame));
+    phi += "snapshot,strain,id,phi_local\n";
+    ccdf += "snapshot,strain,phi,ccdf\n";
+    median +=
+        "snapshot,strain,n_particles,n_interior,n_clamped,n_surface,n_next_to_clamped,n_failed,"
+        "median,mean,"
+        "q25,q75\n";
+    profiles +=
+        "snapshot,strain,bin,z0_lo,z0_hi,z0_over_h_mid,n,mean_z,mean_dz,mean_uz,mean_uz_residual\n";
+    section += "snapshot,strain,id,x,y,z,x0,z0,diameter,family,bonds,d_bonds,uz_residual\n";
+    for (const SnapshotAnalysis& s : a.snapshots) add(s, run.cylinder.height);
+  }
+
+  void add(const SnapshotAnalysis& s, double height) {
+    const int k = s.entry.index;
+    const double e = s.entry.strain;
+    for (std::size_t i = 0; i < s.packing.id.size(); ++i) {
+      phi += fmt::format("{},{:.10g},{},{:.8g}\n", k, e, s.packing.id[i], s.packing.phi[i]);
+    }
+    for (std::size_t i = 0; i < s.phi.value.size(); ++i) {
+      ccdf += fmt::format("{},{:.10g},{:.8g},{:.8g}\n", k, e, s.phi.value[i], s.phi.ccdf[i]);
+    }
+    const LocalPacking& p = s.packing;
+    median +=
+        fmt::format("{},{:.10g},{},{},{},{},{},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", k, e,
+                    p.n_particles, p.phi.size(), p.n_clamped, p.n_surface, p.n_next_to_clamped,
+                    p.n_failed, s.phi.median, s.phi.mean, s.phi.q25, s.phi.q75);
+    for (std::size_t b = 0; b < s.profile.bins.size(); ++b) {
+      const ProfileBin& x = s.profile.bins[b];
+      profiles += fmt::format("{},{:.10g},{},{:.8g},{:.8g},{:.8g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n",
+                              k, e, b, x.z0_lo, x.z0_hi, 0.5 * (x.z0_lo + x.z0_hi) / height, x.n,
+                              x.mean_z, x.mean_dz, x.mean_uz, x.mean_uz_residual);
+    }
+    for (const SectionBead& b : s.section) {
+      section += fmt::format(
+          "{},{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{},{},{},{:.8g}\n", k, e, b.id,
+          b.x, b.y, b.z, b.x0, b.z0, b.diameter, b.family, b.bonds, b.d_bonds, b.uz_residual);
+    }
+  }
+};
+
+/// Mean Z against strain and initial height.
+Table z_map_table(const RunData& run, const AnalysisReport& a) {
+  Table t = preamble(run,
+                     "mean coordination number Z against strain and initial height, from the "
+                     "reference snapshot and the break log (docs/model.md 7.5)");
+  t += "strain,bin,z0_lo,z0_hi,z0_over_h_mid,mean_z\n";
+  const std::size_t nb = a.z_map.z0_edges.size() - 1;
+  const double H = run.cylinder.height;
+  for (std::size_t l = 0; l < a.z_map.strains.size(); ++l) {
+    for (std::size_t b = 0; b < nb; ++b) {
+      t += fmt::format("{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", a.z_map.strains[l], b,
+                       a.z_map.z0_edges[b], a.z_map.z0_edges[b + 1],
+                       0.5 * (a.z_map.z0_edges[b] + a.z_map.z0_edges[b + 1]) / H,
+                       a.z_map.mean_z[l * nb + b]);
+    }
+  }
+  return t;
+}
+
+/// The pair correlation of the breaks over (delta, theta).
+Table correlation_table(const RunData& run, const AnalysisReport& a) {
+  const CorrelationMap& m = a.correlation;
+  Table t =
+      preamble(run, fmt::format("pair correlation of the breaks over (delta, theta): {} pairs of "
+                                "{} breaks; density per D per rad; reference = expected count "
+                                "for as many uniform random points in a cylinder R = {:.6g}, "
+                                "H = {:.6g} (docs/model.md 7.6)",
+                                m.n_pairs, m.n_points, m.cylinder.radius, m.cylinder.height));
+  t += "delta_lo,delta_hi,theta_lo,theta_hi,count,density,reference,normalised\n";
+  for (std::size_t i = 0; i < m.n_delta; ++i) {
+    for (std::size_t j = 0; j < m.n_theta; ++j) {
+      const std::size_t b = i * m.n_theta + j;
+      const auto di = static_cast<double>(i), dj = static_cast<double>(j);
+      t += fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.10g},{:.8g},{:.8g},{:.8g}\n", di * m.d_delta,
+                       (di + 1) * m.d_delta, dj * m.d_theta, (dj + 1) * m.d_theta, m.count[b],
+                       m.density[b], m.reference[b], m.normalised[b]);
+    }
+  }
+  return t;
+}
+
+/// The angular signature of the correlation, folded to [0, pi/2].
+Table signature_table(const RunData& run, const AnalysisReport& a) {
+  Table s = preamble(run, fmt::format("angular signature: g(theta) / g_all over {:g} <= delta <= "
+                                      "{:g}, folded to [0, pi/2]",
+                                      a.signature.delta_lo, a.signature.delta_hi));
+  s += "theta,theta_deg,g\n";
+  for (std::size_t k = 0; k < a.signature.theta.size(); ++k) {
+    s += fmt::format("{:.8g},{:.8g},{:.8g}\n", a.signature.theta[k],
+                     a.signature.theta[k] * 180 / std::numbers::pi, a.signature.g[k]);
+  }
+  return s;
+}
+
 }  // namespace
 
 std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& run,
@@ -60,166 +234,21 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
     write_csv_meta(out / name, t.about);
     files.push_back(name);
   };
-  if (a.has_stress) {
-    Table t = preamble(run, "stress-strain curve and the fitted line (docs/model.md 7.1)");
-    t.about.push_back(
-        fmt::format("fit: E = {:.6g} (scaled) = {:.6g} MPa over strain [{:.6g}, {:.6g}]",
-                    a.fit.modulus, a.modulus_mpa, a.fit.strain_lo, a.fit.strain_hi));
-    t += "strain,stress,stress_mpa,fit_mpa\n";
-    for (std::size_t k = 0; k < a.strain.size(); ++k) {
-      const bool in = a.fit.ok && k >= a.fit.first && k <= a.fit.last;
-      const double fit =
-          in ? (a.fit.modulus * a.strain[k] + a.fit.intercept) * run.mpa_per_stress : std::nan("");
-      t += fmt::format("{:.10g},{:.10g},{:.10g},{:.10g}\n", a.strain[k], a.stress[k],
-                       a.stress_mpa[k], fit);
-    }
-    emit("stress_strain.csv", t);
-  }
-  {
-    Table t = preamble(run, fmt::format("microcrack activity: bonds broken per strain step of {:g} "
-                                        "(docs/model.md 7.2)",
-                                        o.activity_step));
-    t += "strain_lo,strain_hi,strain_mid,breaks,breaks_per_strain,stress_mpa\n";
-    for (const ActivityBin& b : a.activity) {
-      const double mid = 0.5 * (b.strain_lo + b.strain_hi);
-      t += fmt::format("{:.10g},{:.10g},{:.10g},{},{:.10g},{:.10g}\n", b.strain_lo, b.strain_hi,
-                       mid, b.breaks, static_cast<double>(b.breaks) / (b.strain_hi - b.strain_lo),
-                       stress_at(a, mid));
-    }
-    emit("activity.csv", t);
-  }
-  if (!a.entropy.empty()) {
-    const auto& g = o.entropy.grid;
-    Table t =
-        preamble(run, fmt::format("configuration entropy S = -(1/S_0) sum q ln q of the breaks, "
-                                  "{} x {} x {} cells, {} windows, {} frame (docs/model.md 7.3)",
-                                  g.nx, g.ny, g.nz, o.entropy.windows,
-                                  o.entropy.frame == EntropyFrame::affine ? "affine" : "fixed"));
-    t +=
-        "window,strain_lo,strain_hi,strain_mid,n_breaks,occupied_cells,sum,s0,entropy,stress_mpa\n";
-    for (std::size_t w = 0; w < a.entropy.size(); ++w) {
-      const EntropyWindow& x = a.entropy[w];
-      const double mid = 0.5 * (x.strain_lo + x.strain_hi);
-      t += fmt::format("{},{:.10g},{:.10g},{:.10g},{},{},{:.10g},{:.10g},{:.10g},{:.10g}\n", w,
-                       x.strain_lo, x.strain_hi, mid, x.n_breaks, x.occupied_cells, x.sum, x.s0,
-                       x.entropy, stress_at(a, mid));
-    }
-    emit("entropy.csv", t);
-  }
+  if (a.has_stress) emit("stress_strain.csv", stress_table(run, a));
+  emit("activity.csv", activity_table(run, a, o));
+  if (!a.entropy.empty()) emit("entropy.csv", entropy_table(run, a, o));
   if (!a.snapshots.empty()) {
-    Table phi = preamble(run,
-                         "Voronoi (radical) local packing fraction phi_l = (pi/6) D^3 / V_cell of "
-                         "the interior beads (docs/model.md 7.4)");
-    phi += "snapshot,strain,id,phi_local\n";
-    Table ccdf = preamble(run,
-                          "complementary cumulative distribution F(phi_l) = fraction of interior "
-                          "beads with phi_local >= phi");
-    ccdf += "snapshot,strain,phi,ccdf\n";
-    Table med =
-        preamble(run,
-                 "median local packing fraction per snapshot; n_* count the beads left out "
-                 "(clamped, cell on the free surface, cell touching a clamped bead, no cell)");
-    med +=
-        "snapshot,strain,n_particles,n_interior,n_clamped,n_surface,n_next_to_clamped,n_failed,"
-        "median,mean,"
-        "q25,q75\n";
-    const std::string frame = fmt::format(
-        "u_z^uniform of H = {:g}, rigid end layers c = {:g} "
-        "(compression_frame.hpp)",
-        a.frame.height, a.frame.clamp);
-    Table prof =
-        preamble(run,
-                 "layers of initial height z0: mean Z (intact bonds), its change since "
-                 "the reference snapshot, u_z and u_z - u_z^uniform(z0) (docs/model.md 7.5); " +
-                     frame);
-    prof +=
-        "snapshot,strain,bin,z0_lo,z0_hi,z0_over_h_mid,n,mean_z,mean_dz,mean_uz,mean_uz_residual\n";
-    Table sec =
-        preamble(run, fmt::format("cross-sections: beads with |y| <= {:g} (docs/model.md 7.9); "
-                                  "d_bonds = Z_i - Z_i(reference), uz_residual = z - z0 - "
-                                  "u_z^uniform(z0); {}",
-                                  o.slab_half_width, frame));
-    sec += "snapshot,strain,id,x,y,z,x0,z0,diameter,family,bonds,d_bonds,uz_residual\n";
-    const double H = run.cylinder.height;
-    for (const SnapshotAnalysis& s : a.snapshots) {
-      const int k = s.entry.index;
-      const double e = s.entry.strain;
-      for (std::size_t i = 0; i < s.packing.id.size(); ++i) {
-        phi += fmt::format("{},{:.10g},{},{:.8g}\n", k, e, s.packing.id[i], s.packing.phi[i]);
-      }
-      for (std::size_t i = 0; i < s.phi.value.size(); ++i) {
-        ccdf += fmt::format("{},{:.10g},{:.8g},{:.8g}\n", k, e, s.phi.value[i], s.phi.ccdf[i]);
-      }
-      const LocalPacking& p = s.packing;
-      med += fmt::format("{},{:.10g},{},{},{},{},{},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", k, e,
-                         p.n_particles, p.phi.size(), p.n_clamped, p.n_surface, p.n_next_to_clamped,
-                         p.n_failed, s.phi.median, s.phi.mean, s.phi.q25, s.phi.q75);
-      for (std::size_t b = 0; b < s.profile.bins.size(); ++b) {
-        const ProfileBin& x = s.profile.bins[b];
-        prof += fmt::format("{},{:.10g},{},{:.8g},{:.8g},{:.8g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n",
-                            k, e, b, x.z0_lo, x.z0_hi, 0.5 * (x.z0_lo + x.z0_hi) / H, x.n, x.mean_z,
-                            x.mean_dz, x.mean_uz, x.mean_uz_residual);
-      }
-      for (const SectionBead& b : s.section) {
-        sec += fmt::format(
-            "{},{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{:.8g},{},{},{},{:.8g}\n", k, e, b.id,
-            b.x, b.y, b.z, b.x0, b.z0, b.diameter, b.family, b.bonds, b.d_bonds, b.uz_residual);
-      }
-    }
-    emit("local_phi.csv", phi);
-    emit("local_phi_ccdf.csv", ccdf);
-    emit("local_phi_median.csv", med);
-    emit("profiles.csv", prof);
-    emit("cross_section.csv", sec);
+    const SnapshotTables t(run, a, o);
+    emit("local_phi.csv", t.phi);
+    emit("local_phi_ccdf.csv", t.ccdf);
+    emit("local_phi_median.csv", t.median);
+    emit("profiles.csv", t.profiles);
+    emit("cross_section.csv", t.section);
   }
-  if (a.has_z_map) {
-    Table t = preamble(run,
-                       "mean coordination number Z against strain and initial height, from the "
-                       "reference snapshot and the break log (docs/model.md 7.5)");
-    t += "strain,bin,z0_lo,z0_hi,z0_over_h_mid,mean_z\n";
-    const std::size_t nb = a.z_map.z0_edges.size() - 1;
-    const double H = run.cylinder.height;
-    for (std::size_t l = 0; l < a.z_map.strains.size(); ++l) {
-      for (std::size_t b = 0; b < nb; ++b) {
-        t += fmt::format("{:.10g},{},{:.8g},{:.8g},{:.8g},{:.8g}\n", a.z_map.strains[l], b,
-                         a.z_map.z0_edges[b], a.z_map.z0_edges[b + 1],
-                         0.5 * (a.z_map.z0_edges[b] + a.z_map.z0_edges[b + 1]) / H,
-                         a.z_map.mean_z[l * nb + b]);
-      }
-    }
-    emit("z_map.csv", t);
-  }
+  if (a.has_z_map) emit("z_map.csv", z_map_table(run, a));
   if (a.has_correlation) {
-    const CorrelationMap& m = a.correlation;
-    Table t =
-        preamble(run, fmt::format("pair correlation of the breaks over (delta, theta): {} pairs of "
-                                  "{} breaks; density per D per rad; reference = expected count "
-                                  "for as many uniform random points in a cylinder R = {:.6g}, "
-                                  "H = {:.6g} (docs/model.md 7.6)",
-                                  m.n_pairs, m.n_points, m.cylinder.radius, m.cylinder.height));
-    t += "delta_lo,delta_hi,theta_lo,theta_hi,count,density,reference,normalised\n";
-    for (std::size_t i = 0; i < m.n_delta; ++i) {
-      for (std::size_t j = 0; j < m.n_theta; ++j) {
-        const std::size_t b = i * m.n_theta + j;
-        const auto di = static_cast<double>(i), dj = static_cast<double>(j);
-        t += fmt::format("{:.8g},{:.8g},{:.8g},{:.8g},{:.10g},{:.8g},{:.8g},{:.8g}\n",
-                         di * m.d_delta, (di + 1) * m.d_delta, dj * m.d_theta, (dj + 1) * m.d_theta,
-                         m.count[b], m.density[b], m.reference[b], m.normalised[b]);
-      }
-    }
-    emit("correlation.csv", t);
-    if (a.signature.ok) {
-      Table s = preamble(
-          run, fmt::format("angular signature: g(theta) / g_all over {:g} <= delta <= {:g}, "
-                           "folded to [0, pi/2]",
-                           a.signature.delta_lo, a.signature.delta_hi));
-      s += "theta,theta_deg,g\n";
-      for (std::size_t k = 0; k < a.signature.theta.size(); ++k) {
-        s += fmt::format("{:.8g},{:.8g},{:.8g}\n", a.signature.theta[k],
-                         a.signature.theta[k] * 180 / std::numbers::pi, a.signature.g[k]);
-      }
-      emit("correlation_angle.csv", s);
-    }
+    emit("correlation.csv", correlation_table(run, a));
+    if (a.signature.ok) emit("correlation_angle.csv", signature_table(run, a));
   }
   return files;
 }
