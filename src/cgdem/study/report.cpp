@@ -258,16 +258,14 @@ Report build_report(const fs::path& dir) {
   return r;
 }
 
-std::string write_report(const fs::path& dir, const Report& r, const ReportOptions& options) {
-  const fs::path out = dir / "report";
-  fs::create_directories(out / "figures");
-  // summary.json -----------------------------------------------------------
-  json j;
-  j["program"] = "cgdem report";
-  j["version"] = kVersion;
-  j["n_cases"] = r.cases.size();
-  j["n_complete"] = std::count_if(r.cases.begin(), r.cases.end(),
-                                  [](const CaseRecord& c) { return c.status == "complete"; });
+namespace {
+
+long complete_cases(const Report& r) {
+  return std::count_if(r.cases.begin(), r.cases.end(),
+                       [](const CaseRecord& c) { return c.status == "complete"; });
+}
+
+json cases_json(const Report& r) {
   json cases = json::array();
   for (const auto& c : r.cases) {
     cases.push_back({{"name", c.name},
@@ -290,9 +288,11 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
                      {"dilatancy_sign", c.dilatancy_sign},
                      {"dilatancy_change", num(c.dilatancy_change)}});
   }
-  j["cases"] = cases;
+  return cases;
+}
+
+json by_phi_json(const Report& r) {
   json by_phi = json::array();
-  json modes = json::object();
   for (const auto& g : r.groups) {
     by_phi.push_back({{"phi", g.phi},
                       {"n_cases", g.cases.size()},
@@ -306,9 +306,19 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
                       {"dilatancy_sign", g.dilatancy_sign},
                       {"mode", g.mode},
                       {"mode_counts", g.mode_counts}});
-    modes[phi_key(g.phi)] = g.mode;
   }
-  j["by_phi"] = by_phi;
+  return by_phi;
+}
+
+/// report/summary.json: the cases, the means by phi, the fits and the modes.
+json summary_json(const Report& r) {
+  json j;
+  j["program"] = "cgdem report";
+  j["version"] = kVersion;
+  j["n_cases"] = r.cases.size();
+  j["n_complete"] = complete_cases(r);
+  j["cases"] = cases_json(r);
+  j["by_phi"] = by_phi_json(r);
   j["xi"] = num(r.modulus_fit.exponent);
   j["xi_err"] = num(r.modulus_fit.exponent_err);
   j["alpha"] = num(r.peak_fit.exponent);
@@ -320,6 +330,8 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
       "a bootstrap that resamples the seeds of each packing fraction";
   j["fits"] = {{"modulus", fit_json(r.modulus_fit, r.modulus_bootstrap)},
                {"peak_stress", fit_json(r.peak_fit, r.peak_bootstrap)}};
+  json modes = json::object();
+  for (const auto& g : r.groups) modes[phi_key(g.phi)] = g.mode;
   j["modes"] = modes;
   json changes = json::array();
   for (const auto& m : r.mode_changes) {
@@ -329,17 +341,20 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
   j["mode_changes"] = changes;
   j["dilatancy_sign_changes"] = r.dilatancy_sign_changes;
   j["notes"] = r.notes;
-  write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  return j;
+}
 
-  // CSV ------------------------------------------------------------------------
+std::string g17(double v) {
+  return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("nan");
+}
+
+/// report/cases.csv: one row per case.
+std::string cases_csv(const Report& r) {
   std::string csv =
       "name,status,phi_target,seed,n_particles,packing_fraction,z,z_phi,youngs_modulus_mpa,"
       "youngs_modulus_stderr_mpa,peak_stress_mpa,peak_strain,post_peak_drop,final_strain,failure_"
       "mode,"
       "dilatancy_sign,dilatancy_change\n";
-  auto g17 = [](double v) {
-    return std::isfinite(v) ? fmt::format("{:.17g}", v) : std::string("nan");
-  };
   for (const auto& c : r.cases) {
     csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", c.name, c.status,
                        g17(c.phi_target), c.seed, g17(c.n_particles), g17(c.packing_fraction),
@@ -348,31 +363,31 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
                        g17(c.post_peak_drop), g17(c.final_strain), c.failure_mode, c.dilatancy_sign,
                        g17(c.dilatancy_change));
   }
-  write_file_atomic(out / "cases.csv", csv);
-  std::string bcsv =
+  return csv;
+}
+
+/// report/by_phi.csv: one row per packing fraction, means and standard deviations.
+std::string by_phi_csv(const Report& r) {
+  std::string csv =
       "phi,n_cases,n_particles_mean,n_particles_std,packing_fraction_mean,packing_fraction_std,z_"
       "mean,z_std,"
       "z_phi_mean,z_phi_std,youngs_modulus_mpa_mean,youngs_modulus_mpa_std,peak_stress_mpa_mean,"
       "peak_stress_mpa_std,dilatancy_change_mean,dilatancy_change_std,dilatancy_sign,mode\n";
   for (const auto& g : r.groups) {
-    bcsv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g17(g.phi),
-                        g.cases.size(), g17(g.n_particles.mean), g17(g.n_particles.std),
-                        g17(g.packing_fraction.mean), g17(g.packing_fraction.std), g17(g.z.mean),
-                        g17(g.z.std), g17(g.z_phi.mean), g17(g.z_phi.std), g17(g.modulus_mpa.mean),
-                        g17(g.modulus_mpa.std), g17(g.peak_stress_mpa.mean),
-                        g17(g.peak_stress_mpa.std), g17(g.dilatancy_change.mean),
-                        g17(g.dilatancy_change.std), g.dilatancy_sign, g.mode);
+    csv += fmt::format("{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{},{}\n", g17(g.phi),
+                       g.cases.size(), g17(g.n_particles.mean), g17(g.n_particles.std),
+                       g17(g.packing_fraction.mean), g17(g.packing_fraction.std), g17(g.z.mean),
+                       g17(g.z.std), g17(g.z_phi.mean), g17(g.z_phi.std), g17(g.modulus_mpa.mean),
+                       g17(g.modulus_mpa.std), g17(g.peak_stress_mpa.mean),
+                       g17(g.peak_stress_mpa.std), g17(g.dilatancy_change.mean),
+                       g17(g.dilatancy_change.std), g.dilatancy_sign, g.mode);
   }
-  write_file_atomic(out / "by_phi.csv", bcsv);
+  return csv;
+}
 
-  // report.md ---------------------------------------------------------------------
-  std::string md;
-  md += "# Study report\n\n";
-  md += fmt::format(
-      "cgdem {}. {} cases, {} complete. Means +- standard deviations over the realizations "
-      "(seeds) of each packing fraction; stresses in MPa.\n\n",
-      kVersion, r.cases.size(), j["n_complete"].get<long>());
-  md += "## Particles and bonds against phi\n\n";
+/// The report's tables of N, Z, E and sigma_p against phi, and the fitted exponents.
+std::string md_scaling(const Report& r) {
+  std::string md = "## Particles and bonds against phi\n\n";
   md += "| phi (target) | cases | N | phi (measured) | Z | Z phi |\n|---|---|---|---|---|---|\n";
   for (const auto& g : r.groups) {
     md += fmt::format("| {} | {} | {} | {} | {} | {} |\n", phi_key(g.phi), g.cases.size(),
@@ -402,7 +417,12 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
       "the spread of ln(Z phi)); the second resamples the seeds of each packing fraction with "
       "replacement (" +
       std::to_string(kBootstrapResamples) + " resamples) and refits.\n";
-  md += "\n## Failure mode\n\n| phi | mode | counts |\n|---|---|---|\n";
+  return md;
+}
+
+/// The report's failure modes and dilatancy against phi.
+std::string md_modes(const Report& r) {
+  std::string md = "\n## Failure mode\n\n| phi | mode | counts |\n|---|---|---|\n";
   for (const auto& g : r.groups) {
     std::string counts;
     for (const auto& [m, n] : g.mode_counts)
@@ -432,6 +452,19 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
     for (double p : r.dilatancy_sign_changes)
       md += fmt::format("\n- the sign changes at phi = {:.4f} (interpolated)\n", p);
   }
+  return md;
+}
+
+/// report/report.md.
+std::string report_markdown(const Report& r) {
+  std::string md;
+  md += "# Study report\n\n";
+  md += fmt::format(
+      "cgdem {}. {} cases, {} complete. Means +- standard deviations over the realizations "
+      "(seeds) of each packing fraction; stresses in MPa.\n\n",
+      kVersion, r.cases.size(), complete_cases(r));
+  md += md_scaling(r);
+  md += md_modes(r);
   md += "\n## Figures\n\n";
   for (const char* f : {"stress_strain", "power_laws", "mode_map", "dilatancy", "n_z_phi"}) {
     md += fmt::format("![{}](figures/{}.png)\n\n", f, f);
@@ -449,9 +482,18 @@ std::string write_report(const fs::path& dir, const Report& r, const ReportOptio
     md += "\n## Notes\n\n";
     for (const auto& n : r.notes) md += "- " + n + "\n";
   }
-  write_file_atomic(out / "report.md", md);
+  return md;
+}
 
-  // Figures --------------------------------------------------------------------------
+}  // namespace
+
+std::string write_report(const fs::path& dir, const Report& r, const ReportOptions& options) {
+  const fs::path out = dir / "report";
+  fs::create_directories(out / "figures");
+  write_file_atomic(out / "summary.json", summary_json(r).dump(2) + "\n");
+  write_file_atomic(out / "cases.csv", cases_csv(r));
+  write_file_atomic(out / "by_phi.csv", by_phi_csv(r));
+  write_file_atomic(out / "report.md", report_markdown(r));
   if (!options.figures) return "skipped (--no-figures)";
   const fs::path script =
       find_figure_script("plot_report.py", options.plot_script, "CGDEM_REPORT_SCRIPT");
