@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
 #include <string>
 
 #include "cgdem/core/error.hpp"
@@ -157,6 +160,95 @@ TEST(Units, ParseQuantity) {
   EXPECT_THROW((void)parse_quantity("4.22"), std::invalid_argument);
   EXPECT_THROW((void)parse_quantity("mm"), std::invalid_argument);
   EXPECT_THROW((void)parse_quantity("4 furlongs"), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace cgdem
+
+namespace cgdem {
+namespace {
+
+TEST(Config, StructDefaultsAreTheSchemaDefaults) {
+  // The initializers of core/params.hpp restate the schema's defaults; the
+  // resolved TOML prints every key to 17 digits, so this is equality to the bit.
+  EXPECT_EQ(resolved_toml(Config{}), resolved_toml(default_config()));
+}
+
+/// The numbers of a resolved TOML line ("key = 1.5" or "key = [1, 2]").
+std::vector<double> numbers_of(const std::string& line) {
+  std::vector<double> out;
+  const char* p = line.c_str() + line.find('=') + 1;
+  while (*p) {
+    char* end = nullptr;
+    const double v = std::strtod(p, &end);
+    if (end == p) {
+      ++p;
+    } else {
+      out.push_back(v);
+      p = end;
+    }
+  }
+  return out;
+}
+
+/// The resolved TOML line of `key` (as section.key) in `toml`.
+std::string resolved_line(const std::string& toml, const std::string& key) {
+  const auto dot = key.find('.');
+  const std::string section = "[" + key.substr(0, dot) + "]";
+  const std::string name = key.substr(dot + 1) + " = ";
+  std::istringstream in(toml);
+  std::string line;
+  bool inside = false;
+  while (std::getline(in, line)) {
+    if (!line.empty() && line[0] == '[') inside = line == section;
+    if (inside && line.rfind(name, 0) == 0) return line;
+  }
+  return "";
+}
+
+TEST(Config, TheReadmeTableStatesTheSchemaDefaults) {
+  // Every row "| `key`[, `key`...] | `value`[, `value`...] | ..." of the
+  // README's key table: each value, set with --set, resolves to the default
+  // (numbers to the 5 digits the table prints).
+  std::ifstream in(std::string(CGDEM_SOURCE_DIR) + "/README.md");
+  std::string line;
+  const std::string defaults = resolved_toml(default_config());
+  int rows = 0;
+  while (std::getline(in, line)) {
+    if (line.rfind("| `", 0) != 0) continue;
+    const auto cell_end = line.find(" | ", 2);
+    const auto value_end = line.find(" | ", cell_end + 3);
+    if (cell_end == std::string::npos || value_end == std::string::npos) continue;
+    const auto items = [](std::string cell) {
+      std::vector<std::string> out;
+      for (auto a = cell.find('`'); a != std::string::npos; a = cell.find('`', a)) {
+        const auto b = cell.find('`', a + 1);
+        out.push_back(cell.substr(a + 1, b - a - 1));
+        a = b + 1;
+      }
+      return out;
+    };
+    const auto keys = items(line.substr(2, cell_end - 2));
+    const auto values = items(line.substr(cell_end + 3, value_end - cell_end - 3));
+    if (keys.empty() || keys[0].find('.') == std::string::npos) continue;
+    ASSERT_EQ(keys.size(), values.size()) << line;
+    for (std::size_t k = 0; k < keys.size(); ++k) {
+      SCOPED_TRACE(keys[k] + " = " + values[k]);
+      const std::string mine = resolved_line(
+          resolved_toml(parse_config("", "README", {keys[k] + "=" + values[k]})), keys[k]);
+      const std::string want = resolved_line(defaults, keys[k]);
+      ASSERT_FALSE(want.empty());
+      const auto a = numbers_of(mine), b = numbers_of(want);
+      if (want.find("= \"") != std::string::npos || b.empty()) {  // a string or a boolean
+        EXPECT_EQ(mine, want);
+      } else {
+        ASSERT_EQ(a.size(), b.size()) << mine << " against " << want;
+        for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(near(a[i], b[i], 1e-4, 1e-12));
+      }
+      ++rows;
+    }
+  }
+  EXPECT_EQ(rows, static_cast<int>(config_keys().size()));
 }
 
 }  // namespace

@@ -27,7 +27,7 @@ namespace {
 
 using test::near;
 
-/// The default sample (docs/model.md defaults: R = 10.5027, H = 29.4177, margin 1)
+/// The default sample (docs/model.md defaults: R = 10.50274, H = 29.41762, margin 1)
 /// at `phi`, seed 1, made once per phi and shared by the tests below.
 const Sample& default_sample(double phi) {
   static std::map<double, Sample> cache;
@@ -258,7 +258,8 @@ TEST(Packing, DefaultBoxAtPhi060HasNoOverlap) {
   PackingOptions o;
   o.phi = 0.60;
   o.seed = 3;
-  const PackingBox box{2 * 10.5027 + 2.0, 2 * 10.5027 + 2.0, 29.4177};
+  const SampleParams d;
+  const PackingBox box{2 * d.radius + 2.0, 2 * d.radius + 2.0, d.height};
   const Particles p = grow_packing(box, o);
   EXPECT_LE(brute_force_max_overlap(p, box), o.overlap_tolerance + 1e-12);  // as above
 }
@@ -274,13 +275,13 @@ TEST(Packing, CylinderPackingFractionIsTheTargetFrom035To060) {
     EXPECT_TRUE(near(st.packing_fraction, phi, 0.0, 0.005)) << "phi " << phi;
     EXPECT_EQ(s.target_packing_fraction, phi);
     EXPECT_EQ(s.seed, 1u);
-    EXPECT_EQ(s.cylinder.radius, 10.5027);
-    EXPECT_EQ(s.cylinder.height, 29.4177);
+    EXPECT_EQ(s.cylinder.radius, default_config().sample.radius);
+    EXPECT_EQ(s.cylinder.height, default_config().sample.height);
     // The cut keeps a bead iff its centre is inside, and sample_stats' max
     // overlap (over the bonds) stays within the packing's tolerance.
     for (std::size_t i = 0; i < s.particles.size(); ++i) {
       const Vec3& r = s.particles.position[i];
-      ASSERT_LE(r.x * r.x + r.y * r.y, 10.5027 * 10.5027);
+      ASSERT_LE(r.x * r.x + r.y * r.y, s.cylinder.radius * s.cylinder.radius);
       ASSERT_EQ(s.particles.id[i], i);
     }
     EXPECT_LE(st.max_overlap, 1e-4);

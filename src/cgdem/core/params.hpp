@@ -2,7 +2,9 @@
 /// \file params.hpp
 /// Plain parameter structs, in scaled units, as the physics sees them. They
 /// are filled once, at the edge, by io/config (from TOML and --set), and hold
-/// no strings the physics must interpret.
+/// no strings the physics must interpret. Their initializers are the
+/// configuration schema's defaults (io/config.cpp) to the last bit, so that a
+/// default-constructed Config is default_config(); a unit test checks it.
 
 #include <cstdint>
 #include <string>
@@ -14,17 +16,17 @@ namespace cgdem {
 
 /// docs/model.md section 1 (scaled: D = 1, m = 1, k_n^glass(default) = 1).
 struct MaterialParams {
-  double stiffness_ratio = 10.0;              ///< k_n^glass / k_n^bond (config key)
-  double glass_tangential_ratio = 0.0564236;  ///< k_t^glass / k_n^glass (config key)
-  double glass_normal_stiffness = 1.0;        ///< k_n^glass = stiffness_ratio k_n^bond (derived)
-  double glass_tangential_stiffness = 0.0564236;  ///< k_t^glass (derived)
-  double bond_normal_stiffness = 0.1;             ///< k_n^bond
-  double bond_tangential_stiffness = 0.00555556;  ///< k_t^bond
-  double bond_diameter = 0.375311;                ///< d
-  double friction = 0.5;                          ///< mu
-  double surface_energy = 1.21528e-4;             ///< G (interfacial peeling energy)
-  double damping = 0.5;                           ///< zeta (docs/model.md section 6, Decision)
-  double polydispersity = 0.01;                   ///< std of D_i / mean
+  double stiffness_ratio = 10.0;                         ///< k_n^glass / k_n^bond (config key)
+  double glass_tangential_ratio = 0.056423611111111112;  ///< k_t^glass / k_n^glass (config key)
+  double glass_normal_stiffness = 1.0;  ///< k_n^glass = stiffness_ratio k_n^bond (derived)
+  double glass_tangential_stiffness = 0.056423611111111112;  ///< k_t^glass (derived)
+  double bond_normal_stiffness = 0.1;                        ///< k_n^bond
+  double bond_tangential_stiffness = 0.0055555555555555558;  ///< k_t^bond
+  double bond_diameter = 0.37531110004977603;                ///< d
+  double friction = 0.5;                                     ///< mu
+  double surface_energy = 0.00012152777777777777;            ///< G (interfacial peeling energy)
+  double damping = 0.5;          ///< zeta (docs/model.md section 6, Decision)
+  double polydispersity = 0.01;  ///< std of D_i / mean
 };
 
 /// How E_p, the bond material's Young's modulus, is chosen (docs/model.md section 4).
@@ -41,7 +43,7 @@ enum class CapHeightRule {
 
 struct BondParams {
   BondModulusRule modulus_rule = BondModulusRule::material;
-  double modulus = 6.27812e-3;  ///< E_p (scaled stress) when modulus_rule == material
+  double modulus = 0.0062781249999999999;  ///< E_p (scaled stress) when modulus_rule == material
   CapHeightRule cap_height = CapHeightRule::mean_diameter;
   /// The bond's tangential spring while the beads overlap: true = it acts
   /// beside the glass contact ("spring"); false = silent (the publication's wording, "none").
@@ -96,10 +98,10 @@ struct SampleParams {
   std::uint64_t seed = 1;
   PackingProtocol protocol = PackingProtocol::inflate_expand;
   Seeding seeding = Seeding::uniform;
-  double expansion = 0.03;   ///< inflate_expand, compress_expand: relative overshoot of phi
-  double radius = 10.5027;   ///< R
-  double height = 29.4177;   ///< H
-  double bond_cutoff = 0.1;  ///< bond every pair with initial gap below this
+  double expansion = 0.03;  ///< inflate_expand, compress_expand: relative overshoot of phi
+  double radius = 10.502737680438027;  ///< R
+  double height = 29.417620706819314;  ///< H
+  double bond_cutoff = 0.1;            ///< bond every pair with initial gap below this
   SelectRule select = SelectRule::centre;
   double box_margin = 1.0;          ///< packing box side = 2 R + 2 margin
   double overlap_tolerance = 1e-4;  ///< largest overlap left by the packing (in D)
@@ -117,7 +119,7 @@ enum class EndRule {
 };
 
 struct LoadingParams {
-  double velocity = 1e-4;  ///< v of the bottom layer
+  double velocity = 0.00010000890675858126;  ///< v of the bottom layer
   double final_strain = 0.30;
   double stop_fraction = 0.0;  ///< >0: stop when the stress falls below this fraction of its peak
   EndRule ends = EndRule::clamped;
