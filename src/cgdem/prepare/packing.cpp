@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <numbers>
+#include <utility>
 #include <vector>
 
 #include "cgdem/core/error.hpp"
@@ -355,7 +356,7 @@ std::vector<Vec3> uniform_positions(Rng& rng, const PackingBox& box, std::size_t
 
 /// The packing at the drawn diameters, wrapped into the box (for the
 /// expanding protocols a uniform shrink from s_end, which only opens gaps).
-Particles finish(Growth& g) {
+Particles finish_growth(Growth& g) {
   Particles out;
   for (std::size_t i = 0; i < g.r.size(); ++i) {
     Vec3 p = g.r[i];
@@ -365,13 +366,7 @@ Particles finish(Growth& g) {
   return out;
 }
 
-}  // namespace
-
-Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
-  const auto t0 = std::chrono::steady_clock::now();
-  const auto elapsed = [&] {
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  };
+void check_options(const PackingBox& box, const PackingOptions& options) {
   if (!(box.lx > 0.0 && box.ly > 0.0 && box.lz > 0.0)) {
     throw ConfigError("packing: the box sides must be positive");
   }
@@ -381,14 +376,150 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
   if (!(options.polydispersity >= 0.0 && options.polydispersity <= 0.3)) {
     throw ConfigError("packing: the polydispersity must lie in [0, 0.3]");
   }
-  const bool inflate = options.protocol == PackingProtocol::inflate_expand;
-  const bool expand = inflate || options.protocol == PackingProtocol::compress_expand;
-  if (expand && !(options.expansion >= 0.0 && options.expansion <= 0.2)) {
+  if (options.protocol != PackingProtocol::grow &&
+      !(options.expansion >= 0.0 && options.expansion <= 0.2)) {
     throw ConfigError("packing: the expansion must lie in [0, 0.2]");
   }
   if (!(options.overlap_tolerance > 0.0)) {
     throw ConfigError("packing: the overlap tolerance must be positive");
   }
+}
+
+using Clock = std::chrono::steady_clock;
+
+/// One packing in the making: the points and their size, and the schedule
+/// that relaxes or grows them (see grow_packing). A fresh Packer starts the
+/// sweeps afresh, so that the same points give the same packing whatever was
+/// tried on them before.
+class Packer {
+ public:
+  Packer(Growth g, const PackingOptions& options, Clock::time_point t0)
+      : g_(std::move(g)),
+        options_(options),
+        t0_(t0),
+        expand_(options.protocol != PackingProtocol::grow),
+        s_end_(expand_ ? std::cbrt(1.0 + options.expansion) : 1.0) {
+    double volume = 0.0;
+    for (double dia : g_.d) volume += std::numbers::pi / 6.0 * dia * dia * dia;
+    phi_full_ = volume / (g_.box.lx * g_.box.ly * g_.box.lz);
+  }
+
+  /// Puts the beads at the size s (their diameters s D_i) and builds the pair list.
+  void resize(double s) {
+    g_.s = s;
+    g_.build();
+  }
+  /// The size at which growth step by step starts: phi = kStartPhi.
+  [[nodiscard]] double start_size() const {
+    return std::min(s_end_, std::cbrt(kStartPhi / phi_full_));
+  }
+  [[nodiscard]] double end_size() const { return s_end_; }
+
+  /// Relaxation at the current size until the largest overlap is within the
+  /// tolerance (checked over all pairs, not only as met during a sweep), in
+  /// at most max_sweeps sweeps. Strong over-relaxation converges fastest;
+  /// should it ever cycle, plain projection (omega = 1) takes over.
+  bool relax(long max_sweeps) {
+    const double tol = options_.overlap_tolerance;
+    for (long k = 0; k < max_sweeps; ++k) {
+      sweep(k < kFinalSorSweeps ? kFinalOmega : 1.0);
+      if (max_overlap_ <= tol) {
+        max_overlap_ = g_.max_overlap();
+        if (max_overlap_ <= tol) return true;
+      }
+      report(false);
+    }
+    return false;
+  }
+
+  /// One growth step's relaxation: sweeps until the overlaps are below
+  /// kStepOverlap (at most kStepSweeps); the expanding protocols start each
+  /// with exact projections. Returns the sweeps it took.
+  int relax_step() {
+    int k = 0;
+    do {
+      sweep(expand_ && k < kExactSweeps ? kExactOmega : kGrowthOmega);
+      ++k;
+    } while (max_overlap_ > kStepOverlap && k < kStepSweeps);
+    report(false);
+    return k;
+  }
+
+  /// Growth step by step to end_size(), then the final relaxation. The step
+  /// adapts: it grows while a sweep or two suffice and shrinks when
+  /// relaxation takes many, which slows the growth down as the packing nears
+  /// the target (or jamming). Jammed beyond the drawn size, the expansion
+  /// starts from there: relaxed at s = 1, the drawn diameters fit.
+  void grow() {
+    double growth = kFirstGrowth;
+    for (;;) {
+      const int k = relax_step();
+      if (g_.s >= s_end_) break;
+      if (k <= 2)
+        growth = std::min(growth * 1.5, kMaxGrowth);
+      else if (k >= kStepSweeps)
+        growth *= 0.5;
+      else if (k > 8)
+        growth *= 0.8;
+      if (g_.sweeps > kMaxGrowthSweeps || growth < kMinGrowth) {
+        if (!(expand_ && g_.s > 1.0)) give_up();
+        g_.s = 1.0;
+        break;
+      }
+      g_.s = std::min(s_end_, g_.s * (1.0 + growth));
+    }
+    if (!relax(kMaxFinalSweeps + 1)) {
+      if (!(expand_ && g_.s > 1.0)) give_up();
+      g_.s = 1.0;
+      if (!relax(kMaxFinalSweeps + 1)) give_up();
+    }
+  }
+
+  /// The packing at the drawn size.
+  Particles finish() {
+    g_.s = 1.0;
+    max_overlap_ = g_.max_overlap();
+    report(true);
+    return finish_growth(g_);
+  }
+
+ private:
+  void sweep(double omega) {
+    max_overlap_ = g_.sweep(omega, backwards_);
+    backwards_ = !backwards_;
+  }
+  [[nodiscard]] double phi_at(double s) const { return phi_full_ * s * s * s; }
+  void report(bool force) {
+    if (!options_.progress) return;
+    const double t = std::chrono::duration<double>(Clock::now() - t0_).count();
+    if (!force && t - last_report_ < 0.5) return;
+    last_report_ = t;
+    options_.progress({phi_at(g_.s), max_overlap_, t});
+  }
+  [[noreturn]] void give_up() const {
+    throw SimulationError(fmt::format(
+        "packing: cannot reach phi = {:.4f}: stuck at {:.4f} with overlaps of {:.2e} D after {} "
+        "sweeps (the packing has jammed; try a lower phi{})",
+        phi_at(s_end_), phi_at(g_.s), max_overlap_, g_.sweeps,
+        expand_ ? " or a smaller sample.expansion" : ""));
+  }
+
+  Growth g_;
+  const PackingOptions& options_;
+  Clock::time_point t0_;
+  bool expand_;
+  double s_end_;
+  double phi_full_ = 0.0;
+  bool backwards_ = false;
+  double max_overlap_ = 0.0;
+  double last_report_ = 0.0;
+};
+
+}  // namespace
+
+Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
+  const auto t0 = Clock::now();
+  check_options(box, options);
   const std::size_t n = particles_for(box, options.phi, options.polydispersity);
   if (n == 0) throw ConfigError("packing: the box holds no bead at this phi");
   if (n >= (std::size_t{1} << 31)) throw ConfigError("packing: too many beads");
@@ -406,118 +537,19 @@ Particles grow_packing(const PackingBox& box, const PackingOptions& options) {
             ? uniform_positions(rng, box, n, options.cylinder_radius)
             : stratified_positions(rng, box, n);
 
-  double volume = 0.0;
-  for (double dia : g.d) volume += std::numbers::pi / 6.0 * dia * dia * dia;
-  const double phi_full = volume / (box.lx * box.ly * box.lz);
-  const auto phi_at = [&](double s) { return phi_full * s * s * s; };
-
-  // The growth ends at s_end: the drawn size, or beyond it by the expansion.
-  const double s_end = expand ? std::cbrt(1.0 + options.expansion) : 1.0;
-  g.s = inflate ? s_end : std::min(s_end, std::cbrt(kStartPhi / phi_full));
-  g.build();
-
-  double last_report = 0.0;
-  const auto report = [&](double max_overlap, bool force) {
-    if (!options.progress) return;
-    const double t = elapsed();
-    if (!force && t - last_report < 0.5) return;
-    last_report = t;
-    options.progress({phi_at(g.s), max_overlap, t});
-  };
-  const auto give_up = [&](double max_overlap) {
-    throw SimulationError(fmt::format(
-        "packing: cannot reach phi = {:.4f}: stuck at {:.4f} with overlaps of {:.2e} D after {} "
-        "sweeps (the packing has jammed; try a lower phi{})",
-        phi_at(s_end), phi_at(g.s), max_overlap, g.sweeps,
-        expand ? " or a smaller sample.expansion" : ""));
-  };
-
-  // Relaxation at the current size until the largest overlap is within the
-  // tolerance (checked over all pairs, not only as met during a sweep), in at
-  // most max_sweeps sweeps. Strong over-relaxation converges fastest; should
-  // it ever cycle, plain projection (omega = 1) takes over.
-  const double tol = options.overlap_tolerance;
-  bool backwards = false;
-  double max_overlap = 0.0;
-  const auto relax = [&](long max_sweeps) {
-    for (long k = 0; k < max_sweeps; ++k) {
-      max_overlap = g.sweep(k < kFinalSorSweeps ? kFinalOmega : 1.0, backwards);
-      backwards = !backwards;
-      if (max_overlap <= tol) {
-        max_overlap = g.max_overlap();
-        if (max_overlap <= tol) return true;
-      }
-      report(max_overlap, false);
-    }
-    return false;
-  };
-
-  // One growth step's relaxation: sweeps until the overlaps are below
-  // kStepOverlap (at most kStepSweeps); the expanding protocols start each
-  // with exact projections. Returns the sweeps it took.
-  const auto relax_step = [&] {
-    int k = 0;
-    do {
-      max_overlap = g.sweep(expand && k < kExactSweeps ? kExactOmega : kGrowthOmega, backwards);
-      backwards = !backwards;
-      ++k;
-    } while (max_overlap > kStepOverlap && k < kStepSweeps);
-    report(max_overlap, false);
-    return k;
-  };
-
-  // inflate_expand: the points were inflated at once to s_end; relax them
-  // there. Should that jam, the same points are grown step by step from
-  // kStartPhi instead, as by compress_expand.
-  if (inflate) {
-    const std::vector<Vec3> points = g.r;
-    relax_step();
-    if (relax(kInflateSweeps)) {
-      g.s = 1.0;
-      report(g.max_overlap(), true);
-      return finish(g);
-    }
-    g.r = points;
-    g.s = std::min(s_end, std::cbrt(kStartPhi / phi_full));
-    g.build();
+  // inflate_expand: the points inflated at once to the end size and relaxed
+  // there. Should that jam, the same points are grown step by step instead,
+  // as by compress_expand.
+  if (options.protocol == PackingProtocol::inflate_expand) {
+    Packer inflated(g, options, t0);
+    inflated.resize(inflated.end_size());
+    inflated.relax_step();
+    if (inflated.relax(kInflateSweeps)) return inflated.finish();
   }
-
-  // Growth: grow all diameters by the factor (1 + growth), then relax. The
-  // step adapts: it grows while a sweep or two suffice and shrinks when
-  // relaxation takes many, which slows the growth down as the packing nears
-  // the target (or jamming).
-  double growth = kFirstGrowth;
-  for (;;) {
-    const int k = relax_step();
-    if (g.s >= s_end) break;
-    if (k <= 2)
-      growth = std::min(growth * 1.5, kMaxGrowth);
-    else if (k >= kStepSweeps)
-      growth *= 0.5;
-    else if (k > 8)
-      growth *= 0.8;
-    if (g.sweeps > kMaxGrowthSweeps || growth < kMinGrowth) {
-      // Jammed. Beyond the drawn size the expansion simply starts from here:
-      // relaxed at s = 1, the drawn diameters fit.
-      if (expand && g.s > 1.0) {
-        g.s = 1.0;
-        break;
-      }
-      give_up(max_overlap);
-    }
-    g.s = std::min(s_end, g.s * (1.0 + growth));
-  }
-
-  // Final relaxation at the final size; jammed beyond the drawn size, at s = 1.
-  if (!relax(kMaxFinalSweeps + 1)) {
-    if (!(expand && g.s > 1.0)) give_up(max_overlap);
-    g.s = 1.0;
-    if (!relax(kMaxFinalSweeps + 1)) give_up(max_overlap);
-  }
-  // The final state, at the drawn size.
-  g.s = 1.0;
-  report(g.max_overlap(), true);
-  return finish(g);
+  Packer grown(std::move(g), options, t0);
+  grown.resize(grown.start_size());
+  grown.grow();
+  return grown.finish();
 }
 
 }  // namespace cgdem
