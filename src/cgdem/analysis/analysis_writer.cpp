@@ -253,6 +253,109 @@ std::vector<std::string> write_analysis_csv(const fs::path& out, const RunData& 
   return files;
 }
 
+namespace {
+
+/// The failure mode's evidence: scores, signs, the values they used, the rule.
+json failure_json(const AnalysisReport& a, const AnalyzeOptions& o) {
+  const double nan = std::nan("");
+  json ev;
+  ev["reason"] = a.failure.reason;
+  ev["scores"] = {{"shear_band", a.failure.score_shear_band},
+                  {"ductile", a.failure.score_ductile},
+                  {"compaction_band", a.failure.score_compaction_band}};
+  json crit = json::array();
+  for (const Criterion& c : a.failure.criteria) {
+    crit.push_back({{"mode", c.mode},
+                    {"sign", c.name},
+                    {"available", c.available},
+                    {"met", c.met},
+                    {"detail", c.detail}});
+  }
+  ev["signs"] = crit;
+  const FailureEvidence& e = a.evidence;
+  ev["values"] = {{"n_breaks", e.n_breaks},
+                  {"past_peak", e.past_peak},
+                  {"post_peak_drop", e.has_stress ? e.post_peak_drop : nan},
+                  {"stress_drops", e.stress_drops},
+                  {"recovered_stress_drops", e.recovered_drops},
+                  {"end_slope_over_modulus", e.modulus > 0 ? e.end_slope / e.modulus : nan},
+                  {"correlation_theta_peak_deg", e.has_correlation ? e.theta_peak_deg : nan},
+                  {"correlation_strength", e.has_correlation ? e.correlation_strength : nan},
+                  {"median_phi_change", e.has_dilatancy ? e.phi_change : nan},
+                  {"entropy_min", e.has_entropy ? e.entropy_min : nan}};
+  const FailureRule& r = o.failure;
+  ev["rule"] = {
+      {"min_breaks", r.min_breaks},
+      {"brittle_drop", r.brittle_drop},
+      {"plateau_drop", r.plateau_drop},
+      {"plateau_slope_over_modulus", r.plateau_slope},
+      {"intermittent_drops", r.intermittent_drops},
+      {"drop_step_over_peak", r.drop_step},
+      {"diagonal_deg", {r.diagonal_lo_deg, r.diagonal_hi_deg}},
+      {"horizontal_deg", {r.horizontal_lo_deg, 90.0}},
+      {"min_strength", r.min_strength},
+      {"diffuse_entropy", r.diffuse_entropy},
+      {"text",
+       "each mode scores its signs that hold (stress curve, damage correlation, volume or "
+       "spread); the unique best score of 2 or more wins, else undetermined"}};
+  return ev;
+}
+
+/// The dilatancy trend and the median local packing fraction per snapshot.
+json dilatancy_json(const AnalysisReport& a, const AnalyzeOptions& o) {
+  const double nan = std::nan("");
+  json d;
+  const DilatancyTrend& t = a.dilatancy;
+  d["sign"] = t.ok ? t.sign : "unknown";
+  d["slope"] = t.ok ? t.slope : nan;
+  d["slope_stderr"] = t.ok ? t.slope_stderr : nan;
+  d["median_change"] = t.ok ? t.change : nan;
+  d["threshold"] = t.threshold;
+  d["n_snapshots"] = t.n_snapshots;
+  d["message"] = t.message;
+  json med = json::array();
+  for (const SnapshotAnalysis& s : a.snapshots) med.push_back({s.entry.strain, s.phi.median});
+  d["median_phi_local"] = med;
+  d["exclusion_rule"] = fmt::format(
+      "interior beads: free (family 0); their radical Voronoi cell does not reach the container "
+      "walls "
+      "(the free surface), nor shares a face with such a surface cell ({} shell(s)), nor with "
+      "the cell "
+      "of a clamped bead",
+      o.voronoi.surface_shells);
+  return d;
+}
+
+/// The structure of the run's sample (from its sample.json).
+json sample_json(const SampleStructure& st) {
+  json sj = {{"n_particles", st.n_particles},
+             {"packing_fraction", st.packing_fraction},
+             {"mean_bonds_per_particle", st.mean_bonds_per_particle}};
+  if (st.has_contacts) {
+    sj["protocol"] = st.protocol;
+    if (!st.seeding.empty()) sj["seeding"] = st.seeding;
+    sj["contact_gap"] = st.contact_gap;
+    sj["bonds_in_contact_fraction"] = st.bonds_in_contact_fraction;
+    sj["contacts_per_particle"] = st.contacts_per_particle;
+    sj["median_rest_gap"] = st.median_rest_gap;
+  }
+  return sj;
+}
+
+/// Seconds per analysis and their total.
+json timing_json(const AnalysisReport& a) {
+  json timing;
+  double total = 0;
+  for (const auto& [name, s] : a.timing_s) {
+    timing[name] = s;
+    total += s;
+  }
+  timing["total_analyses"] = total;
+  return timing;
+}
+
+}  // namespace
+
 void write_analysis_summary(const fs::path& out, const RunData& run, const AnalysisReport& a,
                             const AnalyzeOptions& o, const std::vector<std::string>& files,
                             const FigureStatus& figures) {
@@ -281,71 +384,8 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
   j["post_peak_drop"] = a.has_stress ? a.post_peak_drop : nan;
   j["final_strain_reached"] = a.strain_end;
   j["failure_mode"] = std::string(failure_mode_name(a.failure.mode));
-  {
-    json ev;
-    ev["reason"] = a.failure.reason;
-    ev["scores"] = {{"shear_band", a.failure.score_shear_band},
-                    {"ductile", a.failure.score_ductile},
-                    {"compaction_band", a.failure.score_compaction_band}};
-    json crit = json::array();
-    for (const Criterion& c : a.failure.criteria) {
-      crit.push_back({{"mode", c.mode},
-                      {"sign", c.name},
-                      {"available", c.available},
-                      {"met", c.met},
-                      {"detail", c.detail}});
-    }
-    ev["signs"] = crit;
-    const FailureEvidence& e = a.evidence;
-    ev["values"] = {{"n_breaks", e.n_breaks},
-                    {"past_peak", e.past_peak},
-                    {"post_peak_drop", e.has_stress ? e.post_peak_drop : nan},
-                    {"stress_drops", e.stress_drops},
-                    {"recovered_stress_drops", e.recovered_drops},
-                    {"end_slope_over_modulus", e.modulus > 0 ? e.end_slope / e.modulus : nan},
-                    {"correlation_theta_peak_deg", e.has_correlation ? e.theta_peak_deg : nan},
-                    {"correlation_strength", e.has_correlation ? e.correlation_strength : nan},
-                    {"median_phi_change", e.has_dilatancy ? e.phi_change : nan},
-                    {"entropy_min", e.has_entropy ? e.entropy_min : nan}};
-    const FailureRule& r = o.failure;
-    ev["rule"] = {
-        {"min_breaks", r.min_breaks},
-        {"brittle_drop", r.brittle_drop},
-        {"plateau_drop", r.plateau_drop},
-        {"plateau_slope_over_modulus", r.plateau_slope},
-        {"intermittent_drops", r.intermittent_drops},
-        {"drop_step_over_peak", r.drop_step},
-        {"diagonal_deg", {r.diagonal_lo_deg, r.diagonal_hi_deg}},
-        {"horizontal_deg", {r.horizontal_lo_deg, 90.0}},
-        {"min_strength", r.min_strength},
-        {"diffuse_entropy", r.diffuse_entropy},
-        {"text",
-         "each mode scores its signs that hold (stress curve, damage correlation, volume or "
-         "spread); the unique best score of 2 or more wins, else undetermined"}};
-    j["failure_mode_evidence"] = ev;
-  }
-  {
-    json d;
-    const DilatancyTrend& t = a.dilatancy;
-    d["sign"] = t.ok ? t.sign : "unknown";
-    d["slope"] = t.ok ? t.slope : nan;
-    d["slope_stderr"] = t.ok ? t.slope_stderr : nan;
-    d["median_change"] = t.ok ? t.change : nan;
-    d["threshold"] = t.threshold;
-    d["n_snapshots"] = t.n_snapshots;
-    d["message"] = t.message;
-    json med = json::array();
-    for (const SnapshotAnalysis& s : a.snapshots) med.push_back({s.entry.strain, s.phi.median});
-    d["median_phi_local"] = med;
-    d["exclusion_rule"] = fmt::format(
-        "interior beads: free (family 0); their radical Voronoi cell does not reach the container "
-        "walls "
-        "(the free surface), nor shares a face with such a surface cell ({} shell(s)), nor with "
-        "the cell "
-        "of a clamped bead",
-        o.voronoi.surface_shells);
-    j["dilatancy"] = d;
-  }
+  j["failure_mode_evidence"] = failure_json(a, o);
+  j["dilatancy"] = dilatancy_json(a, o);
   j["entropy_min"] = a.has_entropy_min ? a.entropy_min : nan;
   if (a.has_entropy_min) {
     const EntropyWindow& w = a.entropy[a.entropy_min_window];
@@ -353,21 +393,7 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
         {"strain_lo", w.strain_lo}, {"strain_hi", w.strain_hi}, {"n_breaks", w.n_breaks}};
   }
   j["n_breaks"] = a.n_breaks;
-  if (run.sample.known) {
-    const SampleStructure& st = run.sample;
-    json sj = {{"n_particles", st.n_particles},
-               {"packing_fraction", st.packing_fraction},
-               {"mean_bonds_per_particle", st.mean_bonds_per_particle}};
-    if (st.has_contacts) {
-      sj["protocol"] = st.protocol;
-      if (!st.seeding.empty()) sj["seeding"] = st.seeding;
-      sj["contact_gap"] = st.contact_gap;
-      sj["bonds_in_contact_fraction"] = st.bonds_in_contact_fraction;
-      sj["contacts_per_particle"] = st.contacts_per_particle;
-      sj["median_rest_gap"] = st.median_rest_gap;
-    }
-    j["sample"] = sj;
-  }
+  if (run.sample.known) j["sample"] = sample_json(run.sample);
   j["stress_drops"] = {{"threshold_over_peak", o.failure.drop_step},
                        {"drops", a.drops.drops},
                        {"recovered", a.drops.recovered},
@@ -398,14 +424,7 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
   j["files"] = files;
   j["figures"] = {
       {"status", figures.status}, {"message", figures.message}, {"files", figures.files}};
-  json timing;
-  double total = 0;
-  for (const auto& [name, s] : a.timing_s) {
-    timing[name] = s;
-    total += s;
-  }
-  timing["total_analyses"] = total;
-  j["timing_seconds"] = timing;
+  j["timing_seconds"] = timing_json(a);
   write_file_atomic(out / "summary.json", j.dump(2) + "\n");
 }
 
