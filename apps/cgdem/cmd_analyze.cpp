@@ -46,111 +46,169 @@ analysis::FigureStatus make_figures(const fs::path& out, const std::string& pyth
 
 }  // namespace
 
-void add_analyze_command(CLI::App& app, int& status) {
-  struct Options {
-    std::string dir;
-    std::vector<double> fit_range;
-    double activity_step = 3e-4;
-    int windows = 20;
-    std::vector<int> cells{10, 10, 15};
-    std::string frame = "affine";
-    std::string region = "free";
-    std::vector<std::size_t> corr_bins{60, 36};
-    std::vector<double> signature_range;
-    std::size_t profile_bins = 0;
-    int surface_shells = 1;
-    double slab = 0.5;
-    bool no_figures = false;
-    std::string python = "/usr/bin/python3";
-    std::string plot_script;
-    int threads = 0;
-  };
-  auto o = std::make_shared<Options>();
-  auto* cmd =
-      app.add_subcommand("analyze",
-                         "Measure a run: modulus, peak, activity, entropy, local packing, "
-                         "profiles, damage correlation, failure mode (docs/model.md section 7)");
-  cmd->add_option("dir", o->dir, "Run directory of `cgdem run`")
+namespace {
+
+/// The command line of `cgdem analyze`.
+struct AnalyzeCli {
+  std::string dir;
+  std::vector<double> fit_range;
+  double activity_step = 3e-4;
+  int windows = 20;
+  std::vector<int> cells{10, 10, 15};
+  std::string frame = "affine";
+  std::string region = "free";
+  std::vector<std::size_t> corr_bins{60, 36};
+  std::vector<double> signature_range;
+  std::size_t profile_bins = 0;
+  int surface_shells = 1;
+  double slab = 0.5;
+  bool no_figures = false;
+  std::string python = "/usr/bin/python3";
+  std::string plot_script;
+  int threads = 0;
+};
+
+void add_options(CLI::App* cmd, AnalyzeCli& o) {
+  cmd->add_option("dir", o.dir, "Run directory of `cgdem run`")
       ->required()
       ->check(CLI::ExistingDirectory);
-  cmd->add_option("--fit-range", o->fit_range,
+  cmd->add_option("--fit-range", o.fit_range,
                   "Strain window a,b of the modulus fit (default: automatic, 10 % "
                   "to 50 % of the peak stress before the peak)")
       ->delimiter(',')
       ->expected(2);
-  cmd->add_option("--activity-step", o->activity_step, "Strain step of the microcrack activity")
+  cmd->add_option("--activity-step", o.activity_step, "Strain step of the microcrack activity")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--windows", o->windows, "Strain windows of the entropy")
+  cmd->add_option("--windows", o.windows, "Strain windows of the entropy")
       ->capture_default_str()
       ->check(CLI::PositiveNumber);
-  cmd->add_option("--cells", o->cells, "Entropy cells nx,ny,nz over the bounding box")
+  cmd->add_option("--cells", o.cells, "Entropy cells nx,ny,nz over the bounding box")
       ->delimiter(',')
       ->expected(3)
       ->capture_default_str();
-  cmd->add_option("--entropy-frame", o->frame, "Cells fixed, or following the affine compression")
+  cmd->add_option("--entropy-frame", o.frame, "Cells fixed, or following the affine compression")
       ->check(CLI::IsMember({"affine", "fixed"}))
       ->capture_default_str();
-  cmd->add_option("--reference-region", o->region,
+  cmd->add_option("--reference-region", o.region,
                   "Random damage and uniform compression in the free part "
                   "between the clamped layers, or in the whole cylinder")
       ->check(CLI::IsMember({"free", "cylinder"}))
       ->capture_default_str();
-  cmd->add_option("--corr-bins", o->corr_bins, "Correlation bins n_delta,n_theta (n_theta even)")
+  cmd->add_option("--corr-bins", o.corr_bins, "Correlation bins n_delta,n_theta (n_theta even)")
       ->delimiter(',')
       ->expected(2)
       ->capture_default_str();
-  cmd->add_option("--signature-range", o->signature_range,
+  cmd->add_option("--signature-range", o.signature_range,
                   "Delta range lo,hi (D) of the angular signature "
                   "(default 2, 0.75 min(2R, H))")
       ->delimiter(',')
       ->expected(2);
-  cmd->add_option("--profile-bins", o->profile_bins,
+  cmd->add_option("--profile-bins", o.profile_bins,
                   "Layers of z0 in the profiles (0: about one per D)");
-  cmd->add_option("--surface-shells", o->surface_shells,
+  cmd->add_option("--surface-shells", o.surface_shells,
                   "Local packing: shells of beads beneath the "
                   "free surface also left out")
       ->capture_default_str()
       ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--slab", o->slab, "Half width (D) of the cross-section slab |y| <= w")
+  cmd->add_option("--slab", o.slab, "Half width (D) of the cross-section slab |y| <= w")
       ->capture_default_str();
-  cmd->add_flag("--no-figures", o->no_figures, "Write the data only");
-  cmd->add_option("--python", o->python, "Python interpreter for the figures")
+  cmd->add_flag("--no-figures", o.no_figures, "Write the data only");
+  cmd->add_option("--python", o.python, "Python interpreter for the figures")
       ->capture_default_str();
-  cmd->add_option("--plot-script", o->plot_script,
+  cmd->add_option("--plot-script", o.plot_script,
                   "The plotting script (default: python/plot_analysis.py)");
-  cmd->add_option("--threads", o->threads, "OpenMP threads (0: all cores)");
+  cmd->add_option("--threads", o.threads, "OpenMP threads (0: all cores)");
+}
+
+analysis::AnalyzeOptions analyze_options(const AnalyzeCli& o) {
+  analysis::AnalyzeOptions ao;
+  if (o.fit_range.size() == 2)
+    ao.modulus.strain_range = std::make_pair(o.fit_range[0], o.fit_range[1]);
+  ao.activity_step = o.activity_step;
+  ao.region = o.region == "cylinder" ? analysis::ReferenceRegion::cylinder
+                                     : analysis::ReferenceRegion::free;
+  ao.entropy.windows = o.windows;
+  ao.entropy.grid = {o.cells[0], o.cells[1], o.cells[2]};
+  ao.entropy.frame =
+      o.frame == "fixed" ? analysis::EntropyFrame::fixed : analysis::EntropyFrame::affine;
+  ao.correlation.n_delta = o.corr_bins[0];
+  ao.correlation.n_theta = o.corr_bins[1];
+  if (ao.correlation.n_theta % 2 != 0 || ao.correlation.n_theta == 0 ||
+      ao.correlation.n_delta == 0) {
+    throw CLI::ValidationError("--corr-bins", "n_delta > 0 and an even n_theta > 0");
+  }
+  if (o.signature_range.size() == 2) {
+    ao.signature_delta_lo = o.signature_range[0];
+    ao.signature_delta_hi = o.signature_range[1];
+  }
+  ao.profile_bins = o.profile_bins;
+  ao.voronoi.surface_shells = o.surface_shells;
+  ao.slab_half_width = o.slab;
+  ao.correlation.threads = o.threads;
+  return ao;
+}
+
+/// The sample's line of the printed summary: what sets the modulus.
+void print_sample(const analysis::SampleStructure& st) {
+  fmt::print("  sample: {} particles, phi {:.4f}, Z = {:.3f}", st.n_particles, st.packing_fraction,
+             st.mean_bonds_per_particle);
+  if (st.has_contacts) {
+    fmt::print(
+        "; {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
+        "particle, median rest gap {:.4f} D{}",
+        100.0 * st.bonds_in_contact_fraction, st.contact_gap, st.contacts_per_particle,
+        st.median_rest_gap,
+        st.protocol.empty() ? std::string{}
+                            : ", protocol " + st.protocol +
+                                  (st.seeding.empty() || st.seeding == "imported"
+                                       ? std::string{}
+                                       : " (" + st.seeding + " seeding)"));
+  }
+  fmt::print("\n");
+}
+
+void print_report(const std::string& dir, const analysis::RunData& run,
+                  const analysis::AnalysisReport& report) {
+  fmt::print("analysis of {} ({}): {} breaks\n", dir, run.status, report.n_breaks);
+  if (run.sample.known) print_sample(run.sample);
+  if (report.fit.ok) {
+    fmt::print("  E = {:.5g} MPa (+- {:.2g}) over strain [{:.4g}, {:.4g}]\n", report.modulus_mpa,
+               report.modulus_stderr_mpa, report.fit.strain_lo, report.fit.strain_hi);
+  }
+  if (report.has_stress) {
+    fmt::print("  peak {:.5g} MPa at strain {:.4g}; post-peak drop {:.3f}\n",
+               report.peak.stress * run.mpa_per_stress, report.peak.strain, report.post_peak_drop);
+  }
+  if (report.has_entropy_min) fmt::print("  entropy_min {:.3f}\n", report.entropy_min);
+  if (report.dilatancy.ok) {
+    fmt::print("  dilatancy: {} (median phi_l {:+.4f})\n", report.dilatancy.sign,
+               report.dilatancy.change);
+  }
+  fmt::print("  failure mode: {} ({})\n", analysis::failure_mode_name(report.failure.mode),
+             report.failure.reason);
+  for (const auto& s : report.skipped) fmt::print("  not computed: {}: {}\n", s.what, s.why);
+  for (const auto& n : report.notes) fmt::print("  note: {}\n", n);
+}
+
+}  // namespace
+
+void add_analyze_command(CLI::App& app, int& status) {
+  auto o = std::make_shared<AnalyzeCli>();
+  auto* cmd =
+      app.add_subcommand("analyze",
+                         "Measure a run: modulus, peak, activity, entropy, local packing, "
+                         "profiles, damage correlation, failure mode (docs/model.md section 7)");
+  add_options(cmd, *o);
   cmd->callback([o, &status] {
     const auto t0 = std::chrono::steady_clock::now();
+    const auto seconds = [&] {
+      return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    };
     if (o->threads > 0) omp_set_num_threads(o->threads);
-    analysis::AnalyzeOptions ao;
-    if (o->fit_range.size() == 2)
-      ao.modulus.strain_range = std::make_pair(o->fit_range[0], o->fit_range[1]);
-    ao.activity_step = o->activity_step;
-    ao.region = o->region == "cylinder" ? analysis::ReferenceRegion::cylinder
-                                        : analysis::ReferenceRegion::free;
-    ao.entropy.windows = o->windows;
-    ao.entropy.grid = {o->cells[0], o->cells[1], o->cells[2]};
-    ao.entropy.frame =
-        o->frame == "fixed" ? analysis::EntropyFrame::fixed : analysis::EntropyFrame::affine;
-    ao.correlation.n_delta = o->corr_bins[0];
-    ao.correlation.n_theta = o->corr_bins[1];
-    if (ao.correlation.n_theta % 2 != 0 || ao.correlation.n_theta == 0 ||
-        ao.correlation.n_delta == 0) {
-      throw CLI::ValidationError("--corr-bins", "n_delta > 0 and an even n_theta > 0");
-    }
-    if (o->signature_range.size() == 2) {
-      ao.signature_delta_lo = o->signature_range[0];
-      ao.signature_delta_hi = o->signature_range[1];
-    }
-    ao.profile_bins = o->profile_bins;
-    ao.voronoi.surface_shells = o->surface_shells;
-    ao.slab_half_width = o->slab;
-    ao.correlation.threads = o->threads;
-
-    const fs::path dir = o->dir;
-    const fs::path out = dir / "analysis";
-    const analysis::RunData run = analysis::read_run(dir);
+    const analysis::AnalyzeOptions ao = analyze_options(*o);
+    const fs::path out = fs::path(o->dir) / "analysis";
+    const analysis::RunData run = analysis::read_run(o->dir);
     const analysis::AnalysisReport report = analysis::analyze_run(run, ao);
     const std::vector<std::string> files = analysis::write_analysis_csv(out, run, report, ao);
     analysis::FigureStatus fig;
@@ -159,54 +217,14 @@ void add_analyze_command(CLI::App& app, int& status) {
       fig.message = "--no-figures";
     }
     analysis::write_analysis_summary(out, run, report, ao, files, fig);
-    const double t_data =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const double t_data = seconds();
     if (!o->no_figures) {
       fig = make_figures(out, o->python, o->plot_script);
       analysis::write_analysis_summary(out, run, report, ao, files, fig);
     }
-    const double t_all =
-        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-
-    fmt::print("analysis of {} ({}): {} breaks\n", dir.string(), run.status, report.n_breaks);
-    if (run.sample.known) {
-      const auto& st = run.sample;
-      fmt::print("  sample: {} particles, phi {:.4f}, Z = {:.3f}", st.n_particles,
-                 st.packing_fraction, st.mean_bonds_per_particle);
-      if (st.has_contacts) {
-        fmt::print(
-            "; {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
-            "particle, median rest gap {:.4f} D{}",
-            100.0 * st.bonds_in_contact_fraction, st.contact_gap, st.contacts_per_particle,
-            st.median_rest_gap,
-            st.protocol.empty() ? std::string{}
-                                : ", protocol " + st.protocol +
-                                      (st.seeding.empty() || st.seeding == "imported"
-                                           ? std::string{}
-                                           : " (" + st.seeding + " seeding)"));
-      }
-      fmt::print("\n");
-    }
-    if (report.fit.ok) {
-      fmt::print("  E = {:.5g} MPa (+- {:.2g}) over strain [{:.4g}, {:.4g}]\n", report.modulus_mpa,
-                 report.modulus_stderr_mpa, report.fit.strain_lo, report.fit.strain_hi);
-    }
-    if (report.has_stress) {
-      fmt::print("  peak {:.5g} MPa at strain {:.4g}; post-peak drop {:.3f}\n",
-                 report.peak.stress * run.mpa_per_stress, report.peak.strain,
-                 report.post_peak_drop);
-    }
-    if (report.has_entropy_min) fmt::print("  entropy_min {:.3f}\n", report.entropy_min);
-    if (report.dilatancy.ok) {
-      fmt::print("  dilatancy: {} (median phi_l {:+.4f})\n", report.dilatancy.sign,
-                 report.dilatancy.change);
-    }
-    fmt::print("  failure mode: {} ({})\n", analysis::failure_mode_name(report.failure.mode),
-               report.failure.reason);
-    for (const auto& s : report.skipped) fmt::print("  not computed: {}: {}\n", s.what, s.why);
-    for (const auto& n : report.notes) fmt::print("  note: {}\n", n);
+    print_report(o->dir, run, report);
     fmt::print("  figures: {} {}\n", fig.status, fig.message);
-    fmt::print("  {:.2f} s (data {:.2f} s) -> {}\n", t_all, t_data,
+    fmt::print("  {:.2f} s (data {:.2f} s) -> {}\n", seconds(), t_data,
                (out / "summary.json").string());
     status = fig.status == "failed" ? kFigureError : kOk;
   });
