@@ -125,49 +125,43 @@ MeanStd mean_std(const std::vector<double>& v) {
   return m;
 }
 
-Report build_report(const fs::path& dir) {
-  const auto index = read_json(dir / "cases.json");
-  if (!index || !index->contains("cases")) {
-    throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", dir.string()));
-  }
-  Report r;
-  for (const auto& c : index->at("cases")) {
-    CaseRecord rec;
-    rec.name = c.at("name").get<std::string>();
-    rec.values_json = c.value("values", json::object()).dump();
-    const fs::path cd = dir / "cases" / rec.name;
-    const auto done = read_json(cd / "case.json");
-    rec.status = done ? done->value("status", "failed") : "unfinished";
-    rec.message = done ? done->value("message", "") : "";
-    const auto sample = read_json(cd / "sample" / "sample.json");
-    const auto run = read_json(cd / "summary.json");
-    const auto an = read_json(cd / "analysis" / "summary.json");
-    rec.run_status = text(run, "status", "");
-    rec.phi_target = number(sample, "target_packing_fraction");
-    rec.seed = static_cast<long long>(number(sample, "seed"));
-    rec.n_particles = number(sample, "n_particles");
-    rec.packing_fraction = number(sample, "packing_fraction");
-    rec.z = number(sample, "mean_bonds_per_particle");
-    rec.z_phi = rec.z * rec.packing_fraction;
-    rec.final_strain = number(run, "final_strain");
-    rec.youngs_modulus_mpa = number(an, "youngs_modulus_mpa");
-    rec.youngs_modulus_stderr_mpa = number(an, "youngs_modulus_stderr_mpa");
-    rec.peak_stress_mpa = number(an, "peak_stress_mpa");
-    rec.peak_strain = number(an, "peak_strain");
-    rec.post_peak_drop = number(an, "post_peak_drop");
-    rec.failure_mode = text(an, "failure_mode", "undetermined");
-    rec.dilatancy_sign = text(an, "dilatancy", "unknown", "sign");
-    rec.dilatancy_change = number(an, "dilatancy.median_change");
-    rec.dilatancy_threshold = number(an, "dilatancy.threshold");
-    if (rec.status != "complete") {
-      // Unfinished and failed cases enter the list, not the statistics.
-      rec.youngs_modulus_mpa = rec.peak_stress_mpa = rec.dilatancy_change = kNaN;
-      if (rec.status == "unfinished") r.notes.push_back("case " + rec.name + " is not finished");
-      if (rec.status == "failed") r.notes.push_back("case " + rec.name + " failed: " + rec.message);
-    }
-    r.cases.push_back(std::move(rec));
-  }
-  // Groups by packing fraction (the seeds, and any other axis, are its realizations).
+namespace {
+
+/// One case of the sweep, from the files its run left (NaN where missing).
+CaseRecord read_case(const fs::path& dir, const json& c) {
+  CaseRecord rec;
+  rec.name = c.at("name").get<std::string>();
+  rec.values_json = c.value("values", json::object()).dump();
+  const fs::path cd = dir / "cases" / rec.name;
+  const auto done = read_json(cd / "case.json");
+  rec.status = done ? done->value("status", "failed") : "unfinished";
+  rec.message = done ? done->value("message", "") : "";
+  const auto sample = read_json(cd / "sample" / "sample.json");
+  const auto run = read_json(cd / "summary.json");
+  const auto an = read_json(cd / "analysis" / "summary.json");
+  rec.run_status = text(run, "status", "");
+  rec.phi_target = number(sample, "target_packing_fraction");
+  rec.seed = static_cast<long long>(number(sample, "seed"));
+  rec.n_particles = number(sample, "n_particles");
+  rec.packing_fraction = number(sample, "packing_fraction");
+  rec.z = number(sample, "mean_bonds_per_particle");
+  rec.z_phi = rec.z * rec.packing_fraction;
+  rec.final_strain = number(run, "final_strain");
+  rec.youngs_modulus_mpa = number(an, "youngs_modulus_mpa");
+  rec.youngs_modulus_stderr_mpa = number(an, "youngs_modulus_stderr_mpa");
+  rec.peak_stress_mpa = number(an, "peak_stress_mpa");
+  rec.peak_strain = number(an, "peak_strain");
+  rec.post_peak_drop = number(an, "post_peak_drop");
+  rec.failure_mode = text(an, "failure_mode", "undetermined");
+  rec.dilatancy_sign = text(an, "dilatancy", "unknown", "sign");
+  rec.dilatancy_change = number(an, "dilatancy.median_change");
+  rec.dilatancy_threshold = number(an, "dilatancy.threshold");
+  return rec;
+}
+
+/// The complete cases grouped by target packing fraction (the seeds, and any
+/// other axis, are its realizations), in increasing phi.
+void group_by_phi(Report& r) {
   for (std::size_t i = 0; i < r.cases.size(); ++i) {
     const CaseRecord& c = r.cases[i];
     if (c.status != "complete" || !std::isfinite(c.phi_target)) continue;
@@ -182,43 +176,49 @@ Report build_report(const fs::path& dir) {
   }
   std::sort(r.groups.begin(), r.groups.end(),
             [](const PhiGroup& a, const PhiGroup& b) { return a.phi < b.phi; });
-  for (auto& g : r.groups) {
-    auto col = [&](auto field) {
-      std::vector<double> v;
-      for (auto i : g.cases) v.push_back(field(r.cases[i]));
-      return mean_std(v);
-    };
-    g.n_particles = col([](const CaseRecord& c) { return c.n_particles; });
-    g.packing_fraction = col([](const CaseRecord& c) { return c.packing_fraction; });
-    g.z = col([](const CaseRecord& c) { return c.z; });
-    g.z_phi = col([](const CaseRecord& c) { return c.z_phi; });
-    g.modulus_mpa = col([](const CaseRecord& c) { return c.youngs_modulus_mpa; });
-    g.peak_stress_mpa = col([](const CaseRecord& c) { return c.peak_stress_mpa; });
-    g.dilatancy_change = col([](const CaseRecord& c) { return c.dilatancy_change; });
-    std::size_t best = 0;
-    for (auto i : g.cases) ++g.mode_counts[r.cases[i].failure_mode];
-    for (const auto& [mode, n] : g.mode_counts) {
-      if (mode == "undetermined") continue;
-      if (n > best) {
-        best = n;
-        g.mode = mode;
-      } else if (n == best) {
-        g.mode = "mixed";
-      }
+}
+
+/// A group's means and standard deviations, its majority mode and its dilatancy sign.
+void summarize(PhiGroup& g, const Report& r) {
+  auto col = [&](auto field) {
+    std::vector<double> v;
+    for (auto i : g.cases) v.push_back(field(r.cases[i]));
+    return mean_std(v);
+  };
+  g.n_particles = col([](const CaseRecord& c) { return c.n_particles; });
+  g.packing_fraction = col([](const CaseRecord& c) { return c.packing_fraction; });
+  g.z = col([](const CaseRecord& c) { return c.z; });
+  g.z_phi = col([](const CaseRecord& c) { return c.z_phi; });
+  g.modulus_mpa = col([](const CaseRecord& c) { return c.youngs_modulus_mpa; });
+  g.peak_stress_mpa = col([](const CaseRecord& c) { return c.peak_stress_mpa; });
+  g.dilatancy_change = col([](const CaseRecord& c) { return c.dilatancy_change; });
+  std::size_t best = 0;
+  for (auto i : g.cases) ++g.mode_counts[r.cases[i].failure_mode];
+  for (const auto& [mode, n] : g.mode_counts) {
+    if (mode == "undetermined") continue;
+    if (n > best) {
+      best = n;
+      g.mode = mode;
+    } else if (n == best) {
+      g.mode = "mixed";
     }
-    if (best == 0) g.mode = "undetermined";
-    // The threshold of the per-case analysis (the largest, if they differ).
-    double thr = 0.0;
-    for (auto i : g.cases) {
-      if (std::isfinite(r.cases[i].dilatancy_threshold))
-        thr = std::max(thr, r.cases[i].dilatancy_threshold);
-    }
-    const double mc = g.dilatancy_change.mean;
-    g.dilatancy_sign = !std::isfinite(mc) ? "unknown"
-                       : mc < -thr        ? "dilatant"
-                       : mc > thr         ? "compactant"
-                                          : "none";
   }
+  if (best == 0) g.mode = "undetermined";
+  // The threshold of the per-case analysis (the largest, if they differ).
+  double thr = 0.0;
+  for (auto i : g.cases) {
+    if (std::isfinite(r.cases[i].dilatancy_threshold))
+      thr = std::max(thr, r.cases[i].dilatancy_threshold);
+  }
+  const double mc = g.dilatancy_change.mean;
+  g.dilatancy_sign = !std::isfinite(mc) ? "unknown"
+                     : mc < -thr        ? "dilatant"
+                     : mc > thr         ? "compactant"
+                                        : "none";
+}
+
+/// Where the mode and the dilatancy sign change between neighbouring phi.
+void find_changes(Report& r) {
   for (std::size_t k = 1; k < r.groups.size(); ++k) {
     const PhiGroup& a = r.groups[k - 1];
     const PhiGroup& b = r.groups[k];
@@ -229,7 +229,10 @@ Report build_report(const fs::path& dir) {
       r.dilatancy_sign_changes.push_back(a.phi + (0.0 - ca) * (b.phi - a.phi) / (cb - ca));
     }
   }
-  // The power laws, over every complete case.
+}
+
+/// The power laws of E and sigma_p against Z phi, over every complete case.
+void fit_power_laws(Report& r) {
   std::vector<double> x, e, s;
   std::vector<std::vector<std::size_t>> groups;
   for (const auto& g : r.groups) {
@@ -245,6 +248,30 @@ Report build_report(const fs::path& dir) {
   r.peak_fit = fit_power_law(x, s);
   r.modulus_bootstrap = bootstrap_power_law(x, e, groups, kBootstrapResamples, kBootstrapSeed);
   r.peak_bootstrap = bootstrap_power_law(x, s, groups, kBootstrapResamples, kBootstrapSeed + 1);
+}
+
+}  // namespace
+
+Report build_report(const fs::path& dir) {
+  const auto index = read_json(dir / "cases.json");
+  if (!index || !index->contains("cases")) {
+    throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", dir.string()));
+  }
+  Report r;
+  for (const auto& c : index->at("cases")) {
+    CaseRecord rec = read_case(dir, c);
+    if (rec.status != "complete") {
+      // Unfinished and failed cases enter the list, not the statistics.
+      rec.youngs_modulus_mpa = rec.peak_stress_mpa = rec.dilatancy_change = kNaN;
+      if (rec.status == "unfinished") r.notes.push_back("case " + rec.name + " is not finished");
+      if (rec.status == "failed") r.notes.push_back("case " + rec.name + " failed: " + rec.message);
+    }
+    r.cases.push_back(std::move(rec));
+  }
+  group_by_phi(r);
+  for (auto& g : r.groups) summarize(g, r);
+  find_changes(r);
+  fit_power_laws(r);
   if (r.groups.size() < 3)
     r.notes.push_back("fewer than 3 packing fractions: the exponents are poorly constrained");
   for (const auto& c : r.cases) {
