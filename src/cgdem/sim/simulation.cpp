@@ -199,7 +199,7 @@ Simulation::Simulation(Sample sample, const Config& c)
     intact_ += bonds_[b].intact ? 1 : 0;
   }
   bond_offset_ = bond_offsets(bonds_, p_.size());
-  if (loading_.ends == EndRule::platens) platen_top_.assign(p_.size(), 0.0);
+  if (loading_.ends == EndRule::platens) platens_ = Platens(loading_, p_.size());
   thread_events_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   spin_.resize(p_.size());
   update_spin();
@@ -476,7 +476,7 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
     for (std::size_t i = lo; i < hi; ++i) {
       double* s = sums[i].v;
       Vec3 f{s[0], s[1], s[2]};
-      platen_forces(i, x[i], v[i], time, f);
+      platens_.add_force(law_.contact, i, x[i], v[i], 0.5 * p_.diameter[i], time, f);
       s[0] = f.x;
       s[1] = f.y;
       s[2] = f.z;
@@ -1124,28 +1124,8 @@ void Simulation::merge_breaks(std::size_t nthreads) {
   intact_ -= all.size();
 }
 
-void Simulation::platen_forces(std::size_t i, const Vec3& x, const Vec3& v, double time, Vec3& f) {
-  // The platens are the glass contact law against an infinite mass, frictionless.
-  const ContactLaw& c = law_.contact;
-  const double r = 0.5 * p_.diameter[i];
-  const double z = x.z;
-  const double vz = v.z;
-  const double gap_bottom = (z - r) - loading_.displacement(time);
-  if (gap_bottom <= 0.0) f.z += c.normal(gap_bottom, vz - loading_.velocity);
-  const double gap_top = loading_.height - (z + r);
-  const double on_top = gap_top <= 0.0 ? c.normal(gap_top, -vz) : 0.0;
-  f.z -= on_top;
-  platen_top_[i] = on_top;
-}
-
-double Simulation::platen_stress() const {
-  double force = 0.0;
-  for (double fz : platen_top_) force += fz;  // fixed order: independent of the threads
-  return force / (std::numbers::pi * cylinder_.radius * cylinder_.radius);
-}
-
 double Simulation::stress() const {
-  if (loading_.ends == EndRule::platens) return platen_stress();
+  if (loading_.ends == EndRule::platens) return platens_.stress(cylinder_.radius);
   double force = 0.0;
   for (std::uint32_t i : top_) force += p_.force[i].z;
   return force / (std::numbers::pi * cylinder_.radius * cylinder_.radius);
@@ -1190,13 +1170,8 @@ Observables Simulation::observe() const {
     }
   }
   if (loading_.ends == EndRule::platens) {
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      const double r = 0.5 * p_.diameter[i];
-      const double gb = (p_.position[i].z - r) - loading_.displacement(time_);
-      const double gt = loading_.height - (p_.position[i].z + r);
-      if (gb <= 0.0) o.elastic_energy += 0.5 * law_.contact.k_n * gb * gb;
-      if (gt <= 0.0) o.elastic_energy += 0.5 * law_.contact.k_n * gt * gt;
-    }
+    o.elastic_energy =
+        platens_.add_energy(o.elastic_energy, law_.contact, p_.position, p_.diameter, time_);
   }
   return o;
 }

@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "cgdem/boundary/loading.hpp"
+#include "cgdem/boundary/platens.hpp"
 #include "cgdem/core/params.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/law/pair_interaction.hpp"
@@ -185,8 +186,6 @@ class Simulation {
   [[nodiscard]] BreakEvent break_event(std::uint32_t k, const Vec3* x, std::uint32_t j_at,
                                        std::uint64_t step, double time) const;
   void merge_breaks(std::size_t nthreads);  // thread_events_ -> breaks_, in pair order
-  void platen_forces(std::size_t i, const Vec3& x, const Vec3& v, double time, Vec3& f);
-  [[nodiscard]] double platen_stress() const;
 
   Particles p_;
   // The persistent bond record; the pair list holds the working copy of s_b
@@ -280,7 +279,7 @@ class Simulation {
   double timed_seconds_ = 0.0;
   std::vector<BreakEvent> breaks_;
   std::vector<std::uint32_t> top_;  // indices of the top layer
-  std::vector<double> platen_top_;  // force of each particle on the top platen (platens only)
+  Platens platens_;                 // loading.ends = "platens" only
   double dt_ = 0.0;
   double time_ = 0.0;
   std::uint64_t step_ = 0;

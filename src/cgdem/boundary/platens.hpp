@@ -1,0 +1,63 @@
+#pragma once
+/// \file platens.hpp
+/// Flat frictionless platens (docs/model.md section 6, `loading.ends =
+/// "platens"`): the normal part of the glass contact law against a wall of
+/// infinite mass at each face, the bottom one moving up at v, the top one
+/// fixed. The stress is the force the beads exert on the top platen.
+
+#include <cstddef>
+#include <numbers>
+#include <vector>
+
+#include "cgdem/boundary/loading.hpp"
+#include "cgdem/core/vec3.hpp"
+#include "cgdem/law/contact_law.hpp"
+
+namespace cgdem {
+
+class Platens {
+ public:
+  Platens() = default;
+  Platens(const Loading& loading, std::size_t n_particles)
+      : loading_(loading), on_top_(n_particles, 0.0) {}
+
+  /// Adds the platens' force on bead i (centre x, velocity v, radius r) at
+  /// `time` to f, and records the force the bead exerts on the top platen.
+  void add_force(const ContactLaw& contact, std::size_t i, const Vec3& x, const Vec3& v, double r,
+                 double time, Vec3& f) noexcept {
+    const double gap_bottom = (x.z - r) - loading_.displacement(time);
+    if (gap_bottom <= 0.0) f.z += contact.normal(gap_bottom, v.z - loading_.velocity);
+    const double gap_top = loading_.height - (x.z + r);
+    const double on_top = gap_top <= 0.0 ? contact.normal(gap_top, -v.z) : 0.0;
+    f.z -= on_top;
+    on_top_[i] = on_top;
+  }
+
+  /// The stress on the top platen of a cylinder of radius R: the recorded
+  /// forces summed in bead order (independent of the threads), over pi R^2.
+  [[nodiscard]] double stress(double radius) const noexcept {
+    double force = 0.0;
+    for (double fz : on_top_) force += fz;
+    return force / (std::numbers::pi * radius * radius);
+  }
+
+  /// `e` plus the elastic energy of the beads' overlaps with both platens at
+  /// `time` (added bead by bead, so that a running total keeps its order).
+  [[nodiscard]] double add_energy(double e, const ContactLaw& contact, const std::vector<Vec3>& x,
+                                  const std::vector<double>& diameter, double time) const noexcept {
+    for (std::size_t i = 0; i < x.size(); ++i) {
+      const double r = 0.5 * diameter[i];
+      const double gap_bottom = (x[i].z - r) - loading_.displacement(time);
+      const double gap_top = loading_.height - (x[i].z + r);
+      if (gap_bottom <= 0.0) e += contact.energy(gap_bottom, Vec3{});
+      if (gap_top <= 0.0) e += contact.energy(gap_top, Vec3{});
+    }
+    return e;
+  }
+
+ private:
+  Loading loading_;
+  std::vector<double> on_top_;  ///< each bead's force on the top platen
+};
+
+}  // namespace cgdem
