@@ -148,100 +148,115 @@ void write_checkpoint(const std::filesystem::path& path, const DynamicState& sta
   write_file_atomic(path, w.out);
 }
 
-Checkpoint read_checkpoint(const std::filesystem::path& path, const CheckpointShape& shape) {
-  const std::string data = read_file(path);
-  const std::string name = path.string();
-  if (data.size() >= 8 && std::memcmp(data.data(), kMagicV1, 8) == 0) {
-    throw InputError(name +
-                     ": a checkpoint of format 1 (an older cgdem), which this version "
-                     "cannot read; start the run again with --overwrite");
-  }
-  if (data.size() < 16 || std::memcmp(data.data(), kMagic, 8) != 0) {
-    throw InputError(name + ": not a cgdem checkpoint");
-  }
-  std::uint64_t stored = 0;
-  std::memcpy(&stored, data.data() + data.size() - 8, 8);
-  if (stored != fnv1a(data.data(), data.size() - 8)) {
-    throw InputError(name + ": the checksum does not match: the file is truncated or corrupted");
-  }
-  std::map<std::string, std::string, std::less<>> fields;
-  for (std::size_t pos = 8; pos < data.size() - 8;) {
-    const auto len = static_cast<unsigned char>(data[pos]);
-    std::uint64_t n = 0;
-    if (pos + 1 + len + 8 > data.size() - 8) throw InputError(name + ": malformed field table");
-    std::string key = data.substr(pos + 1, len);
-    std::memcpy(&n, data.data() + pos + 1 + len, 8);
-    pos += 1 + len + 8;
-    if (n > data.size() - 8 - pos) throw InputError(name + ": field '" + key + "' is truncated");
-    fields[key] = data.substr(pos, n);
-    pos += n;
-  }
-  auto field = [&](const char* key) -> const std::string& {
-    const auto it = fields.find(key);
-    if (it == fields.end()) throw InputError(fmt::format("{}: no field '{}'", name, key));
-    return it->second;
-  };
-  auto where = [&](const char* key) { return fmt::format("{}: field '{}'", name, key); };
+namespace {
 
-  FieldReader clock(field("clock"), where("clock"));
+/// The named fields of a checkpoint file, after its magic and checksum are checked.
+class FieldTable {
+ public:
+  FieldTable(const std::string& data, std::string name) : name_(std::move(name)) {
+    if (data.size() >= 8 && std::memcmp(data.data(), kMagicV1, 8) == 0) {
+      throw InputError(name_ +
+                       ": a checkpoint of format 1 (an older cgdem), which this version "
+                       "cannot read; start the run again with --overwrite");
+    }
+    if (data.size() < 16 || std::memcmp(data.data(), kMagic, 8) != 0) {
+      throw InputError(name_ + ": not a cgdem checkpoint");
+    }
+    std::uint64_t stored = 0;
+    std::memcpy(&stored, data.data() + data.size() - 8, 8);
+    if (stored != fnv1a(data.data(), data.size() - 8)) {
+      throw InputError(name_ + ": the checksum does not match: the file is truncated or corrupted");
+    }
+    for (std::size_t pos = 8; pos < data.size() - 8;) {
+      const auto len = static_cast<unsigned char>(data[pos]);
+      std::uint64_t n = 0;
+      if (pos + 1 + len + 8 > data.size() - 8) throw InputError(name_ + ": malformed field table");
+      std::string key = data.substr(pos + 1, len);
+      std::memcpy(&n, data.data() + pos + 1 + len, 8);
+      pos += 1 + len + 8;
+      if (n > data.size() - 8 - pos) throw InputError(name_ + ": field '" + key + "' is truncated");
+      fields_[key] = data.substr(pos, n);
+      pos += n;
+    }
+  }
+
+  [[nodiscard]] const std::string& operator[](const char* key) const {
+    const auto it = fields_.find(key);
+    if (it == fields_.end()) throw InputError(fmt::format("{}: no field '{}'", name_, key));
+    return it->second;
+  }
+  [[nodiscard]] std::string where(const char* key) const {
+    return fmt::format("{}: field '{}'", name_, key);
+  }
+  [[nodiscard]] FieldReader reader(const char* key) const {
+    return FieldReader((*this)[key], where(key));
+  }
+
+ private:
+  std::string name_;
+  std::map<std::string, std::string, std::less<>> fields_;
+};
+
+/// Step and time; the clock must be the step count's: t = n dt (to rounding over n steps).
+void read_clock(const FieldTable& f, double dt, DynamicState& st) {
+  FieldReader clock = f.reader("clock");
   const auto step = clock.get<std::uint64_t>();
   const auto time = clock.get<double>();
   clock.expect_end();
-  // The clock must be the step count's: t = n dt (to rounding over n steps).
-  const double t_step = static_cast<double>(step) * shape.dt;
+  const double t_step = static_cast<double>(step) * dt;
   if (!std::isfinite(time) || time < 0.0 ||
       std::abs(time - t_step) > 1e-9 * std::max(1.0, t_step)) {
     throw InputError(fmt::format("{}: step {} and time {} do not agree with dt = {}",
-                                 where("clock"), step, time, shape.dt));
+                                 f.where("clock"), step, time, dt));
   }
-  Checkpoint out;
-  DynamicState& st = out.state;
   st.step = step;
   st.time = time;
-  const std::size_t n = shape.n_particles;
-  for (auto* v : {&st.position, &st.velocity, &st.omega, &st.force, &st.torque}) v->resize(n);
-  constexpr double kLimit = 1e6;  // D, D per unit time, ...: far beyond any sound state
-  read_vec3s(field("position"), st.position, kLimit, where("position"));
-  read_vec3s(field("velocity"), st.velocity, kLimit, where("velocity"));
-  read_vec3s(field("omega"), st.omega, kLimit, where("omega"));
-  read_vec3s(field("force"), st.force, 1e300, where("force"));
-  read_vec3s(field("torque"), st.torque, 1e300, where("torque"));
+}
 
-  const std::string& bond_bytes = field("bonds");
-  if (bond_bytes.size() != shape.n_bonds * 32) {
-    throw InputError(fmt::format("{} holds {} bonds, the sample has {}", where("bonds"),
-                                 bond_bytes.size() / 32, shape.n_bonds));
+/// The bonds' tangential springs and states; returns how many are broken.
+std::uint64_t read_bonds(const FieldTable& f, std::size_t n_bonds, DynamicState& st) {
+  const std::string& bytes = f["bonds"];
+  if (bytes.size() != n_bonds * 32) {
+    throw InputError(fmt::format("{} holds {} bonds, the sample has {}", f.where("bonds"),
+                                 bytes.size() / 32, n_bonds));
   }
-  FieldReader bonds(bond_bytes, where("bonds"));
+  FieldReader bonds = f.reader("bonds");
   std::uint64_t broken = 0;
-  st.bond_s_b.resize(shape.n_bonds);
-  st.bond_intact.resize(shape.n_bonds);
-  for (std::size_t k = 0; k < shape.n_bonds; ++k) {
+  st.bond_s_b.resize(n_bonds);
+  st.bond_intact.resize(n_bonds);
+  for (std::size_t k = 0; k < n_bonds; ++k) {
     st.bond_s_b[k] = bonds.get_vec3();
     const auto intact = bonds.get<std::uint64_t>();
     if (!is_finite(st.bond_s_b[k]) || intact > 1) {
-      throw InputError(where("bonds") + ": a bond is corrupted");
+      throw InputError(f.where("bonds") + ": a bond is corrupted");
     }
     st.bond_intact[k] = static_cast<std::uint8_t>(intact);
     broken += intact == 1 ? 0 : 1;
   }
+  return broken;
+}
 
-  const std::string& hist_bytes = field("contacts");
-  if (hist_bytes.size() % 40 != 0) throw InputError(where("contacts") + ": malformed");
-  FieldReader hist(hist_bytes, where("contacts"));
-  st.contacts.resize(hist_bytes.size() / 40);
+/// The contact springs, each naming a pair i < j of the sample.
+void read_contacts(const FieldTable& f, std::size_t n, DynamicState& st) {
+  const std::string& bytes = f["contacts"];
+  if (bytes.size() % 40 != 0) throw InputError(f.where("contacts") + ": malformed");
+  FieldReader hist = f.reader("contacts");
+  st.contacts.resize(bytes.size() / 40);
   for (auto& h : st.contacts) {
     const auto i = hist.get<std::uint64_t>(), j = hist.get<std::uint64_t>();
     h.s_c = hist.get_vec3();
     if (i >= j || j >= n || !is_finite(h.s_c)) {
-      throw InputError(where("contacts") + ": a contact names no pair of the sample");
+      throw InputError(f.where("contacts") + ": a contact names no pair of the sample");
     }
     h.i = static_cast<std::uint32_t>(i);
     h.j = static_cast<std::uint32_t>(j);
   }
+}
 
-  FieldReader r(field("driver"), where("driver"));
-  DriverState& d = out.driver;
+/// The run driver's position in its outputs, its peak and its energy audit.
+DriverState read_driver(const FieldTable& f, std::uint64_t broken) {
+  FieldReader r = f.reader("driver");
+  DriverState d;
   d.next_row = r.get<std::uint64_t>();
   d.next_snapshot = r.get<std::uint64_t>();
   d.next_checkpoint = r.get<std::uint64_t>();
@@ -252,23 +267,44 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, const CheckpointSh
   d.n_breaks = r.get<std::uint64_t>();
   d.wall_seconds = r.get<double>();
   r.expect_end();
-  FieldReader e(field("energy"), where("energy"));
+  FieldReader e = f.reader("energy");
   d.work = e.get<double>();
   d.last_row_stress = e.get<double>();
   d.last_row_strain = e.get<double>();
   e.expect_end();
   if (!std::isfinite(d.work) || !std::isfinite(d.last_row_stress) ||
       !std::isfinite(d.last_row_strain)) {
-    throw InputError(where("energy") + ": a value is not finite");
+    throw InputError(f.where("energy") + ": a value is not finite");
   }
   if (d.n_breaks != broken) {
-    throw InputError(fmt::format("{}: {} breaks recorded but {} bonds broken", where("driver"),
+    throw InputError(fmt::format("{}: {} breaks recorded but {} bonds broken", f.where("driver"),
                                  d.n_breaks, broken));
   }
   if (!std::isfinite(d.peak_stress) || !std::isfinite(d.peak_strain) ||
       !std::isfinite(d.wall_seconds) || d.wall_seconds < 0.0) {
-    throw InputError(where("driver") + ": a value is not finite");
+    throw InputError(f.where("driver") + ": a value is not finite");
   }
+  return d;
+}
+
+}  // namespace
+
+Checkpoint read_checkpoint(const std::filesystem::path& path, const CheckpointShape& shape) {
+  const FieldTable f(read_file(path), path.string());
+  Checkpoint out;
+  DynamicState& st = out.state;
+  read_clock(f, shape.dt, st);
+  const std::size_t n = shape.n_particles;
+  for (auto* v : {&st.position, &st.velocity, &st.omega, &st.force, &st.torque}) v->resize(n);
+  constexpr double kLimit = 1e6;  // D, D per unit time, ...: far beyond any sound state
+  read_vec3s(f["position"], st.position, kLimit, f.where("position"));
+  read_vec3s(f["velocity"], st.velocity, kLimit, f.where("velocity"));
+  read_vec3s(f["omega"], st.omega, kLimit, f.where("omega"));
+  read_vec3s(f["force"], st.force, 1e300, f.where("force"));
+  read_vec3s(f["torque"], st.torque, 1e300, f.where("torque"));
+  const std::uint64_t broken = read_bonds(f, shape.n_bonds, st);
+  read_contacts(f, n, st);
+  out.driver = read_driver(f, broken);
   return out;
 }
 
