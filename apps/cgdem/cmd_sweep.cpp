@@ -94,43 +94,109 @@ void lock_directory(const fs::path& out) {
   }
 }
 
+/// The command line of `cgdem sweep`.
+struct SweepCli {
+  ConfigOptions config;
+  std::string out;
+  std::string status_dir;
+  int jobs = 0;
+  int threads = 0;
+  bool no_report = false;
+  bool no_figures = false;
+  bool build_info = false;
+  std::string python = "/usr/bin/python3";
+};
+
+void add_options(CLI::App* cmd, SweepCli& o) {
+  cmd->add_option("study", o.config.file,
+                  "Study file: a configuration plus [sweep] \"section.key\" = [values]");
+  cmd->add_option("--set", o.config.sets,
+                  "Override a key of every case: --set section.key=value (repeatable)");
+  cmd->add_option("--out", o.out, "Sweep directory");
+  cmd->add_option("--status", o.status_dir,
+                  "Show the state of the sweep in DIR (done, running, waiting) and exit");
+  cmd->add_option("--jobs", o.jobs,
+                  "Cases at a time on this machine without MPI (default: the cores / --threads)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_option("--threads", o.threads,
+                  "OpenMP threads per case (default: the cores / cases at a time)")
+      ->check(CLI::NonNegativeNumber);
+  cmd->add_flag("--no-report", o.no_report, "Do not write DIR/report at the end");
+  cmd->add_flag("--no-figures", o.no_figures, "Report without figures");
+  cmd->add_option("--python", o.python, "Python interpreter for the report's figures")
+      ->capture_default_str();
+  cmd->add_flag("--build-info", o.build_info, "Print whether this cgdem can use MPI, and exit");
+}
+
+/// The pending cases on this machine, `jobs` at a time.
+study::SweepCounts run_local(const SweepCli& o, const study::Study& st, const fs::path& out,
+                             study::CaseRunOptions& ro) {
+  ro.log = [](const std::string& line) { log_line("", line); };
+  lock_directory(out);
+  const std::vector<std::size_t> pending = study::prepare_sweep(st, out);
+  const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
+  // Cases in parallel, one thread each by default: the cases are independent,
+  // so this uses the cores better than threads inside one case.
+  int jobs = o.jobs > 0 ? o.jobs : std::max(1, cores / std::max(1, o.threads));
+  jobs = std::max(1, std::min<int>(jobs, static_cast<int>(pending.size())));
+  ro.threads = o.threads > 0 ? o.threads : std::max(1, cores / jobs);
+  ro.worker = fmt::format("pid {}", static_cast<long>(::getpid()));
+  ro.log(fmt::format("{} cases, {} to do, {} at a time with {} threads each -> {}", st.cases.size(),
+                     pending.size(), jobs, ro.threads, out.string()));
+  std::atomic<std::size_t> next{0};
+  return study::run_cases(
+      st, out,
+      [&]() -> std::optional<std::size_t> {
+        const std::size_t k = next.fetch_add(1);
+        if (k >= pending.size()) return std::nullopt;
+        return pending[k];
+      },
+      jobs, ro);
+}
+
+/// The summary line, and the report once every case has finished; returns the exit status.
+int finish_sweep(const SweepCli& o, const fs::path& out, const study::SweepCounts& counts,
+                 double wall) {
+  const auto list = study::sweep_status(out);
+  const auto finished = std::count_if(list.begin(), list.end(), [](const auto& s) {
+    return s.state == "done" || s.state == "failed";
+  });
+  const auto failed =
+      std::count_if(list.begin(), list.end(), [](const auto& s) { return s.state == "failed"; });
+  fmt::print(
+      "sweep: {} of {} cases finished ({} failed); this session {} complete, {} failed, {} "
+      "interrupted; "
+      "{:.1f} s\n",
+      finished, list.size(), failed, counts.complete, counts.failed, counts.interrupted, wall);
+  if (g_sweep_interrupt || finished < static_cast<long>(list.size())) {
+    fmt::print(
+        "sweep interrupted: continue with the same command (finished cases are kept, the others "
+        "resume from their checkpoints)\n");
+    return 130;
+  }
+  std::string fig;
+  if (!o.no_report) {
+    const study::Report rep = study::build_report(out);
+    study::ReportOptions opt;
+    opt.figures = !o.no_figures;
+    opt.python = o.python;
+    fig = study::write_report(out, rep, opt);
+    fmt::print("report: xi = {:.4g} +- {:.2g}, alpha = {:.4g} +- {:.2g}; figures {} -> {}\n",
+               rep.modulus_fit.exponent, rep.modulus_fit.exponent_err, rep.peak_fit.exponent,
+               rep.peak_fit.exponent_err, fig, (out / "report" / "report.md").string());
+  }
+  return failed > 0 ? kFailure : fig.starts_with("failed") ? kFigureError : kOk;
+}
+
 }  // namespace
 
 void add_sweep_command(CLI::App& app, int& status) {
-  struct Options {
-    ConfigOptions config;
-    std::string out;
-    std::string status_dir;
-    int jobs = 0;
-    int threads = 0;
-    bool no_report = false;
-    bool no_figures = false;
-    bool build_info = false;
-    std::string python = "/usr/bin/python3";
-  };
-  auto o = std::make_shared<Options>();
+  auto o = std::make_shared<SweepCli>();
   auto* cmd = app.add_subcommand(
       "sweep",
       "Run every case of a study (pack, run, analyze) into DIR/cases/<name>, skipping finished "
       "cases and resuming interrupted ones; under mpirun, spread over the ranks");
-  cmd->add_option("study", o->config.file,
-                  "Study file: a configuration plus [sweep] \"section.key\" = [values]");
-  cmd->add_option("--set", o->config.sets,
-                  "Override a key of every case: --set section.key=value (repeatable)");
-  cmd->add_option("--out", o->out, "Sweep directory");
-  cmd->add_option("--status", o->status_dir,
-                  "Show the state of the sweep in DIR (done, running, waiting) and exit");
-  cmd->add_option("--jobs", o->jobs,
-                  "Cases at a time on this machine without MPI (default: the cores / --threads)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_option("--threads", o->threads,
-                  "OpenMP threads per case (default: the cores / cases at a time)")
-      ->check(CLI::NonNegativeNumber);
-  cmd->add_flag("--no-report", o->no_report, "Do not write DIR/report at the end");
-  cmd->add_flag("--no-figures", o->no_figures, "Report without figures");
-  cmd->add_option("--python", o->python, "Python interpreter for the report's figures")
-      ->capture_default_str();
-  cmd->add_flag("--build-info", o->build_info, "Print whether this cgdem can use MPI, and exit");
+  add_options(cmd, *o);
   cmd->callback([o, &status] {
 #ifdef CGDEM_HAVE_MPI
     constexpr bool kMpi = true;
@@ -158,7 +224,6 @@ void add_sweep_command(CLI::App& app, int& status) {
     const auto t0 = std::chrono::steady_clock::now();
 
     study::SweepCounts counts;
-    bool root = true;
     const int mpi_size = study::mpi_size_from_environment();
     if (mpi_size > 1) {
 #ifdef CGDEM_HAVE_MPI
@@ -167,7 +232,10 @@ void add_sweep_command(CLI::App& app, int& status) {
       ro.log = [who](const std::string& line) { log_line(who, line); };
       if (std::string(r ? r : "0") == "0") lock_directory(out);
       const study::MpiSweepResult m = study::run_sweep_mpi(st, out, ro, o->threads);
-      root = m.root;
+      if (!m.root) {
+        status = g_sweep_interrupt ? 130 : kOk;
+        return;
+      }
       counts = m.counts;
 #else
       throw InputError(
@@ -176,64 +244,11 @@ void add_sweep_command(CLI::App& app, int& status) {
                       mpi_size));
 #endif
     } else {
-      ro.log = [](const std::string& line) { log_line("", line); };
-      lock_directory(out);
-      const std::vector<std::size_t> pending = study::prepare_sweep(st, out);
-      const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));
-      // Cases in parallel, one thread each by default: the cases are independent,
-      // so this uses the cores better than threads inside one case.
-      int jobs = o->jobs > 0 ? o->jobs : std::max(1, cores / std::max(1, o->threads));
-      jobs = std::max(1, std::min<int>(jobs, static_cast<int>(pending.size())));
-      ro.threads = o->threads > 0 ? o->threads : std::max(1, cores / jobs);
-      ro.worker = fmt::format("pid {}", static_cast<long>(::getpid()));
-      ro.log(fmt::format("{} cases, {} to do, {} at a time with {} threads each -> {}",
-                         st.cases.size(), pending.size(), jobs, ro.threads, out.string()));
-      std::atomic<std::size_t> next{0};
-      counts = study::run_cases(
-          st, out,
-          [&]() -> std::optional<std::size_t> {
-            const std::size_t k = next.fetch_add(1);
-            if (k >= pending.size()) return std::nullopt;
-            return pending[k];
-          },
-          jobs, ro);
-    }
-    if (!root) {
-      status = g_sweep_interrupt ? 130 : kOk;
-      return;
+      counts = run_local(*o, st, out, ro);
     }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    const auto list = study::sweep_status(out);
-    const auto finished = std::count_if(list.begin(), list.end(), [](const auto& s) {
-      return s.state == "done" || s.state == "failed";
-    });
-    const auto failed =
-        std::count_if(list.begin(), list.end(), [](const auto& s) { return s.state == "failed"; });
-    fmt::print(
-        "sweep: {} of {} cases finished ({} failed); this session {} complete, {} failed, {} "
-        "interrupted; "
-        "{:.1f} s\n",
-        finished, list.size(), failed, counts.complete, counts.failed, counts.interrupted, wall);
-    if (g_sweep_interrupt || finished < static_cast<long>(list.size())) {
-      fmt::print(
-          "sweep interrupted: continue with the same command (finished cases are kept, the others "
-          "resume from their checkpoints)\n");
-      status = 130;
-      return;
-    }
-    std::string fig;
-    if (!o->no_report) {
-      const study::Report rep = study::build_report(out);
-      study::ReportOptions opt;
-      opt.figures = !o->no_figures;
-      opt.python = o->python;
-      fig = study::write_report(out, rep, opt);
-      fmt::print("report: xi = {:.4g} +- {:.2g}, alpha = {:.4g} +- {:.2g}; figures {} -> {}\n",
-                 rep.modulus_fit.exponent, rep.modulus_fit.exponent_err, rep.peak_fit.exponent,
-                 rep.peak_fit.exponent_err, fig, (out / "report" / "report.md").string());
-    }
-    status = failed > 0 ? kFailure : fig.starts_with("failed") ? kFigureError : kOk;
+    status = finish_sweep(*o, out, counts, wall);
   });
 }
 
