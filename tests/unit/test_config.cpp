@@ -2,10 +2,10 @@
 // a clear error naming the key for every kind of bad input.
 
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
-#include <cstdlib>
+#include <cmath>
 #include <fstream>
-#include <sstream>
 #include <string>
 
 #include "cgdem/core/error.hpp"
@@ -174,36 +174,16 @@ TEST(Config, StructDefaultsAreTheSchemaDefaults) {
   EXPECT_EQ(resolved_toml(Config{}), resolved_toml(default_config()));
 }
 
-/// The numbers of a resolved TOML line ("key = 1.5" or "key = [1, 2]").
-std::vector<double> numbers_of(const std::string& line) {
+/// The numbers of a resolved value: the value itself, or an array's elements
+/// (empty for a string or a boolean).
+std::vector<double> numbers_of(const toml::node& n) {
   std::vector<double> out;
-  const char* p = line.c_str() + line.find('=') + 1;
-  while (*p) {
-    char* end = nullptr;
-    const double v = std::strtod(p, &end);
-    if (end == p) {
-      ++p;
-    } else {
-      out.push_back(v);
-      p = end;
-    }
+  if (const auto* a = n.as_array()) {
+    for (const toml::node& e : *a) out.push_back(e.value<double>().value_or(std::nan("")));
+  } else if (n.is_number()) {
+    out.push_back(*n.value<double>());
   }
   return out;
-}
-
-/// The resolved TOML line of `key` (as section.key) in `toml`.
-std::string resolved_line(const std::string& toml, const std::string& key) {
-  const auto dot = key.find('.');
-  const std::string section = "[" + key.substr(0, dot) + "]";
-  const std::string name = key.substr(dot + 1) + " = ";
-  std::istringstream in(toml);
-  std::string line;
-  bool inside = false;
-  while (std::getline(in, line)) {
-    if (!line.empty() && line[0] == '[') inside = line == section;
-    if (inside && line.rfind(name, 0) == 0) return line;
-  }
-  return "";
 }
 
 TEST(Config, TheReadmeTableStatesTheSchemaDefaults) {
@@ -212,7 +192,7 @@ TEST(Config, TheReadmeTableStatesTheSchemaDefaults) {
   // (numbers to the 5 digits the table prints).
   std::ifstream in(std::string(CGDEM_SOURCE_DIR) + "/README.md");
   std::string line;
-  const std::string defaults = resolved_toml(default_config());
+  const toml::table defaults = toml::parse(resolved_toml(default_config()));
   int rows = 0;
   while (std::getline(in, line)) {
     if (line.rfind("| `", 0) != 0) continue;
@@ -234,15 +214,17 @@ TEST(Config, TheReadmeTableStatesTheSchemaDefaults) {
     ASSERT_EQ(keys.size(), values.size()) << line;
     for (std::size_t k = 0; k < keys.size(); ++k) {
       SCOPED_TRACE(keys[k] + " = " + values[k]);
-      const std::string mine = resolved_line(
-          resolved_toml(parse_config("", "README", {keys[k] + "=" + values[k]})), keys[k]);
-      const std::string want = resolved_line(defaults, keys[k]);
-      ASSERT_FALSE(want.empty());
-      const auto a = numbers_of(mine), b = numbers_of(want);
-      if (want.find("= \"") != std::string::npos || b.empty()) {  // a string or a boolean
-        EXPECT_EQ(mine, want);
+      const toml::table mine =
+          toml::parse(resolved_toml(parse_config("", "README", {keys[k] + "=" + values[k]})));
+      const toml::node* got = mine.at_path(keys[k]).node();
+      const toml::node* want = defaults.at_path(keys[k]).node();
+      ASSERT_TRUE(got && want);
+      const auto a = numbers_of(*got), b = numbers_of(*want);
+      if (b.empty()) {  // a string or a boolean
+        EXPECT_EQ(got->value<std::string>(), want->value<std::string>());
+        EXPECT_EQ(got->value<bool>(), want->value<bool>());
       } else {
-        ASSERT_EQ(a.size(), b.size()) << mine << " against " << want;
+        ASSERT_EQ(a.size(), b.size());
         for (std::size_t i = 0; i < a.size(); ++i) EXPECT_TRUE(near(a[i], b[i], 1e-4, 1e-12));
       }
       ++rows;
