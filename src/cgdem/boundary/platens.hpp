@@ -25,9 +25,9 @@ class Platens {
   /// `time` to f, and records the force the bead exerts on the top platen.
   void add_force(const ContactLaw& contact, std::size_t i, const Vec3& x, const Vec3& v, double r,
                  double time, Vec3& f) noexcept {
-    const double gap_bottom = (x.z - r) - loading_.displacement(time);
+    const double gap_bottom = bottom_gap(x.z, r, time);
     if (gap_bottom <= 0.0) f.z += contact.normal(gap_bottom, v.z - loading_.velocity);
-    const double gap_top = loading_.height - (x.z + r);
+    const double gap_top = top_gap(x.z, r);
     const double on_top = gap_top <= 0.0 ? contact.normal(gap_top, -v.z) : 0.0;
     f.z -= on_top;
     on_top_[i] = on_top;
@@ -47,8 +47,8 @@ class Platens {
                                   const std::vector<double>& diameter, double time) const noexcept {
     for (std::size_t i = 0; i < x.size(); ++i) {
       const double r = 0.5 * diameter[i];
-      const double gap_bottom = (x[i].z - r) - loading_.displacement(time);
-      const double gap_top = loading_.height - (x[i].z + r);
+      const double gap_bottom = bottom_gap(x[i].z, r, time);
+      const double gap_top = top_gap(x[i].z, r);
       if (gap_bottom <= 0.0) e += contact.energy(gap_bottom, Vec3{});
       if (gap_top <= 0.0) e += contact.energy(gap_top, Vec3{});
     }
@@ -56,6 +56,14 @@ class Platens {
   }
 
  private:
+  /// The gaps between a bead (centre height z, radius r) and each platen.
+  [[nodiscard]] double bottom_gap(double z, double r, double time) const noexcept {
+    return (z - r) - loading_.displacement(time);
+  }
+  [[nodiscard]] double top_gap(double z, double r) const noexcept {
+    return loading_.height - (z + r);
+  }
+
   Loading loading_;
   std::vector<double> on_top_;  ///< each bead's force on the top platen
 };

@@ -275,6 +275,15 @@ double draw_diameter(Rng& rng, double sigma) {
   }
 }
 
+/// Shuffles the points (Fisher-Yates), so that the creation order (ids)
+/// carries no position.
+void shuffle(Rng& rng, std::vector<Vec3>& pos) {
+  for (std::size_t k = pos.size(); k > 1; --k) {
+    const auto pick = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));
+    std::swap(pos[k - 1], pos[std::min(pick, k - 1)]);
+  }
+}
+
 /// Random starting points, stratified: the box is divided into cells of edge
 /// about kStrataEdge; each gets floor(N/M) points and a random choice of
 /// N mod M cells one more, uniformly placed inside. The number of beads in
@@ -316,10 +325,7 @@ std::vector<Vec3> stratified_positions(Rng& rng, const PackingBox& box, std::siz
       }
     }
   }
-  for (std::size_t k = n; k > 1; --k) {
-    const auto pick = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));
-    std::swap(pos[k - 1], pos[std::min(pick, k - 1)]);
-  }
+  shuffle(rng, pos);
   return pos;
 }
 
@@ -345,12 +351,7 @@ std::vector<Vec3> uniform_positions(Rng& rng, const PackingBox& box, std::size_t
     } while (split && (p.x * p.x + p.y * p.y < radius * radius) != inside);
     p.z = box.lz * rng.uniform();
   }
-  if (split) {
-    for (std::size_t k = n; k > 1; --k) {
-      const auto pick = static_cast<std::size_t>(rng.uniform() * static_cast<double>(k));
-      std::swap(pos[k - 1], pos[std::min(pick, k - 1)]);
-    }
-  }
+  if (split) shuffle(rng, pos);
   return pos;
 }
 
@@ -478,7 +479,7 @@ class Packer {
   /// The packing at the drawn size.
   Particles finish() {
     g_.s = 1.0;
-    max_overlap_ = g_.max_overlap();
+    if (options_.progress) max_overlap_ = g_.max_overlap();  // only reported
     report(true);
     return finish_growth(g_);
   }
