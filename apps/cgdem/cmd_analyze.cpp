@@ -154,16 +154,9 @@ void print_sample(const analysis::SampleStructure& st) {
   fmt::print("  sample: {} particles, phi {:.4f}, Z = {:.3f}", st.n_particles, st.packing_fraction,
              st.mean_bonds_per_particle);
   if (st.has_contacts) {
-    fmt::print(
-        "; {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
-        "particle, median rest gap {:.4f} D{}",
-        100.0 * st.bonds_in_contact_fraction, st.contact_gap, st.contacts_per_particle,
-        st.median_rest_gap,
-        st.protocol.empty() ? std::string{}
-                            : ", protocol " + st.protocol +
-                                  (st.seeding.empty() || st.seeding == "imported"
-                                       ? std::string{}
-                                       : " (" + st.seeding + " seeding)"));
+    fmt::print("; {}", contact_structure_text(st.bonds_in_contact_fraction, st.contact_gap,
+                                              st.contacts_per_particle, st.median_rest_gap,
+                                              st.protocol, st.seeding));
   }
   fmt::print("\n");
 }

@@ -77,15 +77,12 @@ void add_pack_command(CLI::App& app, int& status) {
         st.n_particles, st.packing_fraction, sample.target_packing_fraction, st.n_bonds,
         st.mean_bonds_per_particle, st.std_bonds_per_particle, sample.bond_cutoff, seconds,
         opts->out);
-    fmt::print(
-        "        {:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per "
-        "particle, median rest gap {:.4f} D{}\n",
-        100.0 * st.bonds_in_contact_fraction, SampleStats::kContactGap, st.contacts_per_particle,
-        st.median_rest_gap,
-        config.sample.from.empty()
-            ? fmt::format(", protocol {} ({} seeding)", option_name(config.sample.protocol),
-                          option_name(config.sample.seeding))
-            : std::string{});
+    const bool generated = config.sample.from.empty();
+    fmt::print("        {}\n",
+               contact_structure_text(st.bonds_in_contact_fraction, SampleStats::kContactGap,
+                                      st.contacts_per_particle, st.median_rest_gap,
+                                      generated ? option_name(config.sample.protocol) : "",
+                                      generated ? option_name(config.sample.seeding) : ""));
     status = kOk;
   });
 }

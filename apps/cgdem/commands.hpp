@@ -3,9 +3,12 @@
 /// The subcommands of the cgdem front end. Each registers itself on the app
 /// and returns the exit status through `status`.
 
+#include <fmt/format.h>
+
 #include <CLI/CLI.hpp>
 #include <memory>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace cgdem::cli {
@@ -28,6 +31,22 @@ struct ConfigOptions {
 inline void add_config_options(CLI::App* cmd, ConfigOptions& opts) {
   cmd->add_option("config", opts.file, "Configuration file (TOML); defaults when omitted");
   cmd->add_option("--set", opts.sets, "Override a key: --set section.key=value (repeatable)");
+}
+
+/// A sample's contact structure as `pack` and `analyze` print it (what sets
+/// the modulus); `protocol` empty for none, `seeding` empty or "imported" for none.
+inline std::string contact_structure_text(double in_contact_fraction, double contact_gap,
+                                          double contacts_per_particle, double median_rest_gap,
+                                          std::string_view protocol, std::string_view seeding) {
+  std::string made;
+  if (!protocol.empty()) {
+    made = fmt::format(", protocol {}", protocol);
+    if (!seeding.empty() && seeding != "imported") made += fmt::format(" ({} seeding)", seeding);
+  }
+  return fmt::format(
+      "{:.1f} % of the bonds in contact (rest gap < {:g} D), {:.2f} contacts per particle, median "
+      "rest gap {:.4f} D{}",
+      100.0 * in_contact_fraction, contact_gap, contacts_per_particle, median_rest_gap, made);
 }
 
 void add_config_command(CLI::App& app, int& status);
