@@ -35,11 +35,9 @@ PairInteraction law() {
 }
 
 // n pairs laid out as a list would hold them: particle k paired with k + 1 .. k + 3.
-struct Pairs {
+struct Pairs : PairSubset {
   std::vector<Vec3> x, v, w;
   std::vector<double> d;
-  std::vector<std::uint32_t> first, second;
-  std::vector<double> reach, rest_gap, threshold, sbx, sby, sbz, scx, scy, scz;
 
   Pairs(std::size_t n, double gap, bool sliding) {
     std::mt19937_64 rng(3);
@@ -54,22 +52,18 @@ struct Pairs {
     for (std::size_t k = 0; k < n; ++k) {
       first.push_back(static_cast<std::uint32_t>(k / 3));
       second.push_back(static_cast<std::uint32_t>(k / 3 + 1));  // the touching neighbour
-      reach.push_back(1.0);
+      contact_distance.push_back(1.0);
       rest_gap.push_back(0.05);
       threshold.push_back(1.0);  // never breaks: the state stays comparable
-      sbx.push_back(0.0);
-      sby.push_back(1e-4);
-      sbz.push_back(0.0);
-      scx.push_back(0.0);
-      scy.push_back(gap <= 0.0 ? 1e-3 : 0.0);
-      scz.push_back(0.0);
+      sb_x.push_back(0.0);
+      sb_y.push_back(1e-4);
+      sb_z.push_back(0.0);
+      sc_x.push_back(0.0);
+      sc_y.push_back(gap <= 0.0 ? 1e-3 : 0.0);
+      sc_z.push_back(0.0);
     }
   }
-  PairKernelData data() {
-    return {first.data(), second.data(),   x.data(),         v.data(),   w.data(),
-            reach.data(), rest_gap.data(), threshold.data(), sbx.data(), sby.data(),
-            sbz.data(),   scx.data(),      scy.data(),       scz.data()};
-  }
+  PairKernelData data() { return PairSubset::data(x.data(), v.data(), w.data()); }
 };
 
 void run_kernel(benchmark::State& state, const PairInteraction& law, const PairKernelData& data,

@@ -43,15 +43,11 @@ PairInteraction law(bool shear_in_contact) {
 
 // A random set of particles and listed pairs, with every per-pair state the
 // kernel reads or writes.
-struct Rig {
+struct Rig : PairSubset {  // the pair columns, threshold kNoBond where unbonded
   std::vector<Vec3> x, v, w;
   std::vector<double> d;
-  std::vector<std::uint32_t> first, second;
-  std::vector<double> rest_gap, threshold, sbx, sby, sbz;  // threshold: kNoBond unbonded
-  std::vector<Vec3> spin;                                  // (D/2) w, as the engine keeps it
-  std::vector<double> contact_distance;                    // (D_i + D_j) / 2 per pair
-  std::vector<Vec3> s_c;                                   // reference side
-  std::vector<double> scx, scy, scz;  // kernel side (kept equal to s_c on input)
+  std::vector<Vec3> spin;  // (D/2) w, as the engine keeps it
+  std::vector<Vec3> s_c;   // reference side (sc_x, sc_y, sc_z: kernel side, equal on input)
 
   explicit Rig(std::uint32_t seed, std::size_t n_pairs) {
     std::mt19937_64 rng(seed);
@@ -87,23 +83,17 @@ struct Rig {
       threshold.push_back(bonded ? std::abs(0.003 * u(rng)) : kNoBond);
       const bool zero_sb = k % 7 == 1;
       const Vec3 sb = zero_sb ? Vec3{} : vec(0.05);
-      sbx.push_back(sb.x);
-      sby.push_back(sb.y);
-      sbz.push_back(sb.z);
+      sb_x.push_back(sb.x);
+      sb_y.push_back(sb.y);
+      sb_z.push_back(sb.z);
       s_c.push_back(k % 4 == 0 ? Vec3{} : vec(0.05));
-      scx.push_back(s_c.back().x);
-      scy.push_back(s_c.back().y);
-      scz.push_back(s_c.back().z);
+      sc_x.push_back(s_c.back().x);
+      sc_y.push_back(s_c.back().y);
+      sc_z.push_back(s_c.back().z);
     }
   }
 
-  PairKernelData data() {
-    return {first.data(),    second.data(),    x.data(),
-            v.data(),        spin.data(),      contact_distance.data(),
-            rest_gap.data(), threshold.data(), sbx.data(),
-            sby.data(),      sbz.data(),       scx.data(),
-            scy.data(),      scz.data()};
-  }
+  PairKernelData data() { return PairSubset::data(x.data(), v.data(), spin.data()); }
 };
 
 // The reference result of pair k of `rig`, advancing the rig's state as the engine did.
@@ -113,11 +103,11 @@ PairResult reference(const PairInteraction& p, Rig& rig, std::size_t k) {
   const PairKinematics kin{rig.x[i], rig.x[j], rig.v[i], rig.v[j],
                            rig.w[i], rig.w[j], rig.d[i], rig.d[j]};
   if (rig.threshold[k] < 0.0) return p.evaluate(kin, rig.s_c[k], nullptr);
-  BondState b{rig.rest_gap[k], rig.threshold[k], {rig.sbx[k], rig.sby[k], rig.sbz[k]}, true};
+  BondState b{rig.rest_gap[k], rig.threshold[k], {rig.sb_x[k], rig.sb_y[k], rig.sb_z[k]}, true};
   const PairResult r = p.evaluate(kin, rig.s_c[k], &b);
-  rig.sbx[k] = b.s_b.x;
-  rig.sby[k] = b.s_b.y;
-  rig.sbz[k] = b.s_b.z;
+  rig.sb_x[k] = b.s_b.x;
+  rig.sb_y[k] = b.s_b.y;
+  rig.sb_z[k] = b.s_b.z;
   if (!b.intact) rig.threshold[k] = kNoBond;
   return r;
 }
@@ -141,9 +131,9 @@ TEST_P(KernelVsReference, SameBitsForEveryPairAndBlockLength) {
         EXPECT_TRUE(same_bits(r.lever, {blk.lx[k], blk.ly[k], blk.lz[k]}));
         EXPECT_EQ(r.touching, blk.touch[k] != 0.0);
         EXPECT_EQ(r.broke, blk.broke[k] != 0.0);
-        EXPECT_TRUE(same_bits(ref.s_c[k], {ker.scx[k], ker.scy[k], ker.scz[k]}));
-        EXPECT_TRUE(
-            same_bits({ref.sbx[k], ref.sby[k], ref.sbz[k]}, {ker.sbx[k], ker.sby[k], ker.sbz[k]}));
+        EXPECT_TRUE(same_bits(ref.s_c[k], {ker.sc_x[k], ker.sc_y[k], ker.sc_z[k]}));
+        EXPECT_TRUE(same_bits({ref.sb_x[k], ref.sb_y[k], ref.sb_z[k]},
+                              {ker.sb_x[k], ker.sb_y[k], ker.sb_z[k]}));
         EXPECT_EQ(ref.threshold[k], ker.threshold[k]);
         touching += r.touching ? 1 : 0;
         broke += r.broke ? 1 : 0;
@@ -172,13 +162,13 @@ TEST(PairKernel, SkipsPairsAtOrAboveTheLimit) {
     if (k < 20) {
       const PairResult r = reference(p, ref, k);
       EXPECT_TRUE(same_bits(r.force, {blk.fx[k], blk.fy[k], blk.fz[k]})) << k;
-      EXPECT_TRUE(same_bits(ref.s_c[k], {rig.scx[k], rig.scy[k], rig.scz[k]})) << k;
+      EXPECT_TRUE(same_bits(ref.s_c[k], {rig.sc_x[k], rig.sc_y[k], rig.sc_z[k]})) << k;
     } else {
       EXPECT_EQ(blk.touch[k], 0.0) << k;
       EXPECT_EQ(blk.broke[k], 0.0) << k;
-      EXPECT_TRUE(same_bits(before.s_c[k], {rig.scx[k], rig.scy[k], rig.scz[k]})) << k;
-      EXPECT_TRUE(same_bits({before.sbx[k], before.sby[k], before.sbz[k]},
-                            {rig.sbx[k], rig.sby[k], rig.sbz[k]}))
+      EXPECT_TRUE(same_bits(before.s_c[k], {rig.sc_x[k], rig.sc_y[k], rig.sc_z[k]})) << k;
+      EXPECT_TRUE(same_bits({before.sb_x[k], before.sb_y[k], before.sb_z[k]},
+                            {rig.sb_x[k], rig.sb_y[k], rig.sb_z[k]}))
           << k;
       EXPECT_EQ(before.threshold[k], rig.threshold[k]) << k;
     }
@@ -199,7 +189,7 @@ TEST(PairKernel, BlockOffsetIsHonoured) {
     EXPECT_TRUE(same_bits(r.lever, {blk.lx[q], blk.ly[q], blk.lz[q]})) << q;
   }
   for (std::size_t k : {k0 - 1, k0 + 17}) {  // neighbours untouched
-    EXPECT_TRUE(same_bits(ref.s_c[k], {whole.scx[k], whole.scy[k], whole.scz[k]})) << k;
+    EXPECT_TRUE(same_bits(ref.s_c[k], {whole.sc_x[k], whole.sc_y[k], whole.sc_z[k]})) << k;
   }
 }
 
@@ -218,10 +208,10 @@ TEST(PairKernel, FlagsLeftInTheBlockPastItsLengthAreIgnored) {
   for (std::size_t k = 0; k < kShort; ++k) {
     const PairResult r = reference(p, ref, k);
     EXPECT_TRUE(same_bits(r.force, {blk.fx[k], blk.fy[k], blk.fz[k]})) << k;
-    EXPECT_TRUE(same_bits(ref.s_c[k], {whole.scx[k], whole.scy[k], whole.scz[k]})) << k;
+    EXPECT_TRUE(same_bits(ref.s_c[k], {whole.sc_x[k], whole.sc_y[k], whole.sc_z[k]})) << k;
   }
   for (std::size_t k = kShort; k < before.first.size(); ++k) {  // pairs past the block untouched
-    EXPECT_TRUE(same_bits(before.s_c[k], {whole.scx[k], whole.scy[k], whole.scz[k]})) << k;
+    EXPECT_TRUE(same_bits(before.s_c[k], {whole.sc_x[k], whole.sc_y[k], whole.sc_z[k]})) << k;
   }
 }
 

@@ -192,40 +192,33 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
   next.first.reserve(total);
   next.second.reserve(total);
   next.bond.reserve(total);
+  // Every column starts at zero; then each quantity from where it comes.
+  for_each_column([total](auto, std::vector<double>& c) { c.assign(total, 0.0); }, next);
   std::size_t i = 0;
+  std::size_t k = 0;
   for (const auto& ch : chunks) {
     for (std::uint32_t c : ch.count) {
       next.offset[i + 1] = next.offset[i] + c;
-      for (std::uint32_t k = 0; k < c; ++k) next.first.push_back(static_cast<std::uint32_t>(i));
+      for (std::uint32_t q = 0; q < c; ++q) next.first.push_back(static_cast<std::uint32_t>(i));
       ++i;
     }
     next.second.insert(next.second.end(), ch.second.begin(), ch.second.end());
     next.bond.insert(next.bond.end(), ch.bond.begin(), ch.bond.end());
-    for (const Vec3& sc : ch.s_c) {
-      next.sc_x.push_back(sc.x);
-      next.sc_y.push_back(sc.y);
-      next.sc_z.push_back(sc.z);
-    }
+    for (const Vec3& sc : ch.s_c) next.set_s_c(k++, sc);
   }
-  next.contact_distance.resize(total);
-  for (std::size_t k = 0; k < total; ++k) {
-    next.contact_distance[k] = 0.5 * (p.diameter[next.first[k]] + p.diameter[next.second[k]]);
+  for (std::size_t q = 0; q < total; ++q) {
+    next.contact_distance[q] = 0.5 * (p.diameter[next.first[q]] + p.diameter[next.second[q]]);
   }
-  next.rest_gap.assign(total, 0.0);
   next.threshold.assign(total, kNoBond);
-  next.sb_x.assign(total, 0.0);
-  next.sb_y.assign(total, 0.0);
-  next.sb_z.assign(total, 0.0);
-  for (std::size_t k = 0; k < total; ++k) {
-    if (next.bond[k] < 0) continue;
-    const Bond& b = bonds[static_cast<std::size_t>(next.bond[k])];
+  for (std::size_t q = 0; q < total; ++q) {
+    if (next.bond[q] < 0) continue;
+    const auto b = static_cast<std::size_t>(next.bond[q]);
     // Only intact bonds are listed.
-    next.threshold[k] =
-        bond_threshold.empty() ? 0.0 : bond_threshold[static_cast<std::size_t>(next.bond[k])];
-    next.rest_gap[k] = b.rest_gap;
-    next.sb_x[k] = b.s_b.x;
-    next.sb_y[k] = b.s_b.y;
-    next.sb_z[k] = b.s_b.z;
+    next.threshold[q] = bond_threshold.empty() ? 0.0 : bond_threshold[b];
+    next.rest_gap[q] = bonds[b].rest_gap;
+    next.sb_x[q] = bonds[b].s_b.x;
+    next.sb_y[q] = bonds[b].s_b.y;
+    next.sb_z[q] = bonds[b].s_b.z;
   }
   next.reference = p.position;
   list = std::move(next);

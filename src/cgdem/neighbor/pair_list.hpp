@@ -10,33 +10,22 @@
 #include <vector>
 
 #include "cgdem/core/vec3.hpp"
+#include "cgdem/neighbor/pair_columns.hpp"
 #include "cgdem/state/bonds.hpp"
 #include "cgdem/state/particles.hpp"
 
 namespace cgdem {
 
-/// The threshold of a listed pair without an intact bond (a real threshold is >= 0).
-inline constexpr double kNoBond = -1.0;
-
 /// Half pair list in CSR form (pairs of i as first are [offset[i], offset[i+1])),
-/// one array per per-pair quantity, so that the pair kernel reads them with
-/// vector loads.
-struct PairList {
-  std::vector<std::uint32_t> first;      ///< i of pair p
-  std::vector<std::uint32_t> second;     ///< j of pair p (j > i)
-  std::vector<std::int32_t> bond;        ///< index into Bonds, or -1
-  std::vector<double> sc_x, sc_y, sc_z;  ///< contact tangential history s_c of pair p
-  // The bond of each pair while the list lives, one array per quantity so that
-  // the pair kernel reads them with vector loads. Copied from Bonds when the
-  // list is built; the simulation writes them back (Simulation::bonds()).
-  std::vector<double> contact_distance;  ///< (D_i + D_j) / 2
-  std::vector<double> rest_gap;          ///< delta_0 of the bond (0 without one)
-  /// 2 G l / E_p of the bond while it is intact; kNoBond without one or once
-  /// it broke (one array for both: one stream less for the pair kernel).
-  std::vector<double> threshold;
-  std::vector<double> sb_x, sb_y, sb_z;  ///< s_b of the bond
-  std::vector<std::uint32_t> offset;     ///< pairs of i as first: [offset[i], offset[i+1])
-  std::vector<Vec3> reference;           ///< positions at the last build
+/// with the per-pair columns of pair_columns.hpp. s_c survives rebuilds; the
+/// bond's quantities are copied from Bonds when the list is built, and the
+/// simulation writes them back (Simulation::bonds()).
+struct PairList : PairColumns<std::vector<double>> {
+  std::vector<std::uint32_t> first;   ///< i of pair p
+  std::vector<std::uint32_t> second;  ///< j of pair p (j > i)
+  std::vector<std::int32_t> bond;     ///< index into Bonds, or -1
+  std::vector<std::uint32_t> offset;  ///< pairs of i as first: [offset[i], offset[i+1])
+  std::vector<Vec3> reference;        ///< positions at the last build
   double skin = 0.1;
   std::uint64_t builds = 0;
 

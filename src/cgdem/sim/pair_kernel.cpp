@@ -1,6 +1,7 @@
 #include "cgdem/sim/pair_kernel.hpp"
 
 #include <cmath>
+#include <type_traits>
 
 // The gathers of the particle data and the flags of the slip lanes with AVX-512
 // F, BW and VL; the portable loops otherwise.
@@ -426,23 +427,17 @@ void slip_fixup(const PairInteraction& law, const PairKernelData& p, std::size_t
 }
 
 // The kernel's view of a set of pairs: the pair list and a PairSubset hold
-// the same per-pair arrays under the same names.
+// the same columns.
 template <class Pairs>
 PairKernelData view_of(Pairs& p, const Vec3* x, const Vec3* v, const Vec3* u) noexcept {
-  return {p.first.data(),
-          p.second.data(),
-          x,
-          v,
-          u,
-          p.contact_distance.data(),
-          p.rest_gap.data(),
-          p.threshold.data(),
-          p.sb_x.data(),
-          p.sb_y.data(),
-          p.sb_z.data(),
-          p.sc_x.data(),
-          p.sc_y.data(),
-          p.sc_z.data()};
+  PairKernelData d;
+  for_each_column([](auto, double*& to, std::vector<double>& from) { to = from.data(); }, d, p);
+  d.first = p.first.data();
+  d.second = p.second.data();
+  d.x = x;
+  d.v = v;
+  d.u = u;
+  return d;
 }
 
 }  // namespace
@@ -477,10 +472,11 @@ void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, cons
   }
   constexpr std::size_t kPerLine = 64 / sizeof(double);
   for (std::size_t k = k0; k < k0 + m; k += kPerLine) {
-    __builtin_prefetch(p.contact_distance + k);
-    __builtin_prefetch(p.rest_gap + k);
-    for (const double* a : {p.threshold, p.sb_x, p.sb_y, p.sb_z, p.sc_x, p.sc_y, p.sc_z})
-      __builtin_prefetch(a + k, 1);
+    for_each_column(
+        [k]<class Tag>(Tag, const double* c) {
+          __builtin_prefetch(c + k, std::is_same_v<Tag, PairHistory> ? 1 : 0);
+        },
+        p);
   }
 }
 
@@ -492,24 +488,16 @@ void PairSubset::select(const PairList& list, const std::vector<std::uint32_t>& 
   const std::size_t n = pairs.size();
   first.resize(n);
   second.resize(n);
-  contact_distance.resize(n);
-  rest_gap.resize(n);
-  threshold.resize(n);
-  for (auto* a : {&sb_x, &sb_y, &sb_z, &sc_x, &sc_y, &sc_z}) a->resize(n);
   for (std::size_t e = 0; e < n; ++e) {
-    const std::uint32_t k = pairs[e];
-    first[e] = list.first[k];
-    second[e] = list.second[k];
-    contact_distance[e] = list.contact_distance[k];
-    rest_gap[e] = list.rest_gap[k];
-    threshold[e] = list.threshold[k];
-    sb_x[e] = list.sb_x[k];
-    sb_y[e] = list.sb_y[k];
-    sb_z[e] = list.sb_z[k];
-    sc_x[e] = list.sc_x[k];
-    sc_y[e] = list.sc_y[k];
-    sc_z[e] = list.sc_z[k];
+    first[e] = list.first[pairs[e]];
+    second[e] = list.second[pairs[e]];
   }
+  for_each_column(
+      [&pairs, n](auto, std::vector<double>& to, const std::vector<double>& from) {
+        to.resize(n);
+        for (std::size_t e = 0; e < n; ++e) to[e] = from[pairs[e]];
+      },
+      *this, list);
 }
 
 PairKernelData PairSubset::data(const Vec3* x, const Vec3* v, const Vec3* u) noexcept {

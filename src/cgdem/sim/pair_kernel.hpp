@@ -22,27 +22,19 @@
 
 #include "cgdem/core/vec3.hpp"
 #include "cgdem/law/pair_interaction.hpp"
+#include "cgdem/neighbor/pair_columns.hpp"
 #include "cgdem/neighbor/pair_list.hpp"
 
 namespace cgdem {
 
 /// Where the kernel reads and writes: particle arrays (gathered by index) and
-/// the per-pair arrays of a PairList.
-struct PairKernelData {
+/// the per-pair columns of a PairList or a PairSubset.
+struct PairKernelData : PairColumns<double*> {
   const std::uint32_t* first = nullptr;
   const std::uint32_t* second = nullptr;
   const Vec3* x = nullptr;
   const Vec3* v = nullptr;
-  const Vec3* u = nullptr;                   ///< (D_i / 2) w_i per particle
-  const double* contact_distance = nullptr;  ///< (D_i + D_j) / 2 per pair
-  const double* rest_gap = nullptr;
-  double* threshold = nullptr;  ///< kNoBond: no intact bond (set so when it breaks)
-  double* sb_x = nullptr;
-  double* sb_y = nullptr;
-  double* sb_z = nullptr;
-  double* sc_x = nullptr;
-  double* sc_y = nullptr;
-  double* sc_z = nullptr;
+  const Vec3* u = nullptr;  ///< (D_i / 2) w_i per particle
 };
 
 /// The force and torque-lever sums of one particle in one cache line: the
@@ -103,10 +95,8 @@ void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, cons
 /// over the list are evaluated in full blocks. `select` copies the pairs'
 /// constants and their current histories; from then on the copy evolves on
 /// its own, through the same arithmetic as the original.
-struct PairSubset {
+struct PairSubset : PairColumns<std::vector<double>> {
   std::vector<std::uint32_t> first, second;
-  std::vector<double> contact_distance, rest_gap, threshold;
-  std::vector<double> sb_x, sb_y, sb_z, sc_x, sc_y, sc_z;
 
   [[nodiscard]] std::size_t size() const noexcept { return first.size(); }
   /// Copies the listed pairs `pairs` (indices into `list`, ascending).
