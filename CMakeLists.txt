@@ -77,6 +77,7 @@ set(CGDEM_CORE_SOURCES
   src/cgdem/sim/pair_kernel.cpp
   src/cgdem/sim/run.cpp
   src/cgdem/sim/simulation.cpp
+  src/cgdem/sim/thread_partition.cpp
   src/cgdem/study/power_law.cpp
   src/cgdem/study/report.cpp
   src/cgdem/study/study.cpp

@@ -267,16 +267,12 @@ void Simulation::time_phases(bool on) {
 }
 
 void Simulation::advance(std::uint64_t n) {
-  // One parallel region for the n steps. A step is, on each thread: its pair
-  // forces (ghosts, then its own pairs), then its finishing pass, in place,
-  // then one barrier. With several threads the arrays are the simulation's
-  // own (work_, with p_ and spin_ copied in and out), and a thread reads the
-  // particles of the others only in their copies in the halo of the step
-  // (see work_): so no thread waits for another between its forces and its
-  // finishing pass, and the threads meet once a step. What must be done by
-  // one thread (merging the breaks, moving the split, rebuilding the pair
-  // list) is done after the barrier, by one thread, only in the steps that
-  // need it. Any thread count gives the same bits.
+  // Velocity Verlet, n steps: the first half kick and drift of the first
+  // step here, then per step the pair forces, the torques, the second half
+  // kick, and (but for the last) the next step's first half kick and drift
+  // in the same pass over the particles (advance_threads, or on one thread
+  // several steps at once, advance_pipelined). Any thread count gives the
+  // same bits.
   if (n == 0) return;
   const double wall_from = omp_get_wtime();
   if (bonds_edited_) rebuild_pairs();
@@ -291,116 +287,21 @@ void Simulation::advance(std::uint64_t n) {
   const int nthreads = omp_get_max_threads();
   const auto nt = static_cast<std::size_t>(nthreads);
   ensure_partition(nthreads);
-  // Several steps at once pay where the particle data no longer fit in cache but the window the
-  // steps of a group share does: a step trails the one before by max_lag_ particles, the largest
-  // index distance between partners (about a slab in the slab order; along a Morton curve, N/2).
-  int at_once = 1;
-  if (nthreads == 1 && n > 1 && steps_at_once_ != 1 && p_.size() > 0) {
-    at_once = steps_at_once_;
-    if (at_once == 0) {
-      constexpr double kWindowBytes = 12.0 * (1 << 20);
-      const bool large = gathered_beyond_cache(p_.size());
-      bool fits = false;
-      if (large) {
-        update_reach();
-        // What a sweep touches per particle: its arrays, about 224 bytes,
-        // and its pairs' (84 bytes each).
-        const double per_particle =
-            224.0 + 84.0 * static_cast<double>(list_.size()) / static_cast<double>(p_.size());
-        fits = kAutoStepsAtOnce * static_cast<double>(max_lag_) * per_particle <= kWindowBytes;
-      }
-      at_once = fits ? kAutoStepsAtOnce : 1;
-    }
-  }
-  const bool pipelined = at_once > 1;
-  pipelined_ = pipelined;
+  const int at_once = steps_at_once(n, nthreads);
+  pipelined_ = at_once > 1;
   const bool multi = nthreads > 1;
-  if (multi) load_work();
+  if (multi) split_.load(p_.position, p_.velocity, spin_);
   thread_step_.assign(2 * nt, ThreadStep{});
   if (thread_events_.size() < nt) thread_events_.resize(nt);
-  if (busy_.size() != nt) busy_.assign(nt, 0.0);
+  if (split_.busy().size() != nt) split_.busy().assign(nt, 0.0);
   const bool timed = time_phases_ && phase_.size() == nt;
   const std::uint64_t step0 = step_;
-  constexpr int kBalanceSteps = 100;
-  const bool balance = nthreads > 1 && auto_balance_;
-
-  if (pipelined) {
+  if (pipelined_) {
     advance_pipelined(n, at_once, moved2, rebuild_from, timed ? phase_.data() : nullptr);
   } else {
-#pragma omp parallel num_threads(nthreads)
-    {
-      const auto tid = static_cast<std::size_t>(omp_get_thread_num());
-      Vec3* x = multi ? work_x_.data() : p_.position.data();
-      Vec3* v = multi ? work_v_.data() : p_.velocity.data();
-      Vec3* u = multi ? work_u_.data() : spin_.data();
-      int steps_since_balance = busy_steps_;  // the same count on every thread
-      double busy = busy_[tid];               // seconds busy since the last rebalance
-      for (std::uint64_t s = 0; s < n; ++s) {
-        const std::uint64_t step = step0 + s + 1;
-        const double time = static_cast<double>(step) * dt_;
-        ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
-        const double from = omp_get_wtime();
-        PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
-        mine.touching = thread_forces(tid, x, v, u, step, time, pt);
-        mine.breaks = thread_events_[tid].size();
-        const double forces_done = omp_get_wtime();
-        const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
-        mine.moved2 = thread_finish(tid, what, x, v, u, step);
-        if (multi) write_halo(tid, step + 1, x, v, u);
-        const double done = omp_get_wtime();
-        busy += done - from;
-        mine.busy = busy;
-#pragma omp barrier
-        if (pt != nullptr) {
-          pt->finish += done - forces_done;
-          pt->wait += omp_get_wtime() - done;
-        }
-        // Every thread reads the same values here (this step's slots are
-        // written again only two steps on, after the next barrier), so all
-        // take the same decisions.
-        double moved = 0.0;
-        std::size_t breaks = 0;
-        for (std::size_t t = 0; t < nt; ++t) {
-          const ThreadStep& ts = thread_step_[(s & 1) * nt + t];
-          moved = std::max(moved, ts.moved2);
-          breaks += ts.breaks;
-        }
-        const bool rebuild = s + 1 < n && moved > rebuild_from;
-        const bool rebalance_now = balance && ++steps_since_balance >= kBalanceSteps;
-        if (breaks > 0 || rebuild || rebalance_now) {
-#pragma omp single
-          {
-            busy_steps_ = steps_since_balance;  // (rebalance and a new split reset it)
-            for (std::size_t t = 0; t < nt; ++t) busy_[t] = thread_step_[(s & 1) * nt + t].busy;
-            if (breaks > 0) merge_breaks(nt);
-            if (rebalance_now) rebalance();
-            if (rebuild) {
-              if (multi) store_work();  // the list is built from p_
-              bonds_stale_ = true;      // the steps since the last build advanced the list's bonds
-              rebuild_pairs();
-            }
-            const bool new_split = partition_due(nthreads);
-            ensure_partition(nthreads);
-            if (multi && new_split) {  // a new halo
-              size_work();
-              fill_halo();
-            }
-          }  // (a barrier)
-          steps_since_balance = busy_steps_;
-          busy = busy_[tid];
-          if (multi) {  // (the arrays may have moved)
-            x = work_x_.data();
-            v = work_v_.data();
-            u = work_u_.data();
-          }
-        }
-      }
-      busy_[tid] = busy;  // (each thread its own)
-#pragma omp master
-      busy_steps_ = steps_since_balance;
-    }
+    advance_threads(n, nthreads, rebuild_from, timed);
   }
-  if (multi) store_work();
+  if (multi) split_.store(p_.position, p_.velocity, spin_);
   step_ = step0 + n;
   time_ = static_cast<double>(step_) * dt_;
   std::size_t touching = 0;
@@ -412,6 +313,113 @@ void Simulation::advance(std::uint64_t n) {
     timed_steps_ += n;
     timed_seconds_ += omp_get_wtime() - wall_from;
   }
+}
+
+int Simulation::steps_at_once(std::uint64_t n, int nthreads) {
+  // Several steps at once pay where the particle data no longer fit in cache but the window the
+  // steps of a group share does: a step trails the one before by max_lag_ particles, the largest
+  // index distance between partners (about a slab in the slab order; along a Morton curve, N/2).
+  if (nthreads != 1 || n <= 1 || steps_at_once_ == 1 || p_.size() == 0) return 1;
+  if (steps_at_once_ != 0) return steps_at_once_;
+  if (!gathered_beyond_cache(p_.size())) return 1;
+  constexpr double kWindowBytes = 12.0 * (1 << 20);
+  update_reach();
+  // What a sweep touches per particle: its arrays, about 224 bytes, and its pairs' (84 bytes each).
+  const double per_particle =
+      224.0 + 84.0 * static_cast<double>(list_.size()) / static_cast<double>(p_.size());
+  const bool fits = kAutoStepsAtOnce * static_cast<double>(max_lag_) * per_particle <= kWindowBytes;
+  return fits ? kAutoStepsAtOnce : 1;
+}
+
+void Simulation::advance_threads(std::uint64_t n, int nthreads, double rebuild_from, bool timed) {
+  // One parallel region for the n steps. A step is, on each thread: its pair
+  // forces (ghosts, then its own pairs), then its finishing pass, in place,
+  // then one barrier. With several threads the arrays are the partition's
+  // (p_ and spin_ copied in and out), and a thread reads the particles of
+  // the others only in their copies in the halo of the step (see
+  // thread_partition.hpp). What must be done by one thread (merging the
+  // breaks, moving the split, rebuilding the pair list) is done after the
+  // barrier, by one thread, only in the steps that need it.
+  const auto nt = static_cast<std::size_t>(nthreads);
+  const bool multi = nthreads > 1;
+  const std::uint64_t step0 = step_;
+  constexpr int kBalanceSteps = 100;
+  const bool balance = multi && split_.balancing();
+#pragma omp parallel num_threads(nthreads)
+  {
+    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    Vec3* x = multi ? split_.x() : p_.position.data();
+    Vec3* v = multi ? split_.v() : p_.velocity.data();
+    Vec3* u = multi ? split_.u() : spin_.data();
+    int steps_since_balance = split_.busy_steps();  // the same count on every thread
+    double busy = split_.busy()[tid];               // seconds busy since the last rebalance
+    for (std::uint64_t s = 0; s < n; ++s) {
+      const std::uint64_t step = step0 + s + 1;
+      const double time = static_cast<double>(step) * dt_;
+      ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
+      const double from = omp_get_wtime();
+      PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
+      mine.touching = thread_forces(tid, x, v, u, step, time, pt);
+      mine.breaks = thread_events_[tid].size();
+      const double forces_done = omp_get_wtime();
+      const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
+      mine.moved2 = thread_finish(tid, what, x, v, u, step);
+      if (multi) split_.write_halo(tid, step + 1, x, v, u);
+      const double done = omp_get_wtime();
+      busy += done - from;
+      mine.busy = busy;
+#pragma omp barrier
+      if (pt != nullptr) {
+        pt->finish += done - forces_done;
+        pt->wait += omp_get_wtime() - done;
+      }
+      // Every thread reads the same values here (this step's slots are
+      // written again only two steps on, after the next barrier), so all
+      // take the same decisions.
+      double moved = 0.0;
+      std::size_t breaks = 0;
+      for (std::size_t t = 0; t < nt; ++t) {
+        const ThreadStep& ts = thread_step_[(s & 1) * nt + t];
+        moved = std::max(moved, ts.moved2);
+        breaks += ts.breaks;
+      }
+      const bool rebuild = s + 1 < n && moved > rebuild_from;
+      const bool rebalance_now = balance && ++steps_since_balance >= kBalanceSteps;
+      if (breaks > 0 || rebuild || rebalance_now) {
+#pragma omp single
+        between_steps(s, nthreads, breaks > 0, rebalance_now, rebuild, steps_since_balance);
+        // (a barrier)
+        steps_since_balance = split_.busy_steps();
+        busy = split_.busy()[tid];
+        if (multi) {  // (the arrays may have moved)
+          x = split_.x();
+          v = split_.v();
+          u = split_.u();
+        }
+      }
+    }
+    split_.busy()[tid] = busy;  // (each thread its own)
+#pragma omp master
+    split_.busy_steps() = steps_since_balance;
+  }
+}
+
+void Simulation::between_steps(std::uint64_t s, int nthreads, bool merge, bool rebalance_now,
+                               bool rebuild, int steps_since_balance) {
+  const auto nt = static_cast<std::size_t>(nthreads);
+  const bool multi = nthreads > 1;
+  split_.busy_steps() = steps_since_balance;  // (rebalance and a new split reset it)
+  for (std::size_t t = 0; t < nt; ++t) split_.busy()[t] = thread_step_[(s & 1) * nt + t].busy;
+  if (merge) merge_breaks(nt);
+  if (rebalance_now) split_.rebalance();
+  if (rebuild) {
+    if (multi) split_.store(p_.position, p_.velocity, spin_);  // the list is built from p_
+    bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
+    rebuild_pairs();
+  }
+  const bool new_split = split_.due(nthreads, list_);
+  ensure_partition(nthreads);
+  if (multi && new_split) split_.refill_halo();  // a new halo
 }
 
 double Simulation::finish_step(unsigned what) {
@@ -430,7 +438,7 @@ double Simulation::finish_step(unsigned what) {
 
 double Simulation::thread_finish(std::size_t tid, unsigned what, Vec3* x, Vec3* v, Vec3* u,
                                  std::uint64_t step) {
-  return finish_particles(range_[tid], range_[tid + 1], what, x, v, u, step);
+  return finish_particles(split_.begin(tid), split_.end(tid), what, x, v, u, step);
 }
 
 double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned what, Vec3* x, Vec3* v,
@@ -486,220 +494,12 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
   return fn(arrays, lo, hi, h, dt_, lift, v_load);
 }
 
-bool Simulation::partition_due(int nthreads) const noexcept {
-  return partition_threads_ != nthreads || partition_build_ != list_.builds || partition_stale_;
-}
-
 void Simulation::ensure_partition(int nthreads) {
-  if (partition_due(nthreads)) prepare_partition(nthreads);
-}
-
-void Simulation::prepare_partition(int nthreads) {
-  // Thread t owns the particles [range_[t], range_[t+1]) and the pairs whose
-  // first particle it owns. A pair whose second particle belongs to a later
-  // thread is a cross pair: its owner advances it and applies its force to
-  // the first particle; the thread of the second particle evaluates a private
-  // copy of it (a ghost, whose histories evolve through the same arithmetic,
-  // so the two never differ) and applies the force to the second particle.
-  // No thread waits for another before the forces are summed.
-  const std::size_t n = p_.size();
-  const auto nt = static_cast<std::size_t>(nthreads);
-  range_.resize(nt + 1);
-  // Split by work, not by particles: a particle costs its pairs as first
-  // (the pair kernel) plus about half a pair (sums, torque, kick). Thread t
-  // gets the share share_[t] of the work: equal at first, then what keeps
-  // the threads equally busy on cores of unequal speed (rebalance()). Any
-  // split gives the same result bit for bit.
-  if (share_.size() != nt) share_.assign(nt, 1.0 / static_cast<double>(nt));
-  const std::uint32_t* off = list_.offset.data();
-  auto work_to = [off](std::size_t i) {
-    return static_cast<double>(off[i]) + 0.5 * static_cast<double>(i);
-  };
-  const double total = work_to(n);
-  range_[0] = 0;
-  std::size_t cut = 0;
-  double cumulative = 0.0;
-  for (std::size_t t = 1; t < nt; ++t) {
-    cumulative += share_[t - 1];
-    while (cut < n && work_to(cut + 1) < total * cumulative) ++cut;
-    range_[t] = static_cast<std::uint32_t>(std::max<std::size_t>(cut, range_[t - 1]));
-  }
-  range_[nt] = static_cast<std::uint32_t>(n);
-  work_.resize(nt);
-  for (std::size_t t = 0; t < nt; ++t) work_[t] = work_to(range_[t + 1]) - work_to(range_[t]);
-  busy_.assign(nt, 0.0);
-  busy_steps_ = 0;
-  // (The scratch arrays are kept: a split comes every few hundred steps, and
-  // fresh memory costs a page fault per page.)
-  std::vector<std::uint32_t>& owner = partition_scratch_;
-  owner.resize(n);
-  for (std::size_t t = 0; t < nt; ++t) {
-    for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i)
-      owner[i] = static_cast<std::uint32_t>(t);
-  }
-  std::vector<std::vector<std::uint32_t>>& ghosts = ghost_pairs_;
-  // With several threads, halo_second_ is list_.second again where the last
-  // split's cross pairs were (a new list: all of it); one thread has none.
-  for (auto& second : halo_second_) {
-    if (nt == 1) {
-      second.clear();
-    } else if (halo_list_build_ == list_.builds && second.size() == list_.size()) {
-      for (const auto& g : ghosts) {
-        for (const std::uint32_t k : g) second[k] = list_.second[k];
-      }
-    } else {
-      second = list_.second;
-    }
-  }
-  halo_list_build_ = list_.builds;
-  ghosts.resize(nt);
-  for (auto& g : ghosts) g.clear();
-  for (std::uint32_t k = 0; k < list_.size(); ++k) {  // ascending pair order
-    const std::uint32_t t = owner[list_.second[k]];
-    if (t != owner[list_.first[k]]) ghosts[t].push_back(k);
-  }
-  ghost_.resize(nt);
-  for (std::size_t t = 0; t < nt; ++t) ghost_[t].select(list_, ghosts[t]);
-  // The halo: a slot for every particle that another thread reads, the
-  // slots of each owner together and in particle order, twice: the copies
-  // of the steps of even number at N + slot, of odd number at N + H + slot
-  // (H slots). The kernel reads the cross pairs' second particles and the
-  // ghosts' first particles there, the same values as the particles'.
-  halo_src_.clear();
-  halo_begin_.assign(nt + 1, 0);
-  ghost_first_.resize(nt);
-  if (nt > 1) {
-    std::vector<std::uint32_t>& slot = partition_scratch_;  // (owner is done)
-    std::fill(slot.begin(), slot.end(), 0);
-    constexpr std::uint32_t kRead = 1;
-    for (const auto& g : ghosts) {
-      for (const std::uint32_t k : g) slot[list_.first[k]] = slot[list_.second[k]] = kRead;
-    }
-    for (std::size_t t = 0; t < nt; ++t) {
-      halo_begin_[t] = static_cast<std::uint32_t>(halo_src_.size());
-      for (std::uint32_t i = range_[t]; i < range_[t + 1]; ++i) {
-        if (slot[i] != kRead) continue;
-        slot[i] = static_cast<std::uint32_t>(n + halo_src_.size());
-        halo_src_.push_back(i);
-      }
-    }
-    halo_begin_[nt] = static_cast<std::uint32_t>(halo_src_.size());
-    const auto h = static_cast<std::uint32_t>(halo_src_.size());
-    for (std::size_t t = 0; t < nt; ++t) {
-      const std::vector<std::uint32_t>& g = ghosts[t];
-      for (std::size_t p = 0; p < 2; ++p) ghost_first_[t][p].resize(g.size());
-      for (std::size_t e = 0; e < g.size(); ++e) {
-        const std::uint32_t k = g[e];
-        const std::uint32_t j = slot[list_.second[k]];
-        const std::uint32_t i = slot[list_.first[k]];
-        halo_second_[0][k] = j;
-        halo_second_[1][k] = j + h;
-        ghost_first_[t][0][e] = i;
-        ghost_first_[t][1][e] = i + h;
-      }
-    }
-  }
-  partition_threads_ = nthreads;
-  partition_build_ = list_.builds;
-  partition_stale_ = false;
-}
-
-void Simulation::rebalance() {
-  // Every thread's speed (work per busy second) over the last steps; the new
-  // shares make the threads equally busy, moved halfway there so that noise
-  // does not make them swing. A change of less than 0.2 % keeps the split: a coarser threshold
-  // leaves one thread behind at most barriers, and a new split has a cost of its own.
-  const std::size_t nt = busy_.size();
-  std::vector<double> speed(nt);
-  double sum = 0.0;
-  for (std::size_t t = 0; t < nt; ++t) {
-    if (!(busy_[t] > 0.0) || !(work_[t] > 0.0)) return;
-    speed[t] = work_[t] / busy_[t];
-    sum += speed[t];
-  }
-  double change = 0.0;
-  std::vector<double> next(nt);
-  for (std::size_t t = 0; t < nt; ++t) {
-    next[t] = 0.5 * share_[t] + 0.5 * speed[t] / sum;
-    change = std::max(change, std::abs(next[t] - share_[t]));
-  }
-  busy_.assign(nt, 0.0);
-  busy_steps_ = 0;
-  if (change < 0.002) return;
-  share_ = next;
-  partition_stale_ = true;
-}
-
-void Simulation::size_work() {
-  const std::size_t size = p_.size() + 2 * halo_src_.size();
-  for (auto* a : {&work_x_, &work_v_, &work_u_}) a->resize(size);
-}
-
-void Simulation::load_work() {
-  size_work();
-  std::copy(p_.position.begin(), p_.position.end(), work_x_.begin());
-  std::copy(p_.velocity.begin(), p_.velocity.end(), work_v_.begin());
-  std::copy(spin_.begin(), spin_.end(), work_u_.begin());
-  fill_halo();
-}
-
-void Simulation::store_work() {
-  const std::size_t n = p_.size();
-  std::copy(work_x_.begin(), work_x_.begin() + static_cast<std::ptrdiff_t>(n), p_.position.begin());
-  std::copy(work_v_.begin(), work_v_.begin() + static_cast<std::ptrdiff_t>(n), p_.velocity.begin());
-  std::copy(work_u_.begin(), work_u_.begin() + static_cast<std::ptrdiff_t>(n), spin_.begin());
-}
-
-void Simulation::fill_halo() noexcept {
-  for (std::size_t t = 0; t + 1 < halo_begin_.size(); ++t) {
-    write_halo(t, 0, work_x_.data(), work_v_.data(), work_u_.data());
-    write_halo(t, 1, work_x_.data(), work_v_.data(), work_u_.data());
-  }
-}
-
-namespace {
-
-// `to` = `from`, with non-temporal stores where the machine has them.
-inline void stream_copy(Vec3& to, const Vec3& from) noexcept {
-#if defined(__x86_64__)
-  auto* out = reinterpret_cast<long long*>(&to.x);
-  _mm_stream_si64(out, std::bit_cast<long long>(from.x));
-  _mm_stream_si64(out + 1, std::bit_cast<long long>(from.y));
-  _mm_stream_si64(out + 2, std::bit_cast<long long>(from.z));
-#else
-  to = from;
-#endif
-}
-
-}  // namespace
-
-void Simulation::write_halo(std::size_t tid, std::uint64_t step, Vec3* x, Vec3* v,
-                            Vec3* u) const noexcept {
-  // The copies are written with non-temporal stores: the other core holds
-  // these lines from two steps ago (the same half of the halo), and such a
-  // store neither reads the line first nor waits for it to come over; the
-  // other thread then reads the copies from memory. The fence orders
-  // them before the barrier that ends the step.
-  const std::size_t h = halo_src_.size();
-  const std::size_t base = p_.size() + (step & 1) * h;
-  for (std::size_t s = halo_begin_[tid]; s < halo_begin_[tid + 1]; ++s) {
-    const std::uint32_t i = halo_src_[s];
-    stream_copy(x[base + s], x[i]);
-    stream_copy(v[base + s], v[i]);
-    stream_copy(u[base + s], u[i]);
-  }
-#if defined(__x86_64__)
-  _mm_sfence();
-#endif
+  if (split_.due(nthreads, list_)) split_.prepare(nthreads, list_);
 }
 
 void Simulation::set_thread_shares(std::vector<double> shares) {
-  double sum = 0.0;
-  for (double s : shares) sum += s;
-  for (double& s : shares) s /= sum;
-  share_ = std::move(shares);
-  auto_balance_ = false;
-  partition_stale_ = true;
+  split_.set_shares(std::move(shares));
 }
 
 namespace {
@@ -994,10 +794,10 @@ void Simulation::compute_forces() {
   if (thread_events_.size() < static_cast<std::size_t>(nthreads))
     thread_events_.resize(static_cast<std::size_t>(nthreads));
   const bool multi = nthreads > 1;
-  if (multi) load_work();  // (thread_forces reads the halo)
-  const Vec3* x = multi ? work_x_.data() : p_.position.data();
-  const Vec3* v = multi ? work_v_.data() : p_.velocity.data();
-  const Vec3* u = multi ? work_u_.data() : spin_.data();
+  if (multi) split_.load(p_.position, p_.velocity, spin_);  // (thread_forces reads the halo)
+  const Vec3* x = multi ? split_.x() : p_.position.data();
+  const Vec3* v = multi ? split_.v() : p_.velocity.data();
+  const Vec3* u = multi ? split_.u() : spin_.data();
   std::size_t touching = 0;
 #pragma omp parallel num_threads(nthreads) reduction(+ : touching)
   touching +=
@@ -1013,14 +813,14 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   // serial loop over the pairs gives), whatever the number of threads: the
   // result is bit-identical for 1, 2, ... threads. Returns the number of
   // this thread's pairs in contact; its breaks go to thread_events_[tid].
-  const std::size_t nthreads = range_.size() - 1;
+  const std::size_t nthreads = split_.threads();
   const std::uint32_t* off = list_.offset.data();
   PairSums* sums = sums_.data();
   PairKernelData data = kernel_data(list_, x, v, u);
   // (With several threads, the cross pairs' second particles from the
   // halo of this step.)
   const std::size_t parity = step & 1;
-  if (nthreads > 1) data.second = halo_second_[parity].data();
+  if (nthreads > 1) data.second = split_.halo_second(parity);
   // The second partners' data are prefetched when the arrays the kernel
   // gathers from (x, v, u and the sums) outgrow the caches. While they fit,
   // the prefetches cost more than they save, on any number of threads (the
@@ -1033,16 +833,16 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   constexpr std::uint32_t kAll = 0xffffffffU;
   auto& events = thread_events_[tid];  // this step's breaks (x is not written during the pairs)
   events.clear();
-  const std::uint32_t lo = range_[tid];
-  const std::uint32_t hi = range_[tid + 1];
+  const std::uint32_t lo = split_.begin(tid);
+  const std::uint32_t hi = split_.end(tid);
   PairBlock blk;
   const double busy_from = timing != nullptr ? omp_get_wtime() : 0.0;
   // 1. Own particles start from the ghosts, the cross pairs of earlier
   //    threads (they come first in pair order), applied to the second
   //    particle only; their breaks and contacts are counted by their owner.
-  PairSubset& ghost = ghost_[tid];
+  PairSubset& ghost = split_.ghosts(tid);
   PairKernelData ghost_data = ghost.data(x, v, u);
-  if (ghost.size() > 0) ghost_data.first = ghost_first_[tid][parity].data();  // in the halo
+  if (ghost.size() > 0) ghost_data.first = split_.ghost_first(tid, parity);  // in the halo
   // Their first particles belong to another thread, whose core wrote them
   // in the last finishing pass: each is a miss, so they are prefetched too,
   // from the first block on.

@@ -16,6 +16,7 @@
 #include "cgdem/neighbor/pair_list.hpp"
 #include "cgdem/sim/break_event.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
+#include "cgdem/sim/thread_partition.hpp"
 #include "cgdem/state/dynamic_state.hpp"
 #include "cgdem/state/sample.hpp"
 
@@ -123,7 +124,9 @@ class Simulation {
   /// (`run.steps_at_once`, see advance_pipelined).
   [[nodiscard]] bool pipelined() const noexcept { return pipelined_; }
   /// The current share of the work of each thread.
-  [[nodiscard]] const std::vector<double>& thread_shares() const noexcept { return share_; }
+  [[nodiscard]] const std::vector<double>& thread_shares() const noexcept {
+    return split_.shares();
+  }
 
   /// Where each thread's time goes, summed over the steps since timing was
   /// switched on (seconds; a diagnostic of cgdem bench --phases): ghosts
@@ -152,15 +155,20 @@ class Simulation {
   void sync_bonds() const noexcept;
   void update_spin();
   void ensure_partition(int nthreads);  // the split, if the threads or the list changed
-  [[nodiscard]] bool partition_due(int nthreads) const noexcept;
-  void prepare_partition(int nthreads);
-  void rebalance();
   void compute_forces();
   // One thread's pair forces of step `step` on the particle arrays x, v, u
   // (its ghosts, then its own pairs; timed into `timing` unless null).
   // Returns its pairs in contact; its breaks go to thread_events_[tid].
   std::size_t thread_forces(std::size_t tid, const Vec3* x, const Vec3* v, const Vec3* u,
                             std::uint64_t step, double time, PhaseTimes* timing);
+  // How many steps advance(n) runs at once on nthreads (run.steps_at_once).
+  [[nodiscard]] int steps_at_once(std::uint64_t n, int nthreads);
+  // advance()'s n steps, one after the other, on nthreads threads.
+  void advance_threads(std::uint64_t n, int nthreads, double rebuild_from, bool timed);
+  // What one thread does between the steps s and s + 1 of advance_threads,
+  // when a step broke bonds, the threads rebalance or the list is due.
+  void between_steps(std::uint64_t s, int nthreads, bool merge, bool rebalance_now, bool rebuild,
+                     int steps_since_balance);
   // advance()'s n steps on one thread, several at once (see the .cpp).
   void advance_pipelined(std::uint64_t n, int at_once, double moved2, double rebuild_from,
                          PhaseTimes* timing);
@@ -224,34 +232,6 @@ class Simulation {
   int steps_at_once_ = 0;
   static constexpr int kAutoStepsAtOnce = 4;
   bool pipelined_ = false;
-  // With several threads, advance() works on x, v, u of its own (work_),
-  // in place: the N particles and after them the halo, a copy of every
-  // particle that another thread reads (the partners of the cross pairs and
-  // of the ghosts), gathered by owner, twice (for steps of even and of odd
-  // number). A thread reads other threads' particles only in the halo of
-  // the step, and writes its own particles' copies in the halo of the next
-  // step after its finishing pass. So no thread waits for another between
-  // its forces and its finishing pass, the threads meet once a step, and
-  // the lines that move between cores each step are those of the compact
-  // halo, not those of particles scattered over the arrays.
-  std::vector<Vec3> work_x_, work_v_, work_u_;
-  std::vector<std::uint32_t> halo_src_;    // halo slot s is a copy of particle halo_src_[s]
-  std::vector<std::uint32_t> halo_begin_;  // thread t writes the slots [halo_begin_[t], [t + 1])
-  // list_.second with the cross pairs' second particles in the halo, and
-  // each thread's ghosts' first particles there, for the two halves.
-  std::vector<std::uint32_t> halo_second_[2];
-  std::vector<std::array<std::vector<std::uint32_t>, 2>> ghost_first_;
-  std::uint64_t halo_list_build_ = ~std::uint64_t{0};    // the list halo_second_ is of
-  std::vector<std::uint32_t> partition_scratch_;         // (prepare_partition's)
-  std::vector<std::vector<std::uint32_t>> ghost_pairs_;  // (prepare_partition's)
-  // p_.position, p_.velocity and spin_ into work_ with the halo; and back.
-  void load_work();
-  void size_work();
-  void store_work();
-  // The halo slots of all threads, both halves (fill_halo), or of thread
-  // tid for step `step` (write_halo), from the particles in x, v, u.
-  void fill_halo() noexcept;
-  void write_halo(std::size_t tid, std::uint64_t step, Vec3* x, Vec3* v, Vec3* u) const noexcept;
   // What each thread hands to the others at the end of a step, two sets
   // (even and odd steps), a cache line each.
   struct alignas(64) ThreadStep {
@@ -261,18 +241,7 @@ class Simulation {
     std::size_t breaks = 0;
   };
   std::vector<ThreadStep> thread_step_;
-  // The split of particles and pairs over threads (see prepare_partition).
-  std::vector<std::uint32_t> range_;
-  std::vector<PairSubset>
-      ghost_;  // per thread: private copies of the cross pairs of earlier threads
-  int partition_threads_ = 0;
-  std::uint64_t partition_build_ = 0;
-  bool partition_stale_ = false;
-  std::vector<double> share_;  // share of the work of each thread
-  std::vector<double> work_;   // work of each thread's range (pairs + particles / 2)
-  std::vector<double> busy_;   // seconds each thread spent on its steps since the last rebalance
-  int busy_steps_ = 0;
-  bool auto_balance_ = true;
+  ThreadPartition split_;  // the threads' particles and pairs, and the halo
   bool time_phases_ = false;
   std::vector<PhaseTimes> phase_;
   std::uint64_t timed_steps_ = 0;
