@@ -7,6 +7,7 @@
 /// line in for_each_column; its law sets and advances it.
 
 #include <cstddef>
+#include <type_traits>
 
 namespace cgdem {
 
@@ -46,16 +47,21 @@ constexpr void for_each_column(F&& f, Columns&&... c) {
   f(PairHistory{}, c.sc_z...);
 }
 
-namespace detail {
-constexpr std::size_t listed_columns() {
+/// How many columns carry the tag `Tag` (PairConstant or PairHistory).
+template <class Tag>
+constexpr std::size_t count_columns() {
   PairColumns<char> c{};
   std::size_t n = 0;
-  for_each_column([&n](auto, char) { ++n; }, c);
+  for_each_column(
+      [&n](auto tag, char) {
+        if constexpr (std::is_same_v<decltype(tag), Tag>) ++n;
+      },
+      c);
   return n;
 }
-}  // namespace detail
 // A member that for_each_column leaves out would be neither copied nor prefetched.
-static_assert(detail::listed_columns() == sizeof(PairColumns<char>),
+static_assert(count_columns<PairConstant>() + count_columns<PairHistory>() ==
+                  sizeof(PairColumns<char>),
               "every member of PairColumns must be listed in for_each_column");
 
 }  // namespace cgdem

@@ -1,5 +1,6 @@
 #include "cgdem/sim/pair_kernel.hpp"
 
+#include <array>
 #include <cmath>
 #include <type_traits>
 
@@ -470,13 +471,25 @@ void prefetch_block(const PairKernelData& p, std::size_t k0, std::size_t m, cons
       if (j < sums_below) __builtin_prefetch(&sums[j], 1);
     }
   }
+  // The columns by what the kernel does with them. (Gathered first: GCC 12
+  // drops prefetches made through a visitor it does not inline.)
+  std::array<const double*, count_columns<PairConstant>()> read{};
+  std::array<const double*, count_columns<PairHistory>()> written{};
+  std::size_t n_read = 0;
+  std::size_t n_written = 0;
+  for_each_column(
+      [&](auto tag, const double* c) {
+        if constexpr (std::is_same_v<decltype(tag), PairConstant>) {
+          read[n_read++] = c;
+        } else {
+          written[n_written++] = c;
+        }
+      },
+      p);
   constexpr std::size_t kPerLine = 64 / sizeof(double);
   for (std::size_t k = k0; k < k0 + m; k += kPerLine) {
-    for_each_column(
-        [k]<class Tag>(Tag, const double* c) {
-          __builtin_prefetch(c + k, std::is_same_v<Tag, PairHistory> ? 1 : 0);
-        },
-        p);
+    for (const double* c : read) __builtin_prefetch(c + k);
+    for (const double* c : written) __builtin_prefetch(c + k, 1);
   }
 }
 
