@@ -75,6 +75,7 @@ set(CGDEM_CORE_SOURCES
   src/cgdem/prepare/prepare_sample.cpp
   src/cgdem/sim/finish_pass.cpp
   src/cgdem/sim/pair_kernel.cpp
+  src/cgdem/sim/pipelined.cpp
   src/cgdem/sim/run.cpp
   src/cgdem/sim/simulation.cpp
   src/cgdem/sim/thread_partition.cpp

@@ -172,6 +172,18 @@ class Simulation {
   // advance()'s n steps on one thread, several at once (see the .cpp).
   void advance_pipelined(std::uint64_t n, int at_once, double moved2, double rebuild_from,
                          PhaseTimes* timing);
+  // Its parts (sim/pipelined.cpp): the size of the next group (rebuilding the
+  // list first if a particle could move half the skin within it), one turn of
+  // one of its steps (`ahead`: the step before, or null), that step's pairs up
+  // to k_to, and the checks and breaks after the group.
+  struct PipelineStep;
+  struct PipelineGroup;
+  [[nodiscard]] std::uint64_t pipeline_group(std::uint64_t wanted, double rebuild_from,
+                                             double& moved2);
+  void take_turn(PipelineStep& step, const PipelineStep* ahead, PipelineGroup& group,
+                 PhaseTimes* timing);
+  void sweep_level(PipelineStep& step, std::uint32_t k_to, PipelineGroup& group);
+  void end_group(const std::vector<PipelineStep>& steps, std::size_t n, double rebuild_from);
   // reach_ and max_lag_ for the current list.
   void update_reach();
   // The finishing pass (the parts `what`) of the particles [lo, hi), as
