@@ -10,6 +10,7 @@ set(CGDEM_UNIT_TESTS
   unit/test_analysis_run_reader.cpp
   unit/test_analysis_voronoi.cpp
   unit/test_bonding.cpp
+  unit/test_cell_grid.cpp
   unit/test_config.cpp
   unit/test_finish_pass.cpp
   unit/test_import.cpp

@@ -6,6 +6,8 @@
 #include <cmath>
 #include <limits>
 
+#include "cgdem/neighbor/cell_grid.hpp"
+
 namespace cgdem {
 
 std::vector<std::uint32_t> bond_offsets(const Bonds& bonds, std::size_t n) {
@@ -27,65 +29,42 @@ double max_displacement2(const PairList& list, const Particles& p) {
 
 namespace {
 
-/// Particles binned into cubic cells of side >= the interaction range.
-struct CellGrid {
-  Vec3 lo;
-  double inv_size = 1.0;
-  int nx = 1, ny = 1, nz = 1;
-  std::vector<std::uint32_t> start;  // cell c holds ids[start[c] .. start[c+1])
-  std::vector<std::uint32_t> ids;
-  std::vector<std::int32_t> cell_of;  // per particle
-
-  [[nodiscard]] int index(int cx, int cy, int cz) const { return (cz * ny + cy) * nx + cx; }
-
-  void build(const Particles& p, double range, const Vec3& dom_lo, const Vec3& dom_hi) {
-    const std::size_t n = p.size();
-    Vec3 hi{-1e300, -1e300, -1e300};
-    lo = {1e300, 1e300, 1e300};
-    for (const auto& r : p.position) {
-      lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
-      hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
-    }
-    lo = {std::max(lo.x, dom_lo.x), std::max(lo.y, dom_lo.y), std::max(lo.z, dom_lo.z)};
-    hi = {std::min(hi.x, dom_hi.x), std::min(hi.y, dom_hi.y), std::min(hi.z, dom_hi.z)};
-    hi = {std::max(hi.x, lo.x), std::max(hi.y, lo.y), std::max(hi.z, lo.z)};
-    // Cells of at least the range; larger where the particles spread so far
-    // (an imported outlier, a huge box) that the grid would hold far more
-    // cells than particles: the cell count stays bounded by the particles.
-    const double max_cells = 4.0 * static_cast<double>(n) + 1e6;
-    double size = range;
-    const auto count = [&](double a, double b) { return std::floor((b - a) / size) + 1.0; };
-    while (!(count(lo.x, hi.x) * count(lo.y, hi.y) * count(lo.z, hi.z) <= max_cells)) size *= 2.0;
-    inv_size = 1.0 / size;
-    auto cells = [&](double a, double b) {
-      return std::max(1, static_cast<int>(std::floor((b - a) * inv_size)) + 1);
-    };
-    nx = cells(lo.x, hi.x);
-    ny = cells(lo.y, hi.y);
-    nz = cells(lo.z, hi.z);
-    const std::size_t nc = static_cast<std::size_t>(nx) * ny * nz;
-    start.assign(nc + 1, 0);
-    cell_of.resize(n);
-    // The cell index along one axis, clamped to [0, cells - 1] in floating
-    // point first (a far or non-finite coordinate never overflows the cast).
-    const auto cell = [this](double x, double x0, int n_cells) {
-      const double c = (x - x0) * inv_size;
-      return c >= 1.0 ? std::min(n_cells - 1, static_cast<int>(std::min(c, 1e9))) : 0;
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      const Vec3& r = p.position[i];
-      const int cx = cell(r.x, lo.x, nx);
-      const int cy = cell(r.y, lo.y, ny);
-      const int cz = cell(r.z, lo.z, nz);
-      cell_of[i] = index(cx, cy, cz);
-      ++start[cell_of[i] + 1];
-    }
-    for (std::size_t c = 0; c < nc; ++c) start[c + 1] += start[c];
-    ids.resize(n);
-    std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) ids[fill[cell_of[i]]++] = static_cast<std::uint32_t>(i);
+/// The particles binned into cubic cells of side >= `range`, over the box
+/// of the particles clamped to the domain (a particle outside it lands in
+/// the nearest boundary cell).
+CellGrid bin_particles(const Particles& p, double range, const Vec3& dom_lo, const Vec3& dom_hi) {
+  const std::size_t n = p.size();
+  Vec3 hi{-1e300, -1e300, -1e300};
+  Vec3 lo{1e300, 1e300, 1e300};
+  for (const auto& r : p.position) {
+    lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
+    hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
   }
-};
+  lo = {std::max(lo.x, dom_lo.x), std::max(lo.y, dom_lo.y), std::max(lo.z, dom_lo.z)};
+  hi = {std::min(hi.x, dom_hi.x), std::min(hi.y, dom_hi.y), std::min(hi.z, dom_hi.z)};
+  hi = {std::max(hi.x, lo.x), std::max(hi.y, lo.y), std::max(hi.z, lo.z)};
+  // Cells of at least the range; larger where the particles spread so far
+  // (an imported outlier, a huge box) that the grid would hold far more
+  // cells than particles: the cell count stays bounded by the particles.
+  const double max_cells = 4.0 * static_cast<double>(n) + 1e6;
+  double size = range;
+  const auto count = [&](double a, double b) { return std::floor((b - a) / size) + 1.0; };
+  while (!(count(lo.x, hi.x) * count(lo.y, hi.y) * count(lo.z, hi.z) <= max_cells)) size *= 2.0;
+  const double inv_size = 1.0 / size;
+  auto cells = [&](double a, double b) {
+    return std::max(1, static_cast<int>(std::floor((b - a) * inv_size)) + 1);
+  };
+  CellGrid grid(cells(lo.x, hi.x), cells(lo.y, hi.y), cells(lo.z, hi.z));
+  std::vector<std::int32_t> cell_of(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const Vec3& r = p.position[i];
+    cell_of[i] = grid.index(CellGrid::axis_cell(r.x, lo.x, inv_size, grid.nx()),
+                            CellGrid::axis_cell(r.y, lo.y, inv_size, grid.ny()),
+                            CellGrid::axis_cell(r.z, lo.z, inv_size, grid.nz()));
+  }
+  grid.bin(std::move(cell_of));
+  return grid;
+}
 
 /// Both in the same clamped layer: they move rigidly together, so the pair
 /// never changes and never needs evaluating.
@@ -101,8 +80,7 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
   const std::size_t n = p.size();
   double dmax = 0.0;
   for (double d : p.diameter) dmax = std::max(dmax, d);
-  CellGrid grid;
-  grid.build(p, dmax + opt.skin, opt.domain_lo, opt.domain_hi);
+  const CellGrid grid = bin_particles(p, dmax + opt.skin, opt.domain_lo, opt.domain_hi);
 
   const int nthreads = omp_get_max_threads();
   struct Chunk {
@@ -128,24 +106,12 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
       const auto i = static_cast<std::uint32_t>(ii);
       cand.clear();
       const Vec3& ri = p.position[i];
-      const int c = grid.cell_of[i];
-      const int cx = c % grid.nx;
-      const int cy = (c / grid.nx) % grid.ny;
-      const int cz = c / (grid.nx * grid.ny);
-      for (int z = std::max(0, cz - 1); z <= std::min(grid.nz - 1, cz + 1); ++z) {
-        for (int y = std::max(0, cy - 1); y <= std::min(grid.ny - 1, cy + 1); ++y) {
-          for (int x = std::max(0, cx - 1); x <= std::min(grid.nx - 1, cx + 1); ++x) {
-            const int cc = grid.index(x, y, z);
-            for (std::uint32_t k = grid.start[cc]; k < grid.start[cc + 1]; ++k) {
-              const std::uint32_t j = grid.ids[k];
-              if (j <= i) continue;
-              if (opt.skip_clamped_pairs && both_clamped(p, i, j)) continue;
-              const double reach = 0.5 * (p.diameter[i] + p.diameter[j]) + opt.skin;
-              if (norm2(ri - p.position[j]) < reach * reach) cand.push_back(j);
-            }
-          }
-        }
-      }
+      grid.for_each_near(i, [&](std::uint32_t j) {
+        if (j <= i) return;
+        if (opt.skip_clamped_pairs && both_clamped(p, i, j)) return;
+        const double reach = 0.5 * (p.diameter[i] + p.diameter[j]) + opt.skin;
+        if (norm2(ri - p.position[j]) < reach * reach) cand.push_back(j);
+      });
       std::sort(cand.begin(), cand.end());
       // Merge the neighbours with the intact bonds of i (sorted by j), and
       // carry the contact history over from the old list (sorted by j).

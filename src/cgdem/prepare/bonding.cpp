@@ -9,6 +9,7 @@
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/law/griffith.hpp"
+#include "cgdem/neighbor/cell_grid.hpp"
 
 namespace cgdem {
 
@@ -28,7 +29,7 @@ double surface_gap(const Particles& p, std::size_t i, std::size_t j) {
 }
 
 /// Calls f(i, j) for every pair i < j whose centres may be closer than
-/// (D_i + D_j)/2 + cutoff, by a cell list (cells of D_max + cutoff, no
+/// (D_i + D_j)/2 + cutoff, by a cell grid (cells of D_max + cutoff, no
 /// periodicity); f must test the gap itself. Pairs come in increasing i,
 /// but j is not sorted.
 template <class F>
@@ -58,37 +59,19 @@ void for_candidate_pairs(const Particles& p, double cutoff, F&& f) {
   const auto index = [&](double v, double origin, long cells) {
     return std::min(cells - 1, std::max(0L, static_cast<long>(std::floor((v - origin) / edge))));
   };
-  std::vector<long> cell_of(n);
-  std::vector<std::size_t> start(static_cast<std::size_t>(nx * ny * nz) + 1, 0);
+  CellGrid grid(static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz));
+  std::vector<std::int32_t> cell_of(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& r = p.position[i];
-    cell_of[i] = (index(r.z, lo.z, nz) * ny + index(r.y, lo.y, ny)) * nx + index(r.x, lo.x, nx);
-    ++start[static_cast<std::size_t>(cell_of[i]) + 1];
+    cell_of[i] =
+        grid.index(static_cast<int>(index(r.x, lo.x, nx)), static_cast<int>(index(r.y, lo.y, ny)),
+                   static_cast<int>(index(r.z, lo.z, nz)));
   }
-  for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-  std::vector<std::uint32_t> members(n);
-  {
-    std::vector<std::size_t> fill(start.begin(), start.end() - 1);
-    for (std::size_t i = 0; i < n; ++i) {
-      members[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::uint32_t>(i);
-    }
-  }
-  for (std::size_t i = 0; i < n; ++i) {
-    const long c = cell_of[i];
-    const long ix = c % nx;
-    const long iy = (c / nx) % ny;
-    const long iz = c / (nx * ny);
-    for (long jz = std::max(0L, iz - 1); jz <= std::min(nz - 1, iz + 1); ++jz) {
-      for (long jy = std::max(0L, iy - 1); jy <= std::min(ny - 1, iy + 1); ++jy) {
-        for (long jx = std::max(0L, ix - 1); jx <= std::min(nx - 1, ix + 1); ++jx) {
-          const auto nc = static_cast<std::size_t>((jz * ny + jy) * nx + jx);
-          for (std::size_t m = start[nc]; m < start[nc + 1]; ++m) {
-            const std::uint32_t j = members[m];
-            if (j > i) f(static_cast<std::uint32_t>(i), j);
-          }
-        }
-      }
-    }
+  grid.bin(std::move(cell_of));
+  for (std::uint32_t i = 0; i < n; ++i) {
+    grid.for_each_near(i, [&](std::uint32_t j) {
+      if (j > i) f(i, j);
+    });
   }
 }
 

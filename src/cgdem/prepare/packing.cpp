@@ -12,6 +12,7 @@
 #include "cgdem/core/error.hpp"
 #include "cgdem/core/rng.hpp"
 #include "cgdem/core/vec3.hpp"
+#include "cgdem/neighbor/cell_grid.hpp"
 
 namespace cgdem {
 
@@ -107,7 +108,7 @@ struct Growth {
     if (p.y >= hy) p.y -= box.ly;
   }
 
-  /// Builds the list of pairs closer than s h + skin, with a cell list
+  /// Builds the list of pairs closer than s h + skin, with a cell grid
   /// periodic in x and y (minimum image). Positions are wrapped first.
   void build() {
     ++builds;
@@ -123,77 +124,44 @@ struct Growth {
     const double cy = box.ly / ny;
     const double cz = box.lz / nz;
     const std::size_t n = r.size();
-    std::vector<int> cell_of(n);
-    std::vector<std::uint32_t> start(static_cast<std::size_t>(nx * ny * nz) + 1, 0);
+    CellGrid grid(nx, ny, nz, true, true);
+    std::vector<std::int32_t> cell_of(n);
     const auto clampi = [](int v, int hi) { return std::min(std::max(v, 0), hi - 1); };
     for (std::size_t i = 0; i < n; ++i) {
       const int ix = clampi(static_cast<int>(std::floor((r[i].x + 0.5 * box.lx) / cx)), nx);
       const int iy = clampi(static_cast<int>(std::floor((r[i].y + 0.5 * box.ly) / cy)), ny);
       const int iz = clampi(static_cast<int>(std::floor(r[i].z / cz)), nz);
-      cell_of[i] = (iz * ny + iy) * nx + ix;
-      ++start[static_cast<std::size_t>(cell_of[i]) + 1];
+      cell_of[i] = grid.index(ix, iy, iz);
     }
-    for (std::size_t c = 1; c < start.size(); ++c) start[c] += start[c - 1];
-    std::vector<std::uint32_t> members(n);
-    {
-      std::vector<std::uint32_t> fill(start.begin(), start.end() - 1);
-      for (std::size_t i = 0; i < n; ++i) {
-        members[fill[static_cast<std::size_t>(cell_of[i])]++] = static_cast<std::uint32_t>(i);
-      }
-    }
-    // The distinct neighbour cells of every cell (fewer than 27 when a
-    // periodic direction has fewer than 3 cells).
-    std::vector<int> neighbours;
+    grid.bin(std::move(cell_of));
     pairs.clear();
     const double hx = 0.5 * box.lx;
     const double hy = 0.5 * box.ly;
-    for (std::size_t i = 0; i < n; ++i) {
-      const int c = cell_of[i];
-      const int ix = c % nx;
-      const int iy = (c / nx) % ny;
-      const int iz = c / (nx * ny);
-      neighbours.clear();
-      for (int dz = -1; dz <= 1; ++dz) {
-        const int jz = iz + dz;
-        if (jz < 0 || jz >= nz) continue;
-        for (int dy = -1; dy <= 1; ++dy) {
-          const int jy = (iy + dy + ny) % ny;
-          for (int dx = -1; dx <= 1; ++dx) {
-            const int jx = (ix + dx + nx) % nx;
-            neighbours.push_back((jz * ny + jy) * nx + jx);
-          }
+    for (std::uint32_t i = 0; i < n; ++i) {
+      grid.for_each_near(i, [&](std::uint32_t j) {
+        if (j <= i) return;
+        double ddx = r[i].x - r[j].x;
+        double ddy = r[i].y - r[j].y;
+        const double ddz = r[i].z - r[j].z;
+        double sx = 0.0;
+        double sy = 0.0;
+        if (ddx > hx)
+          sx = box.lx;
+        else if (ddx < -hx)
+          sx = -box.lx;
+        if (ddy > hy)
+          sy = box.ly;
+        else if (ddy < -hy)
+          sy = -box.ly;
+        ddx -= sx;
+        ddy -= sy;
+        const double h = 0.5 * (d[i] + d[j]);
+        const double cut = s * h + kSkin;
+        if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
+          // (sx, sy) is subtracted from r_i - r_j: j's image sits at r_j + (sx, sy).
+          pairs.push_back({i, j, sx, sy, h});
         }
-      }
-      std::sort(neighbours.begin(), neighbours.end());
-      neighbours.erase(std::unique(neighbours.begin(), neighbours.end()), neighbours.end());
-      for (const int nc : neighbours) {
-        for (std::uint32_t m = start[static_cast<std::size_t>(nc)];
-             m < start[static_cast<std::size_t>(nc) + 1]; ++m) {
-          const std::uint32_t j = members[m];
-          if (j <= i) continue;
-          double ddx = r[i].x - r[j].x;
-          double ddy = r[i].y - r[j].y;
-          const double ddz = r[i].z - r[j].z;
-          double sx = 0.0;
-          double sy = 0.0;
-          if (ddx > hx)
-            sx = box.lx;
-          else if (ddx < -hx)
-            sx = -box.lx;
-          if (ddy > hy)
-            sy = box.ly;
-          else if (ddy < -hy)
-            sy = -box.ly;
-          ddx -= sx;
-          ddy -= sy;
-          const double h = 0.5 * (d[i] + d[j]);
-          const double cut = s * h + kSkin;
-          if (ddx * ddx + ddy * ddy + ddz * ddz < cut * cut) {
-            // (sx, sy) is subtracted from r_i - r_j: j's image sits at r_j + (sx, sy).
-            pairs.push_back({static_cast<std::uint32_t>(i), j, sx, sy, h});
-          }
-        }
-      }
+      });
     }
     r_built = r;
     s_built = s;
