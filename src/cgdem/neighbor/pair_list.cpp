@@ -74,84 +74,84 @@ bool both_clamped(const Particles& p, std::uint32_t i, std::uint32_t j) {
 
 }  // namespace
 
-void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
-                     std::span<const std::uint32_t> bond_offset, const PairListOptions& opt,
-                     std::span<const double> bond_threshold) {
-  const std::size_t n = p.size();
-  double dmax = 0.0;
-  for (double d : p.diameter) dmax = std::max(dmax, d);
-  const CellGrid grid = bin_particles(p, dmax + opt.skin, opt.domain_lo, opt.domain_hi);
+namespace {
 
-  const int nthreads = omp_get_max_threads();
-  struct Chunk {
-    std::vector<std::uint32_t> second;
-    std::vector<std::int32_t> bond;
-    std::vector<Vec3> s_c;
-    std::vector<std::uint32_t> count;  // per i of the chunk
+/// The pairs of the particles [begin, end) as first partner, found by one thread.
+struct ListChunk {
+  std::vector<std::uint32_t> second;
+  std::vector<std::int32_t> bond;
+  std::vector<Vec3> s_c;
+  std::vector<std::uint32_t> count;  // per i of the chunk
+};
+
+/// What the search of one particle's pairs reads.
+struct ListSearch {
+  const Particles& p;
+  const Bonds& bonds;
+  std::span<const std::uint32_t> bond_offset;
+  const PairListOptions& opt;
+  const CellGrid& grid;
+  const PairList& old;  // the list being replaced (its s_c carries over)
+  bool has_old;
+};
+
+/// The pairs (i, j > i) of particle i into `ch`, in ascending j: its
+/// neighbours within the skin merged with its intact bonds, each with the
+/// contact history of the old list. `cand` is scratch.
+void add_pairs_of(std::uint32_t i, const ListSearch& in, std::vector<std::uint32_t>& cand,
+                  ListChunk& ch) {
+  const Particles& p = in.p;
+  const Bonds& bonds = in.bonds;
+  const PairListOptions& opt = in.opt;
+  cand.clear();
+  const Vec3& ri = p.position[i];
+  in.grid.for_each_near(i, [&](std::uint32_t j) {
+    if (j <= i) return;
+    if (opt.skip_clamped_pairs && both_clamped(p, i, j)) return;
+    const double reach = 0.5 * (p.diameter[i] + p.diameter[j]) + opt.skin;
+    if (norm2(ri - p.position[j]) < reach * reach) cand.push_back(j);
+  });
+  std::sort(cand.begin(), cand.end());
+  // Merge the neighbours with the intact bonds of i (sorted by j), and
+  // carry the contact history over from the old list (sorted by j).
+  std::uint32_t kb = in.bond_offset[i];
+  const std::uint32_t kb_end = in.bond_offset[i + 1];
+  std::uint32_t ko = in.has_old ? in.old.offset[i] : 0;
+  const std::uint32_t ko_end = in.has_old ? in.old.offset[i + 1] : 0;
+  std::size_t kc = 0;
+  auto skip_bond = [&](std::uint32_t k) {
+    return !bonds[k].intact || (opt.skip_clamped_pairs && both_clamped(p, i, bonds[k].j));
   };
-  std::vector<Chunk> chunks(static_cast<std::size_t>(nthreads));
-  const PairList& old = list;
-  const bool has_old = old.offset.size() == n + 1;
-
-#pragma omp parallel num_threads(nthreads)
-  {
-    const int t = omp_get_thread_num();
-    const int nt = omp_get_num_threads();
-    const std::size_t begin = n * static_cast<std::size_t>(t) / static_cast<std::size_t>(nt);
-    const std::size_t end = n * static_cast<std::size_t>(t + 1) / static_cast<std::size_t>(nt);
-    Chunk& ch = chunks[static_cast<std::size_t>(t)];
-    ch.count.assign(end - begin, 0);
-    std::vector<std::uint32_t> cand;
-    for (std::size_t ii = begin; ii < end; ++ii) {
-      const auto i = static_cast<std::uint32_t>(ii);
-      cand.clear();
-      const Vec3& ri = p.position[i];
-      grid.for_each_near(i, [&](std::uint32_t j) {
-        if (j <= i) return;
-        if (opt.skip_clamped_pairs && both_clamped(p, i, j)) return;
-        const double reach = 0.5 * (p.diameter[i] + p.diameter[j]) + opt.skin;
-        if (norm2(ri - p.position[j]) < reach * reach) cand.push_back(j);
-      });
-      std::sort(cand.begin(), cand.end());
-      // Merge the neighbours with the intact bonds of i (sorted by j), and
-      // carry the contact history over from the old list (sorted by j).
-      std::uint32_t kb = bond_offset[i];
-      const std::uint32_t kb_end = bond_offset[i + 1];
-      std::uint32_t ko = has_old ? old.offset[i] : 0;
-      const std::uint32_t ko_end = has_old ? old.offset[i + 1] : 0;
-      std::size_t kc = 0;
-      auto skip_bond = [&](std::uint32_t k) {
-        return !bonds[k].intact || (opt.skip_clamped_pairs && both_clamped(p, i, bonds[k].j));
-      };
+  constexpr std::uint32_t kNone = std::numeric_limits<std::uint32_t>::max();
+  while (kb < kb_end && skip_bond(kb)) ++kb;
+  std::uint32_t count = 0;
+  while (kc < cand.size() || kb < kb_end) {
+    const std::uint32_t jc = kc < cand.size() ? cand[kc] : kNone;
+    const std::uint32_t jb = kb < kb_end ? bonds[kb].j : kNone;
+    const std::uint32_t j = std::min(jc, jb);
+    std::int32_t bond_index = -1;
+    if (jb == j) {
+      bond_index = static_cast<std::int32_t>(kb);
+      ++kb;
       while (kb < kb_end && skip_bond(kb)) ++kb;
-      while (kc < cand.size() || kb < kb_end) {
-        const std::uint32_t jc =
-            kc < cand.size() ? cand[kc] : std::numeric_limits<std::uint32_t>::max();
-        const std::uint32_t jb =
-            kb < kb_end ? bonds[kb].j : std::numeric_limits<std::uint32_t>::max();
-        const std::uint32_t j = std::min(jc, jb);
-        std::int32_t bond_index = -1;
-        if (jb == j) {
-          bond_index = static_cast<std::int32_t>(kb);
-          ++kb;
-          while (kb < kb_end && skip_bond(kb)) ++kb;
-        }
-        if (jc == j) ++kc;
-        while (ko < ko_end && old.second[ko] < j) ++ko;
-        const Vec3 s = (ko < ko_end && old.second[ko] == j) ? old.s_c(ko) : Vec3{};
-        ch.second.push_back(j);
-        ch.bond.push_back(bond_index);
-        ch.s_c.push_back(s);
-        ++ch.count[ii - begin];
-      }
     }
+    if (jc == j) ++kc;
+    while (ko < ko_end && in.old.second[ko] < j) ++ko;
+    const Vec3 s = (ko < ko_end && in.old.second[ko] == j) ? in.old.s_c(ko) : Vec3{};
+    ch.second.push_back(j);
+    ch.bond.push_back(bond_index);
+    ch.s_c.push_back(s);
+    ++count;
   }
+  ch.count.push_back(count);
+}
 
-  // Concatenate the chunks in thread order: the list is the same for any
-  // number of threads.
+/// The chunks concatenated in thread order (the list is the same for any
+/// number of threads), with every column filled from where it comes.
+PairList assemble(const std::vector<ListChunk>& chunks, const Particles& p, const Bonds& bonds,
+                  std::span<const double> bond_threshold) {
+  const std::size_t n = p.size();
   PairList next;
-  next.skin = opt.skin;
-  next.builds = list.builds + 1;
   next.offset.assign(n + 1, 0);
   std::size_t total = 0;
   for (const auto& ch : chunks) total += ch.second.size();
@@ -187,6 +187,33 @@ void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
     next.sb_z[q] = bonds[b].s_b.z;
   }
   next.reference = p.position;
+  return next;
+}
+
+}  // namespace
+
+void build_pair_list(PairList& list, const Particles& p, const Bonds& bonds,
+                     std::span<const std::uint32_t> bond_offset, const PairListOptions& opt,
+                     std::span<const double> bond_threshold) {
+  const std::size_t n = p.size();
+  double dmax = 0.0;
+  for (double d : p.diameter) dmax = std::max(dmax, d);
+  const CellGrid grid = bin_particles(p, dmax + opt.skin, opt.domain_lo, opt.domain_hi);
+  const ListSearch search{p, bonds, bond_offset, opt, grid, list, list.offset.size() == n + 1};
+  const int nthreads = omp_get_max_threads();
+  std::vector<ListChunk> chunks(static_cast<std::size_t>(nthreads));
+#pragma omp parallel num_threads(nthreads)
+  {
+    const auto t = static_cast<std::size_t>(omp_get_thread_num());
+    const auto nt = static_cast<std::size_t>(omp_get_num_threads());
+    ListChunk& ch = chunks[t];
+    std::vector<std::uint32_t> cand;
+    for (std::size_t i = n * t / nt; i < n * (t + 1) / nt; ++i)
+      add_pairs_of(static_cast<std::uint32_t>(i), search, cand, ch);
+  }
+  PairList next = assemble(chunks, p, bonds, bond_threshold);
+  next.skin = opt.skin;
+  next.builds = list.builds + 1;
   list = std::move(next);
 }
 

@@ -539,7 +539,6 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   const PairSums* sums_fetch = fetch_particles ? sums : nullptr;
   const PairInteraction law = law_;
   std::size_t touching = 0;
-  constexpr std::uint32_t kAll = 0xffffffffU;
   auto& events = thread_events_[tid];  // this step's breaks (x is not written during the pairs)
   events.clear();
   const std::uint32_t lo = split_.begin(tid);
@@ -547,30 +546,8 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
   PairBlock blk;
   const double busy_from = timing != nullptr ? omp_get_wtime() : 0.0;
   // 1. Own particles start from the ghosts, the cross pairs of earlier
-  //    threads (they come first in pair order), applied to the second
-  //    particle only; their breaks and contacts are counted by their owner.
-  PairSubset& ghost = split_.ghosts(tid);
-  PairKernelData ghost_data = ghost.data(x, v, u);
-  if (ghost.size() > 0) ghost_data.first = split_.ghost_first(tid, parity);  // in the halo
-  // Their first particles belong to another thread, whose core wrote them
-  // in the last finishing pass: each is a miss, so they are prefetched too,
-  // from the first block on.
-  if (ghost.size() > 0)
-    prefetch_block(ghost_data, 0, std::min<std::size_t>(PairBlock::kSize, ghost.size()), sums_fetch,
-                   true);
-  for (std::size_t e0 = 0; e0 < ghost.size(); e0 += PairBlock::kSize) {
-    const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
-    if (e0 + n_blk < ghost.size())
-      prefetch_block(ghost_data, e0 + n_blk,
-                     std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), sums_fetch,
-                     true);
-    evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
-    for (std::size_t q = 0; q < n_blk; ++q) {
-      V8 pair;
-      pair8(pair, blk, q);
-      add_to_second(sums[ghost.second[e0 + q]], pair);
-    }
-  }
+  //    threads (they come first in pair order).
+  ghost_forces(tid, x, v, u, parity, sums_fetch, blk);
   const double ghosts_done = timing != nullptr ? omp_get_wtime() : 0.0;
   // 2. The own pairs in order, a block at a time. The pairs of one first
   //    particle i are consecutive, and every pair in which i is second
@@ -594,6 +571,37 @@ std::size_t Simulation::thread_forces(std::size_t tid, const Vec3* x, const Vec3
     timing->pairs += omp_get_wtime() - ghosts_done;
   }
   return touching;
+}
+
+void Simulation::ghost_forces(std::size_t tid, const Vec3* x, const Vec3* v, const Vec3* u,
+                              std::size_t parity, const PairSums* sums_fetch, PairBlock& blk) {
+  // Applied to the second particle only; their breaks and contacts are
+  // counted by their owner.
+  constexpr std::uint32_t kAll = 0xffffffffU;
+  const PairInteraction law = law_;
+  PairSums* sums = sums_.data();
+  PairSubset& ghost = split_.ghosts(tid);
+  PairKernelData ghost_data = ghost.data(x, v, u);
+  if (ghost.size() > 0) ghost_data.first = split_.ghost_first(tid, parity);  // in the halo
+  // Their first particles belong to another thread, whose core wrote them
+  // in the last finishing pass: each is a miss, so they are prefetched too,
+  // from the first block on.
+  if (ghost.size() > 0)
+    prefetch_block(ghost_data, 0, std::min<std::size_t>(PairBlock::kSize, ghost.size()), sums_fetch,
+                   true);
+  for (std::size_t e0 = 0; e0 < ghost.size(); e0 += PairBlock::kSize) {
+    const std::size_t n_blk = std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0);
+    if (e0 + n_blk < ghost.size())
+      prefetch_block(ghost_data, e0 + n_blk,
+                     std::min<std::size_t>(PairBlock::kSize, ghost.size() - e0 - n_blk), sums_fetch,
+                     true);
+    evaluate_block(law, ghost_data, e0, n_blk, kAll, blk);
+    for (std::size_t q = 0; q < n_blk; ++q) {
+      V8 pair;
+      pair8(pair, blk, q);
+      add_to_second(sums[ghost.second[e0 + q]], pair);
+    }
+  }
 }
 
 BreakEvent Simulation::break_event(std::uint32_t k, const Vec3* x, std::uint32_t j_at,

@@ -161,6 +161,10 @@ class Simulation {
   // Returns its pairs in contact; its breaks go to thread_events_[tid].
   std::size_t thread_forces(std::size_t tid, const Vec3* x, const Vec3* v, const Vec3* u,
                             std::uint64_t step, double time, PhaseTimes* timing);
+  // Thread tid's ghosts (the cross pairs of earlier threads) evaluated and
+  // added to their second particles' sums, reading the halo of `parity`.
+  void ghost_forces(std::size_t tid, const Vec3* x, const Vec3* v, const Vec3* u,
+                    std::size_t parity, const PairSums* sums_fetch, PairBlock& blk);
   // How many steps advance(n) runs at once on nthreads (run.steps_at_once).
   [[nodiscard]] int steps_at_once(std::uint64_t n, int nthreads);
   // advance()'s n steps, one after the other, on nthreads threads.
