@@ -175,6 +175,99 @@ void read_options(const toml::table& t, std::string_view origin, StudyOptions& o
 
 }  // namespace
 
+namespace {
+
+/// The study's text without its [sweep] and [study] tables (their lines
+/// blanked, so that line numbers stay those of the file), checked to parse
+/// and to hold neither table any more (they must have been whole).
+std::string base_text(std::string_view text, const toml::table& root, std::string_view origin) {
+  std::vector<std::string> lines;
+  {
+    std::string line;
+    std::istringstream in{std::string(text)};
+    while (std::getline(in, line)) lines.push_back(line);
+  }
+  for (const char* name : {"sweep", "study"}) {
+    const toml::node* n = root.get(name);
+    if (n == nullptr) continue;
+    for (int l = std::max(1, line_of(*n));
+         l <= last_line(*n) && l <= static_cast<int>(lines.size()); ++l)
+      lines[static_cast<std::size_t>(l - 1)].clear();
+  }
+  std::string base;
+  for (const auto& l : lines) base += l + "\n";
+  try {
+    const toml::table rest = toml::parse(std::string_view(base), origin);
+    for (const char* name : {"sweep", "study"}) {
+      if (rest.contains(name)) {
+        fail(origin, line_of(*rest.get(name)),
+             fmt::format("[{}] must be written as one table of its own", name));
+      }
+    }
+  } catch (const toml::parse_error& e) {
+    throw ConfigError(fmt::format("{}:{}: {} (after taking out [sweep] and [study])", origin,
+                                  e.source().begin.line, e.description()));
+  }
+  return base;
+}
+
+/// The axes of [sweep], in the order of their lines.
+std::vector<SweepAxis> read_axes(const toml::node& node, std::string_view origin) {
+  const auto* t = node.as_table();
+  if (!t) fail(origin, line_of(node), "sweep must be a table: [sweep] \"section.key\" = [values]");
+  std::vector<std::pair<std::string, const toml::node*>> items;
+  flatten(*t, "", items);
+  std::stable_sort(items.begin(), items.end(), [](const auto& a, const auto& b) {
+    return line_of(*a.second) < line_of(*b.second);
+  });
+  std::vector<SweepAxis> axes;
+  for (const auto& [key, n] : items) axes.push_back(make_axis(key, *n, origin));
+  // Short names: the last part of the key, unless two axes share it.
+  const auto last_part = [](const std::string& key) { return key.substr(key.rfind('.') + 1); };
+  for (auto& a : axes) {
+    const auto same = std::count_if(axes.begin(), axes.end(), [&](const SweepAxis& b) {
+      return last_part(b.key) == last_part(a.key);
+    });
+    a.short_name = last_part(a.key);
+    if (same > 1) {
+      a.short_name = a.key;
+      std::replace(a.short_name.begin(), a.short_name.end(), '.', '-');
+    }
+  }
+  return axes;
+}
+
+/// The cartesian product of the axes, the first axis outermost, each case
+/// named by its values.
+std::vector<StudyCase> product(const std::vector<SweepAxis>& axes, std::string_view origin) {
+  std::size_t n_cases = 1;
+  for (const auto& a : axes) n_cases *= a.values.size();
+  std::set<std::string> names;
+  std::vector<StudyCase> cases;
+  for (std::size_t k = 0; k < n_cases; ++k) {
+    StudyCase c;
+    c.index.resize(axes.size());
+    std::size_t rem = k;
+    for (std::size_t a = axes.size(); a-- > 0;) {
+      c.index[a] = rem % axes[a].values.size();
+      rem /= axes[a].values.size();
+    }
+    for (std::size_t a = 0; a < axes.size(); ++a) {
+      const SweepValue& v = axes[a].values[c.index[a]];
+      c.name += (a ? "_" : "") + axes[a].short_name + v.label;
+      c.overrides.push_back(axes[a].key + "=" + v.literal);
+    }
+    if (c.name.empty()) c.name = "base";
+    if (!names.insert(c.name).second) {
+      throw ConfigError(fmt::format("{}: two cases would share the name {}", origin, c.name));
+    }
+    cases.push_back(std::move(c));
+  }
+  return cases;
+}
+
+}  // namespace
+
 Study parse_study(std::string_view text, std::string_view origin,
                   const std::vector<std::string>& sets) {
   Study st;
@@ -187,88 +280,14 @@ Study parse_study(std::string_view text, std::string_view origin,
   } catch (const toml::parse_error& e) {
     throw ConfigError(fmt::format("{}:{}: {}", origin, e.source().begin.line, e.description()));
   }
-  // Split the text into lines and blank those of [sweep] and [study].
-  std::vector<std::string> lines;
-  {
-    std::string line;
-    std::istringstream in{std::string(text)};
-    while (std::getline(in, line)) lines.push_back(line);
-  }
-  auto blank = [&](const toml::node& n) {
-    const int lo = line_of(n);
-    const int hi = last_line(n);
-    for (int l = lo; l <= hi && l <= static_cast<int>(lines.size()); ++l) {
-      if (l >= 1) lines[static_cast<std::size_t>(l - 1)].clear();
-    }
-  };
-  if (const auto* node = root.get("sweep")) {
-    const auto* t = node->as_table();
-    if (!t)
-      fail(origin, line_of(*node), "sweep must be a table: [sweep] \"section.key\" = [values]");
-    std::vector<std::pair<std::string, const toml::node*>> items;
-    flatten(*t, "", items);
-    std::stable_sort(items.begin(), items.end(), [](const auto& a, const auto& b) {
-      return line_of(*a.second) < line_of(*b.second);
-    });
-    for (const auto& [key, n] : items) st.axes.push_back(make_axis(key, *n, origin));
-    blank(*node);
-  }
+  if (const auto* node = root.get("sweep")) st.axes = read_axes(*node, origin);
   if (const auto* node = root.get("study")) {
     const auto* t = node->as_table();
     if (!t) fail(origin, line_of(*node), "study must be a table: [study]");
     read_options(*t, origin, st.options);
-    blank(*node);
   }
-  for (const auto& l : lines) st.base_text += l + "\n";
-  // The tables must have been whole (not spread over the file by dotted keys).
-  try {
-    const toml::table rest = toml::parse(std::string_view(st.base_text), origin);
-    for (const char* name : {"sweep", "study"}) {
-      if (rest.contains(name)) {
-        fail(origin, line_of(*rest.get(name)),
-             fmt::format("[{}] must be written as one table of its own", name));
-      }
-    }
-  } catch (const toml::parse_error& e) {
-    throw ConfigError(fmt::format("{}:{}: {} (after taking out [sweep] and [study])", origin,
-                                  e.source().begin.line, e.description()));
-  }
-  // Short names: the last part of the key, unless two axes share it.
-  for (auto& a : st.axes) {
-    a.short_name = a.key.substr(a.key.rfind('.') + 1);
-  }
-  for (auto& a : st.axes) {
-    const auto same = std::count_if(st.axes.begin(), st.axes.end(), [&](const SweepAxis& b) {
-      return b.key.substr(b.key.rfind('.') + 1) == a.key.substr(a.key.rfind('.') + 1);
-    });
-    if (same > 1) {
-      a.short_name = a.key;
-      std::replace(a.short_name.begin(), a.short_name.end(), '.', '-');
-    }
-  }
-  // The cartesian product, the first axis outermost.
-  std::size_t n_cases = 1;
-  for (const auto& a : st.axes) n_cases *= a.values.size();
-  std::set<std::string> names;
-  for (std::size_t k = 0; k < n_cases; ++k) {
-    StudyCase c;
-    c.index.resize(st.axes.size());
-    std::size_t rem = k;
-    for (std::size_t a = st.axes.size(); a-- > 0;) {
-      c.index[a] = rem % st.axes[a].values.size();
-      rem /= st.axes[a].values.size();
-    }
-    for (std::size_t a = 0; a < st.axes.size(); ++a) {
-      const SweepValue& v = st.axes[a].values[c.index[a]];
-      c.name += (a ? "_" : "") + st.axes[a].short_name + v.label;
-      c.overrides.push_back(st.axes[a].key + "=" + v.literal);
-    }
-    if (c.name.empty()) c.name = "base";
-    if (!names.insert(c.name).second) {
-      throw ConfigError(fmt::format("{}: two cases would share the name {}", origin, c.name));
-    }
-    st.cases.push_back(std::move(c));
-  }
+  st.base_text = base_text(text, root, origin);
+  st.cases = product(st.axes, origin);
   // Every case's configuration must be valid before anything runs.
   for (const auto& c : st.cases) (void)case_config(st, c);
   return st;
