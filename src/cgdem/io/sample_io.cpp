@@ -204,9 +204,15 @@ void for_data_lines(const std::filesystem::path& path, std::string_view header, 
 
 }  // namespace
 
-Sample read_sample(const std::filesystem::path& dir, const MaterialParams& material,
-                   const BondParams& bond) {
-  Sample s;
+namespace {
+
+/// The counts sample.json promises (checked against the files once read).
+struct SampleCounts {
+  std::uint64_t particles = 0, bonds = 0;
+};
+
+/// sample.json: the cylinder, the cutoff, the target, the seed, the counts.
+SampleCounts read_meta(const std::filesystem::path& dir, Sample& s) {
   const auto meta = nlohmann::json::parse(read_file(dir / "sample.json"), nullptr, false);
   if (meta.is_discarded()) throw InputError((dir / "sample.json").string() + ": not valid JSON");
   const std::string meta_name = (dir / "sample.json").string();
@@ -232,8 +238,12 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
   s.bond_cutoff = number("bond_cutoff", 0.0, 10.0);
   s.target_packing_fraction = number("target_packing_fraction", 0.0, 1.0);
   s.seed = count("seed");
-  const std::uint64_t n_particles = count("n_particles");
-  const std::uint64_t n_bonds = count("n_bonds");
+  return {count("n_particles"), count("n_bonds")};
+}
+
+/// particles.csv into s.particles; returns the index of every id.
+std::unordered_map<std::uint32_t, std::uint32_t> read_particles(const std::filesystem::path& dir,
+                                                                Sample& s) {
   std::unordered_map<std::uint32_t, std::uint32_t> index;
   for_data_lines(dir / "particles.csv", "id,x,y,z,diameter",
                  [&](std::string_view line, const std::string& where) {
@@ -251,6 +261,13 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
                    }
                    s.particles.add(pid, {v[1], v[2], v[3]}, v[4]);
                  });
+  return index;
+}
+
+/// bonds.csv into s.bonds, sorted by (i, j), each bonded pair once.
+void read_bonds(const std::filesystem::path& dir,
+                const std::unordered_map<std::uint32_t, std::uint32_t>& index,
+                const MaterialParams& material, const BondParams& bond, Sample& s) {
   for_data_lines(
       dir / "bonds.csv", "i,j,rest_gap", [&](std::string_view line, const std::string& where) {
         const auto v = parse_numbers(line, 3, where);
@@ -284,11 +301,20 @@ Sample read_sample(const std::filesystem::path& dir, const MaterialParams& mater
                                    s.particles.id[s.bonds[k].j]));
     }
   }
-  if (s.particles.size() != n_particles || s.bonds.size() != n_bonds) {
+}
+
+}  // namespace
+
+Sample read_sample(const std::filesystem::path& dir, const MaterialParams& material,
+                   const BondParams& bond) {
+  Sample s;
+  const SampleCounts n = read_meta(dir, s);
+  read_bonds(dir, read_particles(dir, s), material, bond, s);
+  if (s.particles.size() != n.particles || s.bonds.size() != n.bonds) {
     throw InputError(fmt::format(
         "{}: {} particles and {} bonds read, sample.json says {} and {}: a file is truncated or "
         "belongs to another sample",
-        dir.string(), s.particles.size(), s.bonds.size(), n_particles, n_bonds));
+        dir.string(), s.particles.size(), s.bonds.size(), n.particles, n.bonds));
   }
   return s;
 }
