@@ -3,7 +3,8 @@
 // breaks, bit for bit, over random pairs that cover every branch of the law
 // (apart and bonded, apart and far, touching with and without a bond, sliding
 // at the Coulomb cap, bonds that break, springs at zero, pairs skipped), in
-// blocks of every length from 1 to a full block (vector body and remainder).
+// blocks of every length from 1 to a full block (vector body and remainder),
+// for the default law and with friction, tangential stiffness or damping at zero.
 
 #include <gtest/gtest.h>
 
@@ -12,6 +13,7 @@
 #include <cstdint>
 #include <iterator>
 #include <random>
+#include <string>
 #include <vector>
 
 #include "cgdem/law/pair_interaction.hpp"
@@ -112,7 +114,26 @@ PairResult reference(const PairInteraction& p, Rig& rig, std::size_t k) {
   return r;
 }
 
-class KernelVsReference : public ::testing::TestWithParam<bool> {};
+// The law's parameters, including those that switch a term off (no
+// friction, no tangential springs, no damping): each takes other paths
+// through the Coulomb cap and the slip rule.
+struct LawCase {
+  const char* name;
+  bool shear_in_contact;
+  double mu_scale, kt_scale, zeta_scale;
+};
+
+PairInteraction law(const LawCase& c) {
+  PairInteraction p = law(c.shear_in_contact);
+  p.contact.mu *= c.mu_scale;
+  p.contact.k_t *= c.kt_scale;
+  p.bond.k_t *= c.kt_scale;
+  p.contact.zeta *= c.zeta_scale;
+  p.bond.zeta *= c.zeta_scale;
+  return p;
+}
+
+class KernelVsReference : public ::testing::TestWithParam<LawCase> {};
 
 TEST_P(KernelVsReference, SameBitsForEveryPairAndBlockLength) {
   const PairInteraction p = law(GetParam());
@@ -148,7 +169,14 @@ TEST_P(KernelVsReference, SameBitsForEveryPairAndBlockLength) {
   EXPECT_GT(slid, 50U);
 }
 
-INSTANTIATE_TEST_SUITE_P(ShearInContact, KernelVsReference, ::testing::Values(true, false));
+INSTANTIATE_TEST_SUITE_P(
+    Laws, KernelVsReference,
+    ::testing::Values(LawCase{"default", true, 1.0, 1.0, 1.0},
+                      LawCase{"no_bond_shear_in_contact", false, 1.0, 1.0, 1.0},
+                      LawCase{"mu0", true, 0.0, 1.0, 1.0}, LawCase{"kt0", true, 1.0, 0.0, 1.0},
+                      LawCase{"zeta0", true, 1.0, 1.0, 0.0},
+                      LawCase{"zeta0_no_bond_shear", false, 1.0, 1.0, 0.0}),
+    [](const auto& law_case) { return std::string(law_case.param.name); });
 
 TEST(PairKernel, SkipsPairsAtOrAboveTheLimit) {
   const PairInteraction p = law(true);
