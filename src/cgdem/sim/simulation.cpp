@@ -4,10 +4,7 @@
 #include <omp.h>
 
 #include <algorithm>
-#include <array>
-#include <bit>
 #include <cmath>
-#include <cstring>
 #include <numbers>
 #include <type_traits>
 #include <utility>
@@ -16,132 +13,10 @@
 #include "cgdem/sim/finish_pass.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
 #include "cgdem/sim/pair_sums.hpp"
+#include "cgdem/sim/particle_order.hpp"
 
-#if defined(__x86_64__)
-#include <immintrin.h>
-#endif
 
 namespace cgdem {
-
-namespace {
-
-/// Orders particles by cells of one diameter, so that neighbours are close in
-/// memory, and renumbers the bonds to match (i < j, sorted). Deterministic:
-/// ties keep the input order.
-/// - morton: along a Morton (Z-order) curve of the cells.
-/// - slabs: row by row, slab by slab along the longest axis of the sample.
-///   The neighbours of a particle then lie within about two slabs of it in
-///   memory (a window that stays in cache as N grows), and a split of the
-///   particles into ranges is a plane across the sample, which has the
-///   fewest pairs across it.
-void sort_spatially(Particles& p, Bonds& bonds, ParticleOrder rule) {
-  const std::size_t n = p.size();
-  if (n == 0) return;
-  Vec3 lo = p.position[0];
-  Vec3 hi = lo;
-  for (const auto& r : p.position) {
-    lo = {std::min(lo.x, r.x), std::min(lo.y, r.y), std::min(lo.z, r.z)};
-    hi = {std::max(hi.x, r.x), std::max(hi.y, r.y), std::max(hi.z, r.z)};
-  }
-  auto spread = [](std::uint64_t v) {  // 21 bits -> every third bit
-    v &= 0x1fffff;
-    v = (v | v << 32) & 0x1f00000000ffffULL;
-    v = (v | v << 16) & 0x1f0000ff0000ffULL;
-    v = (v | v << 8) & 0x100f00f00f00f00fULL;
-    v = (v | v << 4) & 0x10c30c30c30c30c3ULL;
-    v = (v | v << 2) & 0x1249249249249249ULL;
-    return v;
-  };
-  // Slabs: the axes from the longest extent to the shortest (ties: z, y, x).
-  const Vec3 e = hi - lo;
-  const std::array<double, 3> ext{e.x, e.y, e.z};
-  std::array<int, 3> axes{2, 1, 0};
-  std::stable_sort(axes.begin(), axes.end(), [&ext](int a, int b) {
-    return ext[static_cast<std::size_t>(a)] > ext[static_cast<std::size_t>(b)];
-  });
-  std::vector<std::uint64_t> key(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3 r = p.position[i] - lo;
-    const std::array<double, 3> c{r.x, r.y, r.z};
-    const auto cell = [&c](int axis) {  // 21 bits per axis
-      return static_cast<std::uint64_t>(c[static_cast<std::size_t>(axis)]) & 0x1fffff;
-    };
-    key[i] = rule == ParticleOrder::slabs
-                 ? cell(axes[0]) << 42 | cell(axes[1]) << 21 | cell(axes[2])
-                 : spread(cell(0)) | spread(cell(1)) << 1 | spread(cell(2)) << 2;
-  }
-  std::vector<std::uint32_t> order(n);
-  for (std::size_t i = 0; i < n; ++i) order[i] = static_cast<std::uint32_t>(i);
-  std::stable_sort(order.begin(), order.end(),
-                   [&key](std::uint32_t a, std::uint32_t b) { return key[a] < key[b]; });
-  p.permute(order);
-  std::vector<std::uint32_t> new_index(n);
-  for (std::size_t k = 0; k < n; ++k) new_index[order[k]] = static_cast<std::uint32_t>(k);
-  for (auto& b : bonds) {
-    const std::uint32_t a = new_index[b.i];
-    const std::uint32_t c = new_index[b.j];
-    b.i = std::min(a, c);
-    b.j = std::max(a, c);
-  }
-  std::sort(bonds.begin(), bonds.end(),
-            [](const Bond& x, const Bond& y) { return x.i != y.i ? x.i < y.i : x.j < y.j; });
-}
-
-}  // namespace
-
-double choose_timestep(const Config& c) {
-  if (c.run.timestep > 0.0) return c.run.timestep;
-  const double t_c = std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness);
-  return t_c / c.run.dt_fraction;
-}
-
-namespace {
-
-/// The rates of the stiffest modes of beads of mass m with n neighbours: a
-/// bead against neighbours moving the other way (`relative` = 2) or held
-/// (1), Omega = (relative n/3)(k_n + 2 k_t)/m, Gamma = (relative n/3) 3 zeta/m;
-/// spinning in the same sense as its neighbours (2) or alone (1),
-/// Omega = (relative 5n/3) k_t/m, Gamma = (relative 5n/3) zeta/m (I = m D^2/10).
-TimestepBound mode_bound(const MaterialParams& m, double mass, double n, double relative) {
-  const double k_n = std::max(m.glass_normal_stiffness, m.bond_normal_stiffness);
-  const double k_t = m.glass_tangential_stiffness + m.bond_tangential_stiffness;
-  const double shell = relative * n / 3.0;
-  TimestepBound b;
-  b.omega2 = std::max(shell * (k_n + 2.0 * k_t), 5.0 * shell * k_t) / mass;
-  b.gamma = 5.0 * shell * m.damping / mass;  // the spin's 5 shell exceeds translation's 3
-  // The root of omega2 dt^2 + 2 gamma dt = 4.
-  b.dt_max = (std::sqrt(b.gamma * b.gamma + 4.0 * b.omega2) - b.gamma) / b.omega2;
-  return b;
-}
-
-}  // namespace
-
-TimestepBound timestep_bound(const Config& c, double min_mass) {
-  // Velocity Verlet with dashpots on the half-step velocity is, per mode of
-  // stiffness rate Omega = k/m and damping rate Gamma = c/m, stable iff
-  // Omega dt^2 + 2 Gamma dt < 4 (docs/model.md section 6). Two families of
-  // modes bound it: collective ones of beads of the mean mass (1) with twelve
-  // neighbours, and the lightest bead alone among held neighbours of the mean
-  // size, as many as fit around it (0.78 of its sphere of directions covered).
-  const TimestepBound collective = mode_bound(c.material, 1.0, 12.0, 2.0);
-  const double d = std::cbrt(min_mass);
-  const double cos_cap = std::sqrt(1.0 - 1.0 / ((1.0 + d) * (1.0 + d)));
-  const double n_light = std::min(12.0, 2.0 * 0.78 / (1.0 - cos_cap));
-  const TimestepBound light = mode_bound(c.material, min_mass, n_light, 1.0);
-  return light.dt_max < collective.dt_max ? light : collective;
-}
-
-void check_timestep(double dt, const Config& c, double min_mass) {
-  const TimestepBound b = timestep_bound(c, min_mass);
-  if (!(dt < b.dt_max)) {
-    const double t_c = std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness);
-    throw ConfigError(fmt::format(
-        "run.timestep: dt = {:.6g} (run.dt_fraction = {:.4g}) is unstable for these stiffnesses "
-        "and material.damping = {}: it needs dt < {:.6g} (run.dt_fraction > {:.4g}; the default "
-        "is {})",
-        dt, t_c / dt, c.material.damping, b.dt_max, t_c / b.dt_max, Config{}.run.dt_fraction));
-  }
-}
 
 Simulation::Simulation(Sample sample, const Config& c)
     : p_(std::move(sample.particles)), bonds_(std::move(sample.bonds)), cylinder_(sample.cylinder) {

@@ -17,6 +17,7 @@
 #include "cgdem/sim/break_event.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
 #include "cgdem/sim/thread_partition.hpp"
+#include "cgdem/sim/timestep.hpp"
 #include "cgdem/state/dynamic_state.hpp"
 #include "cgdem/state/sample.hpp"
 
@@ -35,25 +36,6 @@ struct Observables {
   double kinetic_energy = 0.0;  ///< free particles, translation + rotation
   double elastic_energy = 0.0;  ///< bonds + contacts (+ platens)
 };
-
-/// The time step: `run.timestep`, or t_c / dt_fraction with
-/// t_c = pi sqrt(m_eff / k_n^glass), m_eff = 1/2 (docs/model.md section 6).
-[[nodiscard]] double choose_timestep(const Config& config);
-
-/// The stability bound of the integrator for a configuration: the stiffness
-/// and damping rates of the stiffest modes (a bead of the lightest mass with
-/// twelve neighbours) and the largest stable dt, the root of
-/// omega2 dt^2 + 2 gamma dt = 4 (docs/model.md section 6).
-struct TimestepBound {
-  double omega2 = 0.0;  ///< the largest k/m
-  double gamma = 0.0;   ///< the largest c/m
-  double dt_max = 0.0;
-};
-[[nodiscard]] TimestepBound timestep_bound(const Config& config, double min_mass);
-
-/// Throws ConfigError (naming run.timestep and run.dt_fraction) if `dt` is
-/// not below timestep_bound(config, min_mass).dt_max.
-void check_timestep(double dt, const Config& config, double min_mass);
 
 /// A compression test in progress. The state is explicit and owned here.
 class Simulation {
