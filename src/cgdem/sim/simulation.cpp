@@ -15,7 +15,6 @@
 #include "cgdem/sim/pair_sums.hpp"
 #include "cgdem/sim/particle_order.hpp"
 
-
 namespace cgdem {
 
 Simulation::Simulation(Sample sample, const Config& c)
