@@ -100,26 +100,74 @@ void activity_and_entropy(const RunData& run, AnalyzeOptions o, AnalysisReport& 
   }
 }
 
+/// The snapshots that can be read, each with its entry; a note for each left out.
+std::pair<std::vector<Snapshot>, std::vector<SnapshotEntry>> read_snapshots(const RunData& run,
+                                                                            AnalysisReport& a) {
+  Stopwatch sw(a.timing_s, "read_snapshots");
+  std::vector<Snapshot> snaps;
+  std::vector<SnapshotEntry> entries;
+  for (const SnapshotEntry& e : run.snapshots) {
+    try {
+      snaps.push_back(load_snapshot(e));
+      entries.push_back(e);
+    } catch (const std::exception& ex) {
+      a.notes.push_back(
+          fmt::format("snapshot {} left out: {}", e.file.filename().string(), ex.what()));
+    }
+  }
+  return {std::move(snaps), std::move(entries)};
+}
+
+/// The profiles and cross-sections of every snapshot against the reference
+/// `ref`, and the map of Z against strain and height.
+void profiles_and_z_map(const RunData& run, const AnalyzeOptions& o,
+                        const std::vector<Snapshot>& snaps, std::size_t ref, std::size_t bins,
+                        AnalysisReport& a) {
+  Stopwatch sw(a.timing_s, "profiles");
+  for (std::size_t k = 0; k < snaps.size(); ++k) {
+    SnapshotAnalysis& s = a.snapshots[k];
+    s.profile = vertical_profile(snaps[k], &snaps[ref], a.frame, bins);
+    s.section = cross_section(snaps[k], snaps[ref], a.frame, o.slab_half_width);
+  }
+  const std::size_t levels = std::max<std::size_t>(2, o.z_map_levels);
+  std::vector<double> eps(levels);
+  for (std::size_t l = 0; l < levels; ++l) {
+    eps[l] = a.strain_end * static_cast<double>(l) / static_cast<double>(levels - 1);
+  }
+  a.z_map = coordination_map(snaps[ref], run.breaks, eps, run.cylinder.height, bins);
+  a.has_z_map = true;
+  if (a.z_map.unknown_ids > 0) {
+    a.notes.push_back(
+        fmt::format("{} break ends name beads not in the reference snapshot", a.z_map.unknown_ids));
+  }
+}
+
+/// The trend of the median local packing fraction with strain.
+void dilatancy(const AnalyzeOptions& o, AnalysisReport& a) {
+  std::vector<double> x, med;
+  for (const SnapshotAnalysis& s : a.snapshots) {
+    if (s.packing.phi.empty()) continue;
+    x.push_back(s.entry.strain);
+    med.push_back(s.phi.median);
+  }
+  for (const SnapshotAnalysis& s : a.snapshots) {
+    if (s.packing.phi.empty()) {
+      a.notes.push_back(
+          fmt::format("snapshot at strain {:g} has no interior bead (all {} excluded)",
+                      s.entry.strain, s.packing.n_particles));
+    }
+  }
+  a.dilatancy = dilatancy_trend(x, med, o.dilatancy_threshold);
+  if (!a.dilatancy.ok) a.skipped.push_back({"dilatancy", a.dilatancy.message});
+}
+
 void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
   if (run.snapshots.empty()) {
     a.skipped.push_back({"local packing fraction, dilatancy, profiles, cross-sections",
                          "the run has no snapshots yet"});
     return;
   }
-  std::vector<Snapshot> snaps;
-  std::vector<SnapshotEntry> entries;
-  {
-    Stopwatch sw(a.timing_s, "read_snapshots");
-    for (const SnapshotEntry& e : run.snapshots) {
-      try {
-        snaps.push_back(load_snapshot(e));
-        entries.push_back(e);
-      } catch (const std::exception& ex) {
-        a.notes.push_back(
-            fmt::format("snapshot {} left out: {}", e.file.filename().string(), ex.what()));
-      }
-    }
-  }
+  const auto [snaps, entries] = read_snapshots(run, a);
   if (snaps.empty()) {
     a.skipped.push_back({"local packing fraction, dilatancy, profiles, cross-sections",
                          "no snapshot could be read"});
@@ -140,6 +188,7 @@ void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisRepo
                                ? o.profile_bins
                                : std::max<std::size_t>(5, static_cast<std::size_t>(std::lround(H)));
   a.snapshots.resize(snaps.size());
+  for (std::size_t k = 0; k < snaps.size(); ++k) a.snapshots[k].entry = entries[k];
   {
     Stopwatch sw(a.timing_s, "voronoi");
     // One Voro++ container per snapshot: independent, so the snapshots run in parallel.
@@ -149,41 +198,8 @@ void snapshot_analyses(const RunData& run, const AnalyzeOptions& o, AnalysisRepo
       a.snapshots[k].phi = distribution(a.snapshots[k].packing.phi);
     }
   }
-  {
-    Stopwatch sw(a.timing_s, "profiles");
-    for (std::size_t k = 0; k < snaps.size(); ++k) {
-      SnapshotAnalysis& s = a.snapshots[k];
-      s.entry = entries[k];
-      s.profile = vertical_profile(snaps[k], &snaps[ref], a.frame, bins);
-      s.section = cross_section(snaps[k], snaps[ref], a.frame, o.slab_half_width);
-    }
-    const std::size_t levels = std::max<std::size_t>(2, o.z_map_levels);
-    std::vector<double> eps(levels);
-    for (std::size_t l = 0; l < levels; ++l) {
-      eps[l] = a.strain_end * static_cast<double>(l) / static_cast<double>(levels - 1);
-    }
-    a.z_map = coordination_map(snaps[ref], run.breaks, eps, H, bins);
-    a.has_z_map = true;
-    if (a.z_map.unknown_ids > 0) {
-      a.notes.push_back(fmt::format("{} break ends name beads not in the reference snapshot",
-                                    a.z_map.unknown_ids));
-    }
-  }
-  std::vector<double> x, med;
-  for (const SnapshotAnalysis& s : a.snapshots) {
-    if (s.packing.phi.empty()) continue;
-    x.push_back(s.entry.strain);
-    med.push_back(s.phi.median);
-  }
-  for (const SnapshotAnalysis& s : a.snapshots) {
-    if (s.packing.phi.empty()) {
-      a.notes.push_back(
-          fmt::format("snapshot at strain {:g} has no interior bead (all {} excluded)",
-                      s.entry.strain, s.packing.n_particles));
-    }
-  }
-  a.dilatancy = dilatancy_trend(x, med, o.dilatancy_threshold);
-  if (!a.dilatancy.ok) a.skipped.push_back({"dilatancy", a.dilatancy.message});
+  profiles_and_z_map(run, o, snaps, ref, bins, a);
+  dilatancy(o, a);
 }
 
 void correlation(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
