@@ -188,6 +188,60 @@ std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) 
   return pending;
 }
 
+namespace {
+
+/// Case c's run in dir: resumed from its checkpoint, or packed and started,
+/// with the progress file kept up to date. Throws what the run throws.
+RunSummary run_or_resume(const fs::path& dir, const StudyCase& c, const Config& config,
+                         const CaseRunOptions& o) {
+  std::error_code ec;
+  RunOptions ro;
+  ro.dir = dir;
+  ro.interrupt = o.interrupt;
+  auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
+  ro.progress = [&](const RunProgress& p) {
+    const auto t = std::chrono::steady_clock::now();
+    if (t - last < std::chrono::seconds(5)) return;
+    last = t;
+    write_progress(dir, o, "run", p.strain, p.final_strain, p.eta_seconds,
+                   p.particle_steps_per_second);
+  };
+  if (fs::exists(dir / "checkpoint.bin", ec)) {
+    say(o, fmt::format("{}: resuming from its checkpoint", c.name));
+    write_progress(dir, o, "run", last_series_strain(dir / "series.csv"),
+                   config.loading.final_strain, -1.0, 0.0);
+    return resume_compression(ro);
+  }
+  say(o, fmt::format("{}: packing", c.name));
+  write_progress(dir, o, "pack", 0.0, config.loading.final_strain, -1.0, 0.0);
+  const Sample sample = prepare_sample(config);
+  say(o, fmt::format("{}: running ({} particles)", c.name, sample.particles.size()));
+  write_progress(dir, o, "run", 0.0, config.loading.final_strain, -1.0, 0.0);
+  return run_compression(config, sample, ro);
+}
+
+/// Case c's analysis, after its run ended with `run_status`, and its record.
+CaseOutcome analyse_case(const fs::path& dir, const Study& study, const StudyCase& c,
+                         const Config& config, const std::string& run_status,
+                         const CaseRunOptions& o) {
+  std::error_code ec;
+  write_progress(dir, o, "analyze", config.loading.final_strain, config.loading.final_strain, -1.0,
+                 0.0);
+  const int rc = run_analyze(dir, study, o);
+  const bool analysed = rc == 0 && fs::exists(dir / "analysis" / "summary.json", ec);
+  if (!analysed && o.interrupt && *o.interrupt) return CaseOutcome::interrupted;
+  if (!analysed) {
+    const std::string why = fmt::format("cgdem analyze exited with status {} (see {})", rc,
+                                        (dir / "analyze.log").string());
+    say(o, fmt::format("{}: analysis failed: {}", c.name, why));
+    return finish_case(dir, study, c, "failed", run_status, why);
+  }
+  say(o, fmt::format("{}: complete", c.name));
+  return finish_case(dir, study, c, "complete", run_status, "");
+}
+
+}  // namespace
+
 CaseOutcome run_case(const Study& study, const StudyCase& c, const fs::path& out,
                      const CaseRunOptions& o) {
   const fs::path dir = case_dir(out, c.name);
@@ -214,32 +268,9 @@ CaseOutcome run_case(const Study& study, const StudyCase& c, const fs::path& out
     return finish_case(dir, study, c, "failed", run_status, s->value("message", ""));
   }
   if (run_status != "completed" && run_status != "stopped") {
-    RunOptions ro;
-    ro.dir = dir;
-    ro.interrupt = o.interrupt;
-    auto last = std::chrono::steady_clock::now() - std::chrono::hours(1);
-    ro.progress = [&](const RunProgress& p) {
-      const auto t = std::chrono::steady_clock::now();
-      if (t - last < std::chrono::seconds(5)) return;
-      last = t;
-      write_progress(dir, o, "run", p.strain, p.final_strain, p.eta_seconds,
-                     p.particle_steps_per_second);
-    };
     RunSummary rs;
     try {
-      if (fs::exists(dir / "checkpoint.bin", ec)) {
-        say(o, fmt::format("{}: resuming from its checkpoint", c.name));
-        write_progress(dir, o, "run", last_series_strain(dir / "series.csv"),
-                       config.loading.final_strain, -1.0, 0.0);
-        rs = resume_compression(ro);
-      } else {
-        say(o, fmt::format("{}: packing", c.name));
-        write_progress(dir, o, "pack", 0.0, config.loading.final_strain, -1.0, 0.0);
-        const Sample sample = prepare_sample(config);
-        say(o, fmt::format("{}: running ({} particles)", c.name, sample.particles.size()));
-        write_progress(dir, o, "run", 0.0, config.loading.final_strain, -1.0, 0.0);
-        rs = run_compression(config, sample, ro);
-      }
+      rs = run_or_resume(dir, c, config, o);
     } catch (const SimulationError& e) {
       say(o, fmt::format("{}: failed: {}", c.name, e.what()));
       return finish_case(dir, study, c, "failed", "failed", e.what());
@@ -257,19 +288,7 @@ CaseOutcome run_case(const Study& study, const StudyCase& c, const fs::path& out
                        rs.wall_seconds));
   }
   if (o.interrupt && *o.interrupt) return CaseOutcome::interrupted;
-  write_progress(dir, o, "analyze", config.loading.final_strain, config.loading.final_strain, -1.0,
-                 0.0);
-  const int rc = run_analyze(dir, study, o);
-  const bool analysed = rc == 0 && fs::exists(dir / "analysis" / "summary.json", ec);
-  if (!analysed && o.interrupt && *o.interrupt) return CaseOutcome::interrupted;
-  if (!analysed) {
-    const std::string why = fmt::format("cgdem analyze exited with status {} (see {})", rc,
-                                        (dir / "analyze.log").string());
-    say(o, fmt::format("{}: analysis failed: {}", c.name, why));
-    return finish_case(dir, study, c, "failed", run_status, why);
-  }
-  say(o, fmt::format("{}: complete", c.name));
-  return finish_case(dir, study, c, "complete", run_status, "");
+  return analyse_case(dir, study, c, config, run_status, o);
 }
 
 SweepCounts run_cases(const Study& study, const fs::path& out, const CaseSource& next, int jobs,
