@@ -2,7 +2,8 @@
 // The reference stepper: velocity Verlet written out plainly, serial, over
 // PairInteraction::evaluate for every pair in (i, j) order, every step, with
 // no pair list, threads, ghosts, halo, SIMD or pipelining
-// (docs/model.md sections 3, 4 and 6). The engine must follow it.
+// (docs/model.md sections 3, 4 and 6), the clock t = n dt. The engine must
+// follow it bit for bit.
 
 #include <cmath>
 #include <numbers>
@@ -45,7 +46,7 @@ class ReferenceStepper {
   void step() {
     const std::size_t n = p_.size();
     const double h = 0.5 * dt_;
-    const double t1 = time_ + dt_;
+    const double t1 = static_cast<double>(step_ + 1) * dt_;  // t = n dt, as the engine keeps it
     for (std::size_t i = 0; i < n; ++i) {
       if (p_.family[i] == Family::free) {
         p_.velocity[i] += (h / p_.mass[i]) * p_.force[i];

@@ -1,17 +1,21 @@
 // The end-to-end oracle: the engine (pair list with rebuilds, thread
 // partition, ghosts and halo, SIMD kernel and finishing pass, steps at once)
-// against the plain serial stepper of reference_stepper.hpp, over 600 steps
-// of fast compression with breaks, on 1 and 2 threads, both particle orders,
-// steps at once on and off, clamped layers and platens.
+// against the plain serial stepper of reference_stepper.hpp, bit for bit,
+// over 600 steps of fast compression with breaks, on 1 and 2 threads, both
+// particle orders, steps at once on and off, clamped layers and platens, and
+// laws with friction, tangential springs or damping off. Both start from the
+// sample in the engine's particle order, so that the reference's (i, j) loop
+// is the engine's pair order and every sum has the same terms in the same order.
 
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cctype>
+#include <cstring>
 #include <string>
-#include <unordered_map>
 #include <vector>
 
+#include "cgdem/sim/particle_order.hpp"
 #include "cgdem/sim/simulation.hpp"
 #include "reference_stepper.hpp"
 #include "small_run.hpp"
@@ -39,38 +43,43 @@ TEST_P(Oracle, EngineFollowsTheReferenceStepper) {
                                    std::string("loading.ends=\"") + k.ends + "\""};
   if (*k.material) sets.emplace_back(k.material);
   const Config c = test::small_config(sets);
-  const Sample sample = prepare_sample(c);
+  Sample sample = prepare_sample(c);
+  sort_spatially(sample.particles, sample.bonds, c.run.particle_order);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(k.threads);
   Simulation sim(sample, c);
   test::ReferenceStepper ref(sample, c);
+  const auto same = [](const Vec3& a, const Vec3& b) { return std::memcmp(&a, &b, sizeof a) == 0; };
   std::size_t breaks = 0;
   for (int chunk = 0; chunk < 12; ++chunk) {
     sim.advance(50);
     for (int s = 0; s < 50; ++s) ref.step();
     breaks += sim.take_breaks().size();
-    // Same state, particle by particle (the engine reorders them: by id).
     const Particles& p = sim.particles();
-    std::unordered_map<std::uint32_t, std::size_t> at;
-    for (std::size_t i = 0; i < p.size(); ++i) at[p.id[i]] = i;
     const Particles& q = ref.particles();
-    double dx = 0.0, dv = 0.0;
+    ASSERT_EQ(p.id, q.id) << "the engine kept the sample's order";
+    std::size_t differ = 0;
     for (std::size_t i = 0; i < q.size(); ++i) {
-      const std::size_t e = at.at(q.id[i]);
-      dx = std::max(dx, norm(p.position[e] - q.position[i]));
-      dv = std::max(dv, norm(p.velocity[e] - q.velocity[i]));
+      const bool equal = same(p.position[i], q.position[i]) && same(p.velocity[i], q.velocity[i]) &&
+                         same(p.omega[i], q.omega[i]) && same(p.force[i], q.force[i]) &&
+                         same(p.torque[i], q.torque[i]);
+      differ += equal ? 0 : 1;
     }
-    // Round-off only (a reordered sum differs by ulps, and the dynamics are
-    // damped): 1e-9 D is 10^7 times the round-off of a step and far below
-    // any physical difference (a bead moves 1e-3 D per step here).
-    if (chunk == 11) {
-      std::printf("max |dx| %.3g D, |dv| %.3g, %zu breaks, %llu list builds\n", dx, dv, breaks,
-                  static_cast<unsigned long long>(sim.pair_list_builds()));
+    ASSERT_EQ(differ, 0u) << "particles whose x, v, w, F or T differ in a bit, step "
+                          << sim.step_count();
+    const double a = sim.stress();
+    const double b = ref.stress();
+    ASSERT_EQ(std::memcmp(&a, &b, sizeof a), 0) << a << " vs " << b;
+    const Bonds& eb = sim.bonds();
+    const Bonds& rb = ref.bonds();
+    ASSERT_EQ(eb.size(), rb.size());
+    for (std::size_t m = 0; m < rb.size(); ++m) {
+      ASSERT_EQ(eb[m].intact, rb[m].intact) << "bond " << m;
+      ASSERT_TRUE(same(eb[m].s_b, rb[m].s_b)) << "bond " << m;
     }
-    ASSERT_LT(dx, 1e-9) << "step " << sim.step_count();
-    ASSERT_LT(dv, 1e-9) << "step " << sim.step_count();
-    EXPECT_NEAR(sim.stress(), ref.stress(), 1e-9 * std::max(1.0, std::abs(ref.stress())));
   }
+  std::printf("%zu breaks, %llu list builds, every bit equal\n", breaks,
+              static_cast<unsigned long long>(sim.pair_list_builds()));
   std::size_t broken = 0;
   for (const Bond& b : ref.bonds()) broken += b.intact ? 0 : 1;
   EXPECT_EQ(breaks, broken);
