@@ -121,7 +121,7 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
     moved2 = levels[nl - 1].moved2;
     s += group;
     if (s < n && moved2 > rebuild_from) {
-      bonds_stale_ = true;
+      bonds_.list_advanced();
       rebuild_pairs();
       moved2 = 0.0;
     }
@@ -141,7 +141,7 @@ std::uint64_t Simulation::pipeline_group(std::uint64_t wanted, double rebuild_fr
   for (const Vec3& v : p_.velocity) v2 = std::max(v2, norm2(v));
   const double travel = 2.0 * static_cast<double>(wanted) * dt_ * std::sqrt(v2) + 0.02 * half_skin;
   if (std::sqrt(moved2) + travel <= half_skin) return wanted;
-  bonds_stale_ = true;
+  bonds_.list_advanced();
   rebuild_pairs();
   moved2 = 0.0;
   return travel > half_skin ? 1 : wanted;

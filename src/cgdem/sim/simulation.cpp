@@ -18,7 +18,7 @@
 namespace cgdem {
 
 Simulation::Simulation(Sample sample, const Config& c)
-    : p_(std::move(sample.particles)), bonds_(std::move(sample.bonds)), cylinder_(sample.cylinder) {
+    : p_(std::move(sample.particles)), cylinder_(sample.cylinder) {
   const auto& m = c.material;
   loading_.ends = c.loading.ends;
   loading_.velocity = c.loading.velocity;
@@ -47,7 +47,7 @@ Simulation::Simulation(Sample sample, const Config& c)
     list_options_.domain_hi = {r, r, cylinder_.height + margin};
   }
 
-  sort_spatially(p_, bonds_, c.run.particle_order);
+  sort_spatially(p_, sample.bonds, c.run.particle_order);
   steps_at_once_ = c.run.steps_at_once;
   for (std::size_t i = 0; i < p_.size(); ++i) {
     p_.position0[i] = p_.position[i];
@@ -60,13 +60,9 @@ Simulation::Simulation(Sample sample, const Config& c)
   for (std::size_t i = 0; i < p_.size(); ++i) {
     if (p_.family[i] == Family::top) top_.push_back(static_cast<std::uint32_t>(i));
   }
-  threshold_.resize(bonds_.size());
+  bonds_ = BondRecord(std::move(sample.bonds), griffith_, p_.size());
   intact_ = 0;
-  for (std::size_t b = 0; b < bonds_.size(); ++b) {
-    threshold_[b] = griffith_.threshold(bonds_[b].length);
-    intact_ += bonds_[b].intact ? 1 : 0;
-  }
-  bond_offset_ = bond_offsets(bonds_, p_.size());
+  for (const Bond& b : bonds_.read(list_)) intact_ += b.intact ? 1 : 0;
   if (loading_.ends == EndRule::platens) platens_ = Platens(loading_, p_.size());
   thread_events_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   spin_.resize(p_.size());
@@ -79,9 +75,7 @@ Simulation::Simulation(Sample sample, const Config& c)
 }
 
 void Simulation::rebuild_pairs() {
-  sync_bonds();  // the list being replaced holds the latest bond state
-  build_pair_list(list_, p_, bonds_, bond_offset_, list_options_, threshold_);
-  bonds_edited_ = false;
+  bonds_.rebuild(list_, p_, list_options_);
 }
 
 void Simulation::load_sums() {
@@ -105,24 +99,6 @@ void Simulation::update_spin() {
   for (std::size_t i = 0; i < p_.size(); ++i) spin_[i] = (0.5 * p_.diameter[i]) * p_.omega[i];
 }
 
-void Simulation::sync_bonds() const noexcept {
-  if (!bonds_stale_) return;
-  for (std::size_t k = 0; k < list_.size(); ++k) {
-    const std::int32_t b = list_.bond[k];
-    if (b < 0) continue;
-    Bond& bd = bonds_[static_cast<std::size_t>(b)];
-    bd.s_b = {list_.sb_x[k], list_.sb_y[k], list_.sb_z[k]};
-    bd.intact = list_.bonded(k);
-  }
-  bonds_stale_ = false;
-}
-
-Bonds& Simulation::bonds() noexcept {
-  sync_bonds();
-  bonds_edited_ = true;  // the list takes the edits at the next restore() or step()
-  return bonds_;
-}
-
 void Simulation::step() {
   advance(1);
 }
@@ -143,7 +119,7 @@ void Simulation::advance(std::uint64_t n) {
   // same bits.
   if (n == 0) return;
   const double wall_from = omp_get_wtime();
-  if (bonds_edited_) rebuild_pairs();
+  if (bonds_.edited()) rebuild_pairs();
   load_sums();                             // the forces of the last step, as they are now
   double moved2 = finish_step(kNextStep);  // the first half kick and drift only
   const double half_skin = 0.5 * list_.skin;
@@ -175,7 +151,7 @@ void Simulation::advance(std::uint64_t n) {
   std::size_t touching = 0;
   for (std::size_t t = 0; t < nt; ++t) touching += thread_step_[((n - 1) & 1) * nt + t].touching;
   contacts_ = touching;
-  bonds_stale_ = true;
+  bonds_.list_advanced();
   store_sums();  // the last step's forces and torques, for observers
   if (time_phases_) {
     timed_steps_ += n;
@@ -282,7 +258,7 @@ void Simulation::between_steps(std::uint64_t s, int nthreads, bool merge, bool r
   if (rebalance_now) split_.rebalance();
   if (rebuild) {
     if (multi) split_.store(p_.position, p_.velocity, spin_);  // the list is built from p_
-    bonds_stale_ = true;  // the steps since the last build advanced the list's bonds
+    bonds_.list_advanced();  // the steps since the last build advanced the list's bonds
     rebuild_pairs();
   }
   const bool new_split = split_.due(nthreads, list_);
@@ -386,7 +362,7 @@ void Simulation::compute_forces() {
   touching +=
       thread_forces(static_cast<std::size_t>(omp_get_thread_num()), x, v, u, step_, time_, nullptr);
   contacts_ = touching;
-  bonds_stale_ = true;
+  bonds_.list_advanced();
   merge_breaks(static_cast<std::size_t>(nthreads));
 }
 
@@ -483,7 +459,7 @@ BreakEvent Simulation::break_event(std::uint32_t k, const Vec3* x, std::uint32_t
   const std::uint32_t i = list_.first[k];
   const std::uint32_t j = list_.second[k];
   const double* d = p_.diameter.data();
-  const Bond& bd = bonds_[static_cast<std::size_t>(list_.bond[k])];
+  const Bond& bd = bonds_.constants(static_cast<std::size_t>(list_.bond[k]));
   const Vec3 s_b = list_.s_b(k);
   const double gap = norm(x[i] - x[j_at]) - 0.5 * (d[i] + d[j]);
   const auto e = griffith_.energy(bd.length, gap - bd.rest_gap, norm2(s_b));
@@ -523,9 +499,8 @@ double Simulation::stress() const {
 }
 
 std::vector<int> Simulation::bonds_per_particle() const {
-  sync_bonds();
   std::vector<int> z(p_.size(), 0);
-  for (const auto& b : bonds_) {
+  for (const auto& b : bonds()) {
     if (b.intact) {
       ++z[b.i];
       ++z[b.j];
@@ -652,7 +627,7 @@ void Simulation::restore(const DynamicState& s) {
   step_ = s.step;
   time_ = s.time;
   intact_ = 0;
-  for (const auto& b : bonds_) intact_ += b.intact ? 1 : 0;
+  for (const auto& b : bonds) intact_ += b.intact ? 1 : 0;
   rebuild_pairs();
   for (const auto& h : s.contacts) {
     for (std::uint32_t k = list_.offset[h.i]; k < list_.offset[h.i + 1]; ++k) {

@@ -14,6 +14,7 @@
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/law/pair_interaction.hpp"
 #include "cgdem/neighbor/pair_list.hpp"
+#include "cgdem/sim/bond_record.hpp"
 #include "cgdem/sim/break_event.hpp"
 #include "cgdem/sim/pair_kernel.hpp"
 #include "cgdem/sim/thread_partition.hpp"
@@ -80,12 +81,9 @@ class Simulation {
   [[nodiscard]] Particles& particles() noexcept { return p_; }
   /// The bonds with their current state (s_b, intact). While running, that
   /// state lives in the pair list; these write it back first.
-  [[nodiscard]] const Bonds& bonds() const noexcept {
-    sync_bonds();
-    return bonds_;
-  }
+  [[nodiscard]] const Bonds& bonds() const noexcept { return bonds_.read(list_); }
   /// For restoring a checkpoint: edits take effect at restore() or the next step().
-  [[nodiscard]] Bonds& bonds() noexcept;
+  [[nodiscard]] Bonds& bonds() noexcept { return bonds_.edit(list_); }
   [[nodiscard]] const PairList& pairs() const noexcept { return list_; }
   [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
   /// How many times the pair list has been built.
@@ -134,7 +132,6 @@ class Simulation {
 
  private:
   void rebuild_pairs();
-  void sync_bonds() const noexcept;
   void update_spin();
   void ensure_partition(int nthreads);  // the split, if the threads or the list changed
   void compute_forces();
@@ -194,13 +191,7 @@ class Simulation {
   void merge_breaks(std::size_t nthreads);  // thread_events_ -> breaks_, in pair order
 
   Particles p_;
-  // The persistent bond record; the pair list holds the working copy of s_b
-  // and intact while running (bonds_stale_: the list is newer).
-  mutable Bonds bonds_;
-  mutable bool bonds_stale_ = false;
-  bool bonds_edited_ = false;
-  std::vector<std::uint32_t> bond_offset_;
-  std::vector<double> threshold_;  // 2 G l / E_p per bond
+  BondRecord bonds_;  // the record; the list holds the working copy while stepping
   Cylinder cylinder_;
   Loading loading_;
   Griffith griffith_;
