@@ -46,19 +46,19 @@ struct Simulation::PipelineGroup {
 };
 
 void Simulation::update_reach() {
-  if (reach_build_ == list_.builds && reach_.size() == p_.size()) return;
+  if (reach_.build == list_.builds && reach_.of.size() == p_.size()) return;
   const std::size_t n = p_.size();
-  reach_.resize(n);
-  max_lag_ = 0;
+  reach_.of.resize(n);
+  reach_.max_lag = 0;
   std::uint32_t r = 0;
   for (std::uint32_t i = 0; i < n; ++i) {
     for (std::uint32_t k = list_.offset[i]; k < list_.offset[i + 1]; ++k)
       r = std::max(r, list_.second[k]);
     r = std::max(r, i);
-    reach_[i] = r;
-    max_lag_ = std::max(max_lag_, r - i);
+    reach_.of[i] = r;
+    reach_.max_lag = std::max(reach_.max_lag, r - i);
   }
-  reach_build_ = list_.builds;
+  reach_.build = list_.builds;
 }
 
 void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, double rebuild_from,
@@ -74,7 +74,7 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
   //    in place at once;
   //  - the next step evaluates the run of particle i only once the step
   //    before has finished every particle that the runs up to i involve
-  //    (reach_[i]): it reads the positions and velocities that step wrote,
+  //    (reach_.of[i]): it reads the positions and velocities that step wrote,
   //    the pair histories after that step's update, and adds to sums that
   //    that step has finished with (and zeroed);
   //  - so every particle sees, in every step, the additions and operations
@@ -97,7 +97,7 @@ void Simulation::advance_pipelined(std::uint64_t n, int at_once, double moved2, 
     const std::uint64_t group = pipeline_group(std::min(group_max, n - s), rebuild_from, moved2);
     update_reach();
     g.off = list_.offset.data();
-    g.reach = reach_.data();
+    g.reach = reach_.of.data();
     g.k_end = g.off[g.np];
     g.data = kernel_data(list_, p_.position.data(), p_.velocity.data(), spin_.data());
     const auto nl = static_cast<std::size_t>(group);

@@ -104,10 +104,10 @@ void Simulation::step() {
 }
 
 void Simulation::time_phases(bool on) {
-  time_phases_ = on;
-  phase_.assign(static_cast<std::size_t>(omp_get_max_threads()), PhaseTimes{});
-  timed_steps_ = 0;
-  timed_seconds_ = 0.0;
+  clock_.on = on;
+  clock_.threads.assign(static_cast<std::size_t>(omp_get_max_threads()), PhaseTimes{});
+  clock_.steps = 0;
+  clock_.seconds = 0.0;
 }
 
 void Simulation::advance(std::uint64_t n) {
@@ -138,10 +138,10 @@ void Simulation::advance(std::uint64_t n) {
   thread_step_.assign(2 * nt, ThreadStep{});
   if (thread_events_.size() < nt) thread_events_.resize(nt);
   if (split_.busy().size() != nt) split_.busy().assign(nt, 0.0);
-  const bool timed = time_phases_ && phase_.size() == nt;
+  const bool timed = clock_.on && clock_.threads.size() == nt;
   const std::uint64_t step0 = step_;
   if (pipelined_) {
-    advance_pipelined(n, at_once, moved2, rebuild_from, timed ? phase_.data() : nullptr);
+    advance_pipelined(n, at_once, moved2, rebuild_from, timed ? clock_.threads.data() : nullptr);
   } else {
     advance_threads(n, nthreads, rebuild_from, timed);
   }
@@ -153,9 +153,9 @@ void Simulation::advance(std::uint64_t n) {
   contacts_ = touching;
   bonds_.list_advanced();
   store_sums();  // the last step's forces and torques, for observers
-  if (time_phases_) {
-    timed_steps_ += n;
-    timed_seconds_ += omp_get_wtime() - wall_from;
+  if (clock_.on) {
+    clock_.steps += n;
+    clock_.seconds += omp_get_wtime() - wall_from;
   }
 }
 
@@ -171,7 +171,8 @@ int Simulation::steps_at_once(std::uint64_t n, int nthreads) {
   // What a sweep touches per particle: its arrays, about 224 bytes, and its pairs' (84 bytes each).
   const double per_particle =
       224.0 + 84.0 * static_cast<double>(list_.size()) / static_cast<double>(p_.size());
-  const bool fits = kAutoStepsAtOnce * static_cast<double>(max_lag_) * per_particle <= kWindowBytes;
+  const bool fits =
+      kAutoStepsAtOnce * static_cast<double>(reach_.max_lag) * per_particle <= kWindowBytes;
   return fits ? kAutoStepsAtOnce : 1;
 }
 
@@ -202,7 +203,7 @@ void Simulation::advance_threads(std::uint64_t n, int nthreads, double rebuild_f
       const double time = static_cast<double>(step) * dt_;
       ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
       const double from = omp_get_wtime();
-      PhaseTimes* pt = timed ? &phase_[tid] : nullptr;
+      PhaseTimes* pt = timed ? &clock_.threads[tid] : nullptr;
       mine.touching = thread_forces(tid, x, v, u, step, time, pt);
       mine.breaks = thread_events_[tid].size();
       const double forces_done = omp_get_wtime();

@@ -117,10 +117,12 @@ class Simulation {
     double ghosts = 0.0, pairs = 0.0, finish = 0.0, wait = 0.0;
   };
   void time_phases(bool on);
-  [[nodiscard]] const std::vector<PhaseTimes>& phase_times() const noexcept { return phase_; }
+  [[nodiscard]] const std::vector<PhaseTimes>& phase_times() const noexcept {
+    return clock_.threads;
+  }
   /// Steps and wall seconds of advance() since timing was switched on.
-  [[nodiscard]] std::uint64_t timed_steps() const noexcept { return timed_steps_; }
-  [[nodiscard]] double timed_seconds() const noexcept { return timed_seconds_; }
+  [[nodiscard]] std::uint64_t timed_steps() const noexcept { return clock_.steps; }
+  [[nodiscard]] double timed_seconds() const noexcept { return clock_.seconds; }
 
   /// Intact bonds of each particle.
   [[nodiscard]] std::vector<int> bonds_per_particle() const;
@@ -206,12 +208,15 @@ class Simulation {
   void store_sums();  // sums_ -> p_.force, p_.torque
   // Per thread: the breaks of its pairs in the step, with their pair index.
   std::vector<std::vector<std::pair<std::uint32_t, BreakEvent>>> thread_events_;
-  // For the steps at once of advance_pipelined: reach_[i] is the highest
-  // particle that the pairs of particles 0 .. i involve (at least i), and
-  // max_lag_ the largest reach_[i] - i, for the list of build reach_build_.
-  std::vector<std::uint32_t> reach_;
-  std::uint32_t max_lag_ = 0;
-  std::uint64_t reach_build_ = ~std::uint64_t{0};
+  // For the steps at once: of[i] is the highest particle that the pairs of
+  // particles 0 .. i involve (at least i), max_lag the largest of[i] - i, for
+  // the list of build `build` (update_reach).
+  struct Reach {
+    std::vector<std::uint32_t> of;
+    std::uint32_t max_lag = 0;
+    std::uint64_t build = ~std::uint64_t{0};
+  };
+  Reach reach_;
   // run.steps_at_once: on one thread, advance() runs up to this many steps
   // at once, each a sweep over the particles a little behind the one
   // before; 1: one step after the other; 0: kAutoStepsAtOnce where the
@@ -231,10 +236,15 @@ class Simulation {
   };
   std::vector<ThreadStep> thread_step_;
   ThreadPartition split_;  // the threads' particles and pairs, and the halo
-  bool time_phases_ = false;
-  std::vector<PhaseTimes> phase_;
-  std::uint64_t timed_steps_ = 0;
-  double timed_seconds_ = 0.0;
+  // cgdem bench --phases: whether advance() reads the clock, each thread's
+  // phases, and the steps and wall seconds they cover.
+  struct PhaseClock {
+    bool on = false;
+    std::vector<PhaseTimes> threads;
+    std::uint64_t steps = 0;
+    double seconds = 0.0;
+  };
+  PhaseClock clock_;
   std::vector<BreakEvent> breaks_;
   std::vector<std::uint32_t> top_;  // indices of the top layer
   Platens platens_;                 // loading.ends = "platens" only
