@@ -161,8 +161,9 @@ void Simulation::advance(std::uint64_t n) {
 
 int Simulation::steps_at_once(std::uint64_t n, int nthreads) {
   // Several steps at once pay where the particle data no longer fit in cache but the window the
-  // steps of a group share does: a step trails the one before by max_lag_ particles, the largest
-  // index distance between partners (about a slab in the slab order; along a Morton curve, N/2).
+  // steps of a group share does: a step trails the one before by reach_.max_lag particles, the
+  // largest index distance between partners (about a slab in the slab order; along a Morton curve,
+  // N/2).
   if (nthreads != 1 || n <= 1 || steps_at_once_ == 1 || p_.size() == 0) return 1;
   if (steps_at_once_ != 0) return steps_at_once_;
   if (!gathered_beyond_cache(p_.size())) return 1;

@@ -169,7 +169,7 @@ class Simulation {
                  PhaseTimes* timing);
   void sweep_level(PipelineStep& step, std::uint32_t k_to, PipelineGroup& group);
   void end_group(const std::vector<PipelineStep>& steps, std::size_t n, double rebuild_from);
-  // reach_ and max_lag_ for the current list.
+  // reach_ for the current list.
   void update_reach();
   // The finishing pass (the parts `what`) of the particles [lo, hi), as
   // thread_finish does it for a thread's range.
