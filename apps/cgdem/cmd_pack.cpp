@@ -2,7 +2,9 @@
 
 #include <fmt/core.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <filesystem>
 
 #include "cgdem/core/error.hpp"
@@ -13,6 +15,31 @@
 #include "commands.hpp"
 
 namespace cgdem::cli {
+
+namespace {
+
+/// The cylinder inferred for an imported packing and, under the centre rule,
+/// the radius of its farthest bead surface: where a mould's wall was, for a
+/// packing made in one. The stress, the modulus and the peak scale as 1/R^2.
+std::string inferred_cylinder_text(const Sample& sample, SelectRule select) {
+  double outer = 0.0;
+  const Particles& p = sample.particles;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    outer = std::max(outer, std::hypot(p.position[i].x, p.position[i].y) + 0.5 * p.diameter[i]);
+  const Cylinder& c = sample.cylinder;
+  if (select == SelectRule::entire) {
+    return fmt::format("cylinder inferred: R = {:.4f} D (the farthest bead surface), H = {:.4f} D",
+                       c.radius, c.height);
+  }
+  return fmt::format(
+      "cylinder inferred: R = {:.4f} D (the circle through the centres), H = {:.4f} D; the "
+      "farthest bead surface is at {:.4f} D: for a packing made in a mould (its beads against "
+      "the wall), sample.select = \"entire\" takes that radius (stress and modulus scale as "
+      "1/R^2)",
+      c.radius, c.height, outer);
+}
+
+}  // namespace
 
 namespace fs = std::filesystem;
 
@@ -83,6 +110,8 @@ void add_pack_command(CLI::App& app, int& status) {
                                       st.contacts_per_particle, st.median_rest_gap,
                                       generated ? option_name(config.sample.protocol) : "",
                                       generated ? option_name(config.sample.seeding) : ""));
+    if (!generated && config.sample.from_cylinder == ImportCylinder::infer)
+      fmt::print("        {}\n", inferred_cylinder_text(sample, config.sample.select));
     status = kOk;
   });
 }

@@ -4,10 +4,13 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cmath>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
+#include <utility>
 
 #include "cgdem/io/atomic_file.hpp"
 #include "cli.hpp"
@@ -69,6 +72,46 @@ TEST(Cli, PackWritesTheContractAndTargetZIsHit) {
   // --target-z chooses the cutoff from the sorted gaps: within 1/N of the target.
   EXPECT_NEAR(j["mean_bonds_per_particle"].get<double>(), 5.5, 0.05);
   EXPECT_NE(r.out.find("bond cutoff"), std::string::npos);
+}
+
+// A packing made in a mould of radius 3 D: three layers of a bead on the axis,
+// a ring of 6 at 1.3 D and a ring of 12 at 2.5 D (against the wall).
+std::string mould_packing() {
+  std::string csv = "x,y,z,diameter\n";
+  for (int layer = 0; layer < 3; ++layer) {
+    const double z = 0.5 + layer;
+    csv += "0,0," + std::to_string(z) + ",1\n";
+    for (const auto& [n, r] : {std::pair{6, 1.3}, std::pair{12, 2.5}}) {
+      for (int k = 0; k < n; ++k) {
+        const double a = 2.0 * 3.14159265358979 * k / n + 0.1;
+        csv += std::to_string(r * std::cos(a)) + "," + std::to_string(r * std::sin(a)) + "," +
+               std::to_string(z) + ",1\n";
+      }
+    }
+  }
+  return csv;
+}
+
+TEST(Cli, PackOfAMouldPackingNamesBothRadii) {
+  const auto dir = test::scratch("cli_mould");
+  std::filesystem::create_directories(dir);
+  const auto csv = dir / "mould.csv";
+  write_file_atomic(csv, mould_packing());
+  // The centre rule takes the circle through the centres, R = 2.5 D, and
+  // says where the farthest bead surface is: the mould's wall, 3 D.
+  Result r = cgdem_cli("pack --from " + csv.string() + " --out " + (dir / "centre").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("R = 2.5000 D (the circle through the centres)"), std::string::npos)
+      << r.out;
+  EXPECT_NE(r.out.find("farthest bead surface is at 3.0000 D"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("sample.select = \"entire\""), std::string::npos) << r.out;
+  // The entire rule takes the wall's radius, and has nothing to add.
+  r = cgdem_cli("pack --from " + csv.string() + " --set sample.select='\"entire\"' --out " +
+                (dir / "entire").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("R = 3.0000 D (the farthest bead surface)"), std::string::npos) << r.out;
+  const auto j = nlohmann::json::parse(read_file(dir / "entire" / "sample.json"));
+  EXPECT_NEAR(j["radius"].get<double>(), 3.0, 1e-6);
 }
 
 TEST(Cli, RunWritesTheContract) {
