@@ -2,15 +2,14 @@
 
 #include <fmt/core.h>
 
-#include <algorithm>
 #include <chrono>
-#include <cmath>
 #include <filesystem>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/config.hpp"
 #include "cgdem/io/dir_lock.hpp"
 #include "cgdem/io/sample_io.hpp"
+#include "cgdem/prepare/cylinder.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
 #include "commands.hpp"
 
@@ -22,10 +21,6 @@ namespace {
 /// the radius of its farthest bead surface: where a mould's wall was, for a
 /// packing made in one. The stress, the modulus and the peak scale as 1/R^2.
 std::string inferred_cylinder_text(const Sample& sample, SelectRule select) {
-  double outer = 0.0;
-  const Particles& p = sample.particles;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    outer = std::max(outer, std::hypot(p.position[i].x, p.position[i].y) + 0.5 * p.diameter[i]);
   const Cylinder& c = sample.cylinder;
   if (select == SelectRule::entire) {
     return fmt::format("cylinder inferred: R = {:.4f} D (the farthest bead surface), H = {:.4f} D",
@@ -36,7 +31,7 @@ std::string inferred_cylinder_text(const Sample& sample, SelectRule select) {
       "farthest bead surface is at {:.4f} D: for a packing made in a mould (its beads against "
       "the wall), sample.select = \"entire\" takes that radius (stress and modulus scale as "
       "1/R^2)",
-      c.radius, c.height, outer);
+      c.radius, c.height, surface_radius(sample.particles));
 }
 
 }  // namespace

@@ -72,10 +72,6 @@ bool both_clamped(const Particles& p, std::uint32_t i, std::uint32_t j) {
   return p.family[i] != Family::free && p.family[i] == p.family[j];
 }
 
-}  // namespace
-
-namespace {
-
 /// The pairs of the particles [begin, end) as first partner, found by one thread.
 struct ListChunk {
   std::vector<std::uint32_t> second;

@@ -51,21 +51,16 @@ void for_candidate_pairs(const Particles& p, double cutoff, F&& f) {
   const double volume = (hi.x - lo.x + reach) * (hi.y - lo.y + reach) * (hi.z - lo.z + reach);
   const double edge = std::max(reach, std::cbrt(volume / (4.0 * static_cast<double>(n))));
   const auto cells_along = [&](double extent) {
-    return std::max<long>(1, static_cast<long>(std::floor(extent / edge)) + 1);
+    return std::max(1, static_cast<int>(std::floor(extent / edge)) + 1);
   };
-  const long nx = cells_along(hi.x - lo.x);
-  const long ny = cells_along(hi.y - lo.y);
-  const long nz = cells_along(hi.z - lo.z);
-  const auto index = [&](double v, double origin, long cells) {
-    return std::min(cells - 1, std::max(0L, static_cast<long>(std::floor((v - origin) / edge))));
-  };
-  CellGrid grid(static_cast<int>(nx), static_cast<int>(ny), static_cast<int>(nz));
+  CellGrid grid(cells_along(hi.x - lo.x), cells_along(hi.y - lo.y), cells_along(hi.z - lo.z));
+  const double inv_edge = 1.0 / edge;
   std::vector<std::int32_t> cell_of(n);
   for (std::size_t i = 0; i < n; ++i) {
     const Vec3& r = p.position[i];
-    cell_of[i] =
-        grid.index(static_cast<int>(index(r.x, lo.x, nx)), static_cast<int>(index(r.y, lo.y, ny)),
-                   static_cast<int>(index(r.z, lo.z, nz)));
+    cell_of[i] = grid.index(CellGrid::axis_cell(r.x, lo.x, inv_edge, grid.nx()),
+                            CellGrid::axis_cell(r.y, lo.y, inv_edge, grid.ny()),
+                            CellGrid::axis_cell(r.z, lo.z, inv_edge, grid.nz()));
   }
   grid.bin(std::move(cell_of));
   for (std::uint32_t i = 0; i < n; ++i) {

@@ -1,5 +1,6 @@
 #include "cgdem/prepare/cylinder.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 namespace cgdem {
@@ -16,6 +17,15 @@ void cut_cylinder(Particles& particles, const Cylinder& cylinder, SelectRule rul
     const double a = 0.5 * particles.diameter[i];
     return std::sqrt(rho2) + a <= big_r && r.z >= a && r.z <= h - a;
   });
+}
+
+double surface_radius(const Particles& particles) {
+  double r = 0.0;
+  for (std::size_t i = 0; i < particles.size(); ++i) {
+    const Vec3& x = particles.position[i];
+    r = std::max(r, std::hypot(x.x, x.y) + 0.5 * particles.diameter[i]);
+  }
+  return r;
 }
 
 }  // namespace cgdem

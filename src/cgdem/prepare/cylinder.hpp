@@ -16,4 +16,8 @@ namespace cgdem {
 /// Order and ids are kept (ids are not renumbered).
 void cut_cylinder(Particles& particles, const Cylinder& cylinder, SelectRule rule);
 
+/// The distance from the axis (x = y = 0) of the farthest bead surface:
+/// max sqrt(x^2 + y^2) + D/2, the radius the entire rule infers (0 without beads).
+[[nodiscard]] double surface_radius(const Particles& particles);
+
 }  // namespace cgdem

@@ -270,14 +270,13 @@ Cylinder place_imported(Particles& particles, SelectRule rule) {
     bottom = std::min(bottom, particles.position[i].z - 0.5 * particles.diameter[i]);
   }
   const Vec3 shift{-axis.x, -axis.y, -bottom};
-  Cylinder c{rule == SelectRule::centre ? axis.r : 0.0, 0.0};
+  Cylinder c{0.0, 0.0};
   for (std::size_t i = 0; i < particles.size(); ++i) {
     Vec3& r = particles.position[i];
     r += shift;
-    const double a = 0.5 * particles.diameter[i];
-    if (rule == SelectRule::entire) c.radius = std::max(c.radius, std::hypot(r.x, r.y) + a);
-    c.height = std::max(c.height, r.z + a);
+    c.height = std::max(c.height, r.z + 0.5 * particles.diameter[i]);
   }
+  c.radius = rule == SelectRule::centre ? axis.r : surface_radius(particles);
   // A single bead, or beads on the axis: no radius from the centres.
   if (c.radius <= 0.0) c.radius = 0.5 * particles.diameter[0];
   return c;
