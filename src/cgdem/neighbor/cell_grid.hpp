@@ -11,7 +11,10 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <span>
 #include <vector>
+
+#include "cgdem/core/vec3.hpp"
 
 namespace cgdem {
 
@@ -51,6 +54,18 @@ class CellGrid {
     std::vector<std::uint32_t> fill(start_.begin(), start_.end() - 1);
     for (std::size_t i = 0; i < cell_of_.size(); ++i)
       ids_[fill[static_cast<std::size_t>(cell_of_[i])]++] = static_cast<std::uint32_t>(i);
+  }
+
+  /// Bins points by position: point i in the cell of axis_cell along each
+  /// axis, the grid's corner at `lo`, its cells 1 / inv_size wide.
+  void bin(std::span<const Vec3> position, const Vec3& lo, double inv_size) {
+    std::vector<std::int32_t> cell_of(position.size());
+    for (std::size_t i = 0; i < position.size(); ++i) {
+      const Vec3& r = position[i];
+      cell_of[i] = index(axis_cell(r.x, lo.x, inv_size, nx_), axis_cell(r.y, lo.y, inv_size, ny_),
+                         axis_cell(r.z, lo.z, inv_size, nz_));
+    }
+    bin(std::move(cell_of));
   }
 
   [[nodiscard]] std::int32_t cell_of(std::uint32_t i) const noexcept { return cell_of_[i]; }

@@ -55,14 +55,7 @@ CellGrid bin_particles(const Particles& p, double range, const Vec3& dom_lo, con
     return std::max(1, static_cast<int>(std::floor((b - a) * inv_size)) + 1);
   };
   CellGrid grid(cells(lo.x, hi.x), cells(lo.y, hi.y), cells(lo.z, hi.z));
-  std::vector<std::int32_t> cell_of(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& r = p.position[i];
-    cell_of[i] = grid.index(CellGrid::axis_cell(r.x, lo.x, inv_size, grid.nx()),
-                            CellGrid::axis_cell(r.y, lo.y, inv_size, grid.ny()),
-                            CellGrid::axis_cell(r.z, lo.z, inv_size, grid.nz()));
-  }
-  grid.bin(std::move(cell_of));
+  grid.bin(p.position, lo, inv_size);
   return grid;
 }
 

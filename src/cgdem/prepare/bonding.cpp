@@ -55,14 +55,7 @@ void for_candidate_pairs(const Particles& p, double cutoff, F&& f) {
   };
   CellGrid grid(cells_along(hi.x - lo.x), cells_along(hi.y - lo.y), cells_along(hi.z - lo.z));
   const double inv_edge = 1.0 / edge;
-  std::vector<std::int32_t> cell_of(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const Vec3& r = p.position[i];
-    cell_of[i] = grid.index(CellGrid::axis_cell(r.x, lo.x, inv_edge, grid.nx()),
-                            CellGrid::axis_cell(r.y, lo.y, inv_edge, grid.ny()),
-                            CellGrid::axis_cell(r.z, lo.z, inv_edge, grid.nz()));
-  }
-  grid.bin(std::move(cell_of));
+  grid.bin(p.position, lo, inv_edge);
   for (std::uint32_t i = 0; i < n; ++i) {
     grid.for_each_near(i, [&](std::uint32_t j) {
       if (j > i) f(i, j);
