@@ -49,6 +49,7 @@ set(CGDEM_CORE_SOURCES
   src/cgdem/analysis/activity.cpp
   src/cgdem/analysis/analysis_writer.cpp
   src/cgdem/analysis/analyze_run.cpp
+  src/cgdem/analysis/anticrack.cpp
   src/cgdem/analysis/correlation.cpp
   src/cgdem/analysis/entropy.cpp
   src/cgdem/analysis/export.cpp

@@ -3,6 +3,7 @@ include(GoogleTest)
 
 # One executable per tier of the test pyramid; every file of a tier is a file of laws or cases.
 set(CGDEM_UNIT_TESTS
+  unit/test_analysis_anticrack.cpp
   unit/test_analysis_correlation.cpp
   unit/test_analysis_entropy.cpp
   unit/test_analysis_failure_mode.cpp

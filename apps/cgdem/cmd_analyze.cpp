@@ -178,8 +178,22 @@ void print_report(const std::string& dir, const analysis::RunData& run,
     fmt::print("  dilatancy: {} (median phi_l {:+.4f})\n", report.dilatancy.sign,
                report.dilatancy.change);
   }
+  if (report.anticrack.evaluated) fmt::print("  anti-crack: {}\n", report.anticrack.detail);
+  if (!report.drop_events.empty()) {
+    std::size_t bursts = 0, dips = 0;
+    for (const auto& d : report.drop_events) {
+      bursts += d.spike;
+      dips += d.entropy_dip;
+    }
+    fmt::print("  stress drops: {} ({} with a burst of breaks, {} with an entropy dip)\n",
+               report.drop_events.size(), bursts, dips);
+  }
   fmt::print("  failure mode: {} ({})\n", analysis::failure_mode_name(report.failure.mode),
              report.failure.reason);
+  for (const auto& c : report.failure.criteria) {
+    fmt::print("    {} {} {}: {}{}\n", c.met ? "[x]" : "[ ]", c.mode, c.name,
+               c.required ? "" : "(supports) ", c.available ? c.detail : "no evidence");
+  }
   for (const auto& s : report.skipped) fmt::print("  not computed: {}: {}\n", s.what, s.why);
   for (const auto& n : report.notes) fmt::print("  note: {}\n", n);
 }

@@ -148,5 +148,94 @@ TEST(CubicLattice, YoungsModulusIsBondStiffnessOverSpacing) {
   }
 }
 
+// The other reading of the publication's clamps (`loading.ends = "guided"`):
+// the same lattice between platens, its end layers free to move vertically
+// but not sideways, unturned. Each column is then a chain of the bottom
+// platen's glass contact, n_z - 1 bonds and the top platen's contact, in
+// series: compliance 2 / k_n^glass + (n_z - 1) / k_n^bond, over the height
+// H = (n_z - 1) a + D between the platens, so E = (H / a^2) / compliance.
+TEST(CubicLattice, GuidedEndsAddThePlatenContactsInSeries) {
+  const OneThread one;
+  const int nx = 3, ny = 3, nz = 5;
+  const double a = 1.05;
+  Config cfg = default_config();
+  cfg.loading.ends = EndRule::guided;
+  cfg.loading.clamp_depth = 0.5 + 0.5 * a;  // the bead layer touching each face
+  cfg.loading.velocity = 1e-5;
+  Sample s;
+  s.cylinder.height = (nz - 1) * a + 1.0;
+  s.cylinder.radius = a * std::sqrt(nx * ny / std::numbers::pi);
+  auto index = [&](int x, int y, int z) {
+    return static_cast<std::uint32_t>((z * ny + y) * nx + x);
+  };
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      // The end layers touch the faces z = 0 and z = H.
+      for (int x = 0; x < nx; ++x)
+        s.particles.add(index(x, y, z), {x * a, y * a, 0.5 + z * a}, 1.0);
+    }
+  }
+  for (int z = 0; z < nz; ++z) {
+    for (int y = 0; y < ny; ++y) {
+      for (int x = 0; x < nx; ++x) {
+        const std::uint32_t i = index(x, y, z);
+        std::vector<std::uint32_t> js;
+        if (x + 1 < nx) js.push_back(index(x + 1, y, z));
+        if (y + 1 < ny) js.push_back(index(x, y + 1, z));
+        if (z + 1 < nz) js.push_back(index(x, y, z + 1));
+        for (std::uint32_t j : js) {
+          const auto& p = s.particles;
+          const double gap = norm(p.position[i] - p.position[j]) - 1.0;
+          s.bonds.push_back(
+              Bond{i, j, gap,
+                   bond_length(gap, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height)});
+        }
+      }
+    }
+  }
+  std::sort(s.bonds.begin(), s.bonds.end(),
+            [](const Bond& l, const Bond& r) { return l.i != r.i ? l.i < r.i : l.j < r.j; });
+  Simulation sim(s, cfg);
+  const auto& p = sim.particles();
+  int guided = 0;
+  for (Family f : p.family) guided += f == Family::guided;
+  ASSERT_EQ(guided, 2 * nx * ny);
+
+  const double final_strain = 0.004;
+  std::vector<double> eps, sig;
+  while (sim.strain() < final_strain) {
+    sim.step();
+    if (sim.step_count() % 50 == 0) {
+      eps.push_back(sim.strain());
+      sig.push_back(sim.stress());
+    }
+  }
+  EXPECT_TRUE(sim.take_breaks().empty());
+  double sxy = 0.0, sxx = 0.0;
+  for (std::size_t k = 0; k < eps.size(); ++k) {
+    sxy += eps[k] * sig[k];
+    sxx += eps[k] * eps[k];
+  }
+  const double E = sxy / sxx;
+  const double compliance =
+      2.0 / cfg.material.glass_normal_stiffness + (nz - 1) / cfg.material.bond_normal_stiffness;
+  const double expected = s.cylinder.height / (a * a) / compliance;
+  // As for the clamped lattice: a ripple of ~v / omega_1 on the column, averaged by the fit.
+  EXPECT_TRUE(near(E, expected, 1e-3)) << E << " vs " << expected;
+  // The guided beads moved only vertically and never turned; the bottom
+  // ones rose with their platen, less its contact's compression.
+  const double lift = cfg.loading.velocity * sim.time();
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    if (p.family[i] != Family::guided) continue;
+    EXPECT_EQ(p.position[i].x, p.position0[i].x) << i;
+    EXPECT_EQ(p.position[i].y, p.position0[i].y) << i;
+    EXPECT_EQ(norm(p.omega[i]), 0.0) << i;
+    if (p.position0[i].z < 1.0) {
+      EXPECT_GT(p.position[i].z - p.position0[i].z, 0.9 * lift) << i;
+      EXPECT_LT(p.position[i].z - p.position0[i].z, lift) << i;
+    }
+  }
+}
+
 }  // namespace
 }  // namespace cgdem

@@ -27,6 +27,7 @@ FailureEvidence shear_evidence() {
   e.peak_strain = 0.01;
   e.strain_end = 0.1;
   e.post_peak_drop = 0.6;
+  e.early_drop = 0.5;
   e.modulus = 100;
   e.end_slope = 0;
   e.stress_drops = 1;
@@ -37,47 +38,96 @@ FailureEvidence shear_evidence() {
   e.phi_change = -0.01;
   e.has_entropy = true;
   e.entropy_min = 0.8;
+  e.has_anticrack = true;
   return e;
 }
 
 TEST(AnalysisFailureMode, ClassifiesEachSignature) {
   const FailureEvidence shear = shear_evidence();
   EXPECT_EQ(classify_failure(shear).mode, FailureMode::shear_band);
-  EXPECT_EQ(classify_failure(shear).score_shear_band, 3);
+  EXPECT_EQ(classify_failure(shear).score_shear_band, 2);
 
+  // A brittle peak needs dilatancy or diagonal damage; either one will do.
+  FailureEvidence only_dilatant = shear;
+  only_dilatant.theta_peak_deg = 87.5;
+  EXPECT_EQ(classify_failure(only_dilatant).mode, FailureMode::shear_band);
+  FailureEvidence neither = only_dilatant;
+  neither.phi_change = 0.0;
+  EXPECT_EQ(classify_failure(neither).mode, FailureMode::undetermined);
+
+  // A yield plateau: the stress falls little within one peak strain, the end is flat.
   FailureEvidence ductile = shear;
-  ductile.post_peak_drop = 0.05;
-  ductile.end_slope = 2;  // 0.02 E: flat
-  ductile.stress_drops = 0;
+  ductile.post_peak_drop = 0.35;  // a slow decline over the run is still yielding
+  ductile.early_drop = 0.08;
+  ductile.end_slope = -2;
   ductile.correlation_strength = 0.05;
-  ductile.phi_change = 0.001;
-  ductile.entropy_min = 0.96;
+  ductile.phi_change = 0.01;
   EXPECT_EQ(classify_failure(ductile).mode, FailureMode::ductile);
-  EXPECT_EQ(classify_failure(ductile).score_ductile, 3);
 
-  FailureEvidence compaction = shear;
-  compaction.post_peak_drop = 0.2;
-  compaction.stress_drops = 6;
-  compaction.recovered_drops = 5;
-  compaction.theta_peak_deg = 87.5;
-  compaction.correlation_strength = 0.3;
-  compaction.phi_change = 0.01;
-  EXPECT_EQ(classify_failure(compaction).mode, FailureMode::compaction_band);
-  EXPECT_EQ(classify_failure(compaction).score_compaction_band, 3);
+  // The same curve still hardening at the end: no mode.
+  FailureEvidence hardening = ductile;
+  hardening.end_slope = 40;  // 0.4 E
+  const FailureModeResult h = classify_failure(hardening);
+  EXPECT_EQ(h.mode, FailureMode::undetermined);
+  EXPECT_NE(h.reason.find("hardening"), std::string::npos) << h.reason;
 
-  // Two signs out of three still decide; missing evidence does not count.
+  // An anti-crack: the thin layer and the jump, not dilatant; it wins over the
+  // hardening curve of a porous sample.
+  FailureEvidence anticrack = hardening;
+  anticrack.thin_layer = true;
+  anticrack.displacement_jump = true;
+  anticrack.recovered_drops = 5;
+  EXPECT_EQ(classify_failure(anticrack).mode, FailureMode::compaction_band);
+  EXPECT_EQ(classify_failure(anticrack).score_compaction_band, 3);
+
+  // Intermittent drops and compaction alone, without the layer or without the
+  // jump, are not an anti-crack.
+  FailureEvidence no_jump = anticrack;
+  no_jump.displacement_jump = false;
+  EXPECT_EQ(classify_failure(no_jump).mode, FailureMode::undetermined);
+  FailureEvidence no_layer = anticrack;
+  no_layer.thin_layer = false;
+  EXPECT_EQ(classify_failure(no_layer).mode, FailureMode::undetermined);
+  // A dilating sample's layer is not an anti-crack.
+  FailureEvidence dilating = anticrack;
+  dilating.phi_change = -0.01;
+  EXPECT_NE(classify_failure(dilating).mode, FailureMode::compaction_band);
+
+  // Missing evidence does not count; too few breaks: undetermined.
   FailureEvidence no_snapshots = shear;
   no_snapshots.has_dilatancy = false;
-  EXPECT_EQ(classify_failure(no_snapshots).mode, FailureMode::shear_band);
-
-  // Too few breaks, or signs split evenly: undetermined.
+  EXPECT_EQ(classify_failure(no_snapshots).mode, FailureMode::shear_band);  // diagonal damage
   FailureEvidence few = shear;
   few.n_breaks = 10;
   EXPECT_EQ(classify_failure(few).mode, FailureMode::undetermined);
-  FailureEvidence mixed = shear;
-  mixed.theta_peak_deg = 87.5;  // horizontal correlation
-  mixed.phi_change = 0.0;       // neither dilatant nor compactant
-  EXPECT_EQ(classify_failure(mixed).mode, FailureMode::undetermined);
+
+  // Every sign is listed with its evidence, required or supporting.
+  const FailureModeResult r = classify_failure(anticrack);
+  std::size_t required = 0;
+  for (const Criterion& c : r.criteria) required += c.required;
+  EXPECT_EQ(required, 5u);  // 3 compaction, 1 shear, 1 ductile
+}
+
+TEST(AnalysisFailureMode, DropsComeWithTheirBursts) {
+  // Two drops; breaks at a mean rate of 100 per unit strain, and 50 more in
+  // the first drop's interval [0.10, 0.11]: a burst there, none at the second.
+  StressDrops d;
+  d.drops = 2;
+  d.strain = {0.10, 0.15};
+  d.strain_bottom = {0.11, 0.16};
+  d.magnitude = {0.1, 0.1};
+  std::vector<double> breaks;
+  for (int k = 0; k < 20; ++k) breaks.push_back(0.01 * k + 0.005);  // 100 per unit strain
+  for (int k = 0; k < 50; ++k) breaks.push_back(0.1 + 0.0002 * k);
+  const std::vector<double> lo = {0.0, 0.1, 0.15}, hi = {0.1, 0.15, 0.2},
+                            entropy = {0.95, 0.6, 0.97};
+  const auto ev = drop_events(d, breaks, 0.2, 3e-4, lo, hi, entropy);
+  ASSERT_EQ(ev.size(), 2u);
+  EXPECT_TRUE(ev[0].spike);
+  EXPECT_TRUE(ev[0].entropy_dip);  // 0.6 < the median 0.95
+  EXPECT_FALSE(ev[1].spike);
+  EXPECT_FALSE(ev[1].entropy_dip);
+  EXPECT_EQ(ev[0].breaks, 51u);  // 50 + the one at 0.105
 }
 
 TEST(AnalysisFailureMode, FindsRecoveredStressDrops) {
@@ -142,6 +192,15 @@ RunData synthetic_run(Kind kind, const std::filesystem::path& dir) {
     r.stress_mpa = s * run.mpa_per_stress;
     run.series.push_back(r);
   }
+  // The lattice of the snapshots below: 7 x 7 x 29 beads, z_0 = 0.5 ... 28.5.
+  const auto site = [](double x, double y, double z) {
+    const auto clampi = [](double v, int lo, int hi) {
+      return std::clamp(static_cast<int>(std::lround(v)), lo, hi);
+    };
+    const int ix = clampi(x / 1.5 + 3, 0, 6), iy = clampi(y / 1.5 + 3, 0, 6),
+              iz = clampi(z - 0.5, 0, 28);
+    return static_cast<std::uint32_t>((iz * 7 + iy) * 7 + ix);
+  };
   Rng rng(9);
   for (int b = 0; b < 1500; ++b) {
     const double eps = 0.01 + 0.09 * b / 1500.0;
@@ -164,8 +223,7 @@ RunData synthetic_run(Kind kind, const std::filesystem::path& dir) {
     r.step = static_cast<std::uint64_t>(b);
     r.strain = eps;
     r.position = p;
-    r.id_i = 0;
-    r.id_j = 1;
+    r.id_i = r.id_j = site(p.x, p.y, p.z);
     run.breaks.push_back(r);
   }
   std::filesystem::create_directories(dir);
@@ -192,16 +250,20 @@ RunData synthetic_run(Kind kind, const std::filesystem::path& dir) {
     s.strain = eps;
     s.step = static_cast<std::uint64_t>(k);
     std::uint32_t id = 0;
-    for (int z = 0; z < 10; ++z) {
+    for (int z = 0; z < 29; ++z) {
       for (int y = 0; y < 7; ++y) {
         for (int x = 0; x < 7; ++x) {
-          const Vec3 r0{x - 3.0, y - 3.0, z * 1.0};
+          const Vec3 r0{1.5 * (x - 3.0), 1.5 * (y - 3.0), z + 0.5};
           s.id.push_back(id++);
           s.position0.push_back(r0);
-          s.position.push_back({r0.x * lat, r0.y * lat, r0.z * ver});
+          // The compaction: half of the shortening uniform, half in the band at z_0 = 14.7.
+          const double uz = kind == Kind::compaction
+                                ? 0.5 * eps * (29.4 - r0.z) + (r0.z < 14.7 ? 0.5 * eps * 29.4 : 0.0)
+                                : 29.4 - (29.4 - r0.z) * ver - r0.z;
+          s.position.push_back({r0.x * lat, r0.y * lat, r0.z + uz});
           s.diameter.push_back(1.0);
           s.bonds.push_back(6);
-          s.family.push_back(z == 0 ? 1 : (z == 9 ? 2 : 0));
+          s.family.push_back(z < 2 ? 1 : (z > 26 ? 2 : 0));
         }
       }
     }

@@ -267,6 +267,7 @@ json failure_json(const AnalysisReport& a, const AnalyzeOptions& o) {
   for (const Criterion& c : a.failure.criteria) {
     crit.push_back({{"mode", c.mode},
                     {"sign", c.name},
+                    {"required", c.required},
                     {"available", c.available},
                     {"met", c.met},
                     {"detail", c.detail}});
@@ -276,28 +277,30 @@ json failure_json(const AnalysisReport& a, const AnalyzeOptions& o) {
   ev["values"] = {{"n_breaks", e.n_breaks},
                   {"past_peak", e.past_peak},
                   {"post_peak_drop", e.has_stress ? e.post_peak_drop : nan},
+                  {"early_drop", e.has_stress ? e.early_drop : nan},
                   {"stress_drops", e.stress_drops},
                   {"recovered_stress_drops", e.recovered_drops},
                   {"end_slope_over_modulus", e.modulus > 0 ? e.end_slope / e.modulus : nan},
                   {"correlation_theta_peak_deg", e.has_correlation ? e.theta_peak_deg : nan},
                   {"correlation_strength", e.has_correlation ? e.correlation_strength : nan},
                   {"median_phi_change", e.has_dilatancy ? e.phi_change : nan},
-                  {"entropy_min", e.has_entropy ? e.entropy_min : nan}};
+                  {"entropy_min", e.has_entropy ? e.entropy_min : nan},
+                  {"drops_with_spike", e.drops_with_spike},
+                  {"drops_with_entropy_dip", e.drops_with_entropy_dip}};
   const FailureRule& r = o.failure;
   ev["rule"] = {
       {"min_breaks", r.min_breaks},
       {"brittle_drop", r.brittle_drop},
-      {"plateau_drop", r.plateau_drop},
       {"plateau_slope_over_modulus", r.plateau_slope},
       {"intermittent_drops", r.intermittent_drops},
       {"drop_step_over_peak", r.drop_step},
       {"diagonal_deg", {r.diagonal_lo_deg, r.diagonal_hi_deg}},
       {"horizontal_deg", {r.horizontal_lo_deg, 90.0}},
       {"min_strength", r.min_strength},
-      {"diffuse_entropy", r.diffuse_entropy},
       {"text",
-       "each mode scores its signs that hold (stress curve, damage correlation, volume or "
-       "spread); the unique best score of 2 or more wins, else undetermined"}};
+       "the first mode whose required signs all hold: compaction_band (a thin damaged layer, "
+       "a displacement jump across it, not dilatant), shear_band (a brittle peak, and dilatancy "
+       "or diagonal damage), ductile (a yield plateau past the peak); else undetermined"}};
   return ev;
 }
 
@@ -394,10 +397,54 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
   }
   j["n_breaks"] = a.n_breaks;
   if (run.sample.known) j["sample"] = sample_json(run.sample);
+  json events = json::array();
+  for (const DropEvent& d : a.drop_events) {
+    events.push_back({{"strain", d.strain},
+                      {"strain_bottom", d.strain_bottom},
+                      {"size_mpa", d.magnitude * run.mpa_per_stress},
+                      {"breaks", d.breaks},
+                      {"break_rate_over_mean", d.rate_ratio},
+                      {"entropy", std::isfinite(d.entropy) ? d.entropy : nan},
+                      {"burst", d.spike},
+                      {"entropy_dip", d.entropy_dip}});
+  }
   j["stress_drops"] = {{"threshold_over_peak", o.failure.drop_step},
                        {"drops", a.drops.drops},
                        {"recovered", a.drops.recovered},
-                       {"strains", a.drops.strain}};
+                       {"strains", a.drops.strain},
+                       {"events", events}};
+  j["early_drop"] = a.has_stress ? a.early_drop : nan;
+  {
+    const AntiCrack& c = a.anticrack;
+    const AntiCrackOptions& r = o.anticrack;
+    j["anticrack"] = {{"evaluated", c.evaluated},
+                      {"found", c.found},
+                      {"thin_layer", c.thin_layer},
+                      {"displacement_jump", c.jump},
+                      {"strain", c.strain},
+                      {"z0_over_h", {c.z0_lo / a.frame.height, c.z0_hi / a.frame.height}},
+                      {"width", c.width},
+                      {"layer_breaks", c.layer_breaks},
+                      {"expected_breaks", c.background},
+                      {"contrast", c.contrast},
+                      {"significance", c.significance},
+                      {"jump", c.jump_d},
+                      {"jump_share_of_shortening", c.jump_share},
+                      {"jump_strain", c.jump_strain},
+                      {"onset_strain", c.onset_strain >= 0 ? c.onset_strain : nan},
+                      {"span_strain", c.span_strain >= 0 ? c.span_strain : nan},
+                      {"sectors_damaged", c.sectors_damaged},
+                      {"detail", c.detail},
+                      {"rule",
+                       {{"layer_width", r.layer_width},
+                        {"max_width", r.max_width},
+                        {"min_contrast", r.min_contrast},
+                        {"min_significance", r.min_significance},
+                        {"min_jump_share", r.min_jump_share},
+                        {"jump_reach", r.jump_reach},
+                        {"sectors", r.sectors},
+                        {"sector_contrast", r.sector_contrast}}}};
+  }
   if (a.has_correlation && a.signature.ok) {
     j["correlation"] = {{"n_pairs", a.correlation.n_pairs},
                         {"delta_range", {a.signature.delta_lo, a.signature.delta_hi}},

@@ -47,6 +47,15 @@ void stress_curve(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a
   a.has_stress = true;
   a.peak = find_peak(a.strain, a.stress);
   a.post_peak_drop = post_peak_drop(a.stress, a.peak);
+  {
+    // The fall within one peak strain after the peak: sudden (brittle) or gradual (yielding).
+    double low = a.peak.stress;
+    for (std::size_t k = a.peak.index; k < a.strain.size(); ++k) {
+      if (a.strain[k] > 2 * a.peak.strain) break;
+      low = std::min(low, a.stress[k]);
+    }
+    a.early_drop = a.peak.stress > 0 ? (a.peak.stress - low) / a.peak.stress : 0.0;
+  }
   a.fit = fit_modulus(a.strain, a.stress, o.modulus);
   if (a.fit.ok) {
     a.modulus_mpa = a.fit.modulus * run.mpa_per_stress;
@@ -136,6 +145,20 @@ void profiles_and_z_map(const RunData& run, const AnalyzeOptions& o,
   }
   a.z_map = coordination_map(snaps[ref], run.breaks, eps, run.cylinder.height, bins);
   a.has_z_map = true;
+  std::vector<ResidualProfile> residual;
+  for (const SnapshotAnalysis& s : a.snapshots) {
+    ResidualProfile r;
+    r.strain = s.profile.strain;
+    for (const ProfileBin& b : s.profile.bins) {
+      r.z0.push_back(0.5 * (b.z0_lo + b.z0_hi));
+      r.residual.push_back(b.mean_uz_residual);
+      r.n.push_back(b.n);
+    }
+    residual.push_back(std::move(r));
+  }
+  const std::vector<LagrangianBreak> lb = lagrangian_breaks(run.breaks, snaps[ref]);
+  a.anticrack = detect_anticrack(lb, residual, a.frame, a.strain_end, o.anticrack);
+  if (!a.anticrack.evaluated) a.skipped.push_back({"anti-crack", a.anticrack.detail});
   if (a.z_map.unknown_ids > 0) {
     a.notes.push_back(
         fmt::format("{} break ends name beads not in the reference snapshot", a.z_map.unknown_ids));
@@ -244,6 +267,7 @@ void failure(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
     e.peak_strain = a.peak.strain;
     e.strain_end = a.strain.back();
     e.post_peak_drop = a.post_peak_drop;
+    e.early_drop = a.early_drop;
     e.modulus = a.fit.ok ? a.fit.modulus : 0.0;
     e.past_peak = run.complete || a.post_peak_drop >= o.failure.brittle_drop ||
                   e.strain_end - e.peak_strain >= 0.5 * e.peak_strain;
@@ -266,6 +290,25 @@ void failure(const RunData& run, const AnalyzeOptions& o, AnalysisReport& a) {
   e.phi_threshold = a.dilatancy.threshold;
   e.has_entropy = a.has_entropy_min;
   e.entropy_min = a.entropy_min;
+  e.has_anticrack = a.anticrack.evaluated;
+  e.thin_layer = a.anticrack.thin_layer;
+  e.displacement_jump = a.anticrack.jump;
+  e.anticrack_detail = a.anticrack.detail;
+  {
+    std::vector<double> strains, lo, hi, value;
+    for (const BreakRecord& b : run.breaks) strains.push_back(b.strain);
+    for (const EntropyWindow& w : a.entropy) {
+      if (w.n_breaks < o.entropy_min_breaks) continue;
+      lo.push_back(w.strain_lo);
+      hi.push_back(w.strain_hi);
+      value.push_back(w.entropy);
+    }
+    a.drop_events = drop_events(a.drops, strains, a.strain_end, o.activity_step, lo, hi, value);
+    for (const DropEvent& d : a.drop_events) {
+      e.drops_with_spike += d.spike;
+      e.drops_with_entropy_dip += d.entropy_dip;
+    }
+  }
   a.failure = classify_failure(e, o.failure);
   std::string missing;
   for (const Criterion& c : a.failure.criteria) {

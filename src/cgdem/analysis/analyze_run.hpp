@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "cgdem/analysis/activity.hpp"
+#include "cgdem/analysis/anticrack.hpp"
 #include "cgdem/analysis/correlation.hpp"
 #include "cgdem/analysis/entropy.hpp"
 #include "cgdem/analysis/failure_mode.hpp"
@@ -43,6 +44,7 @@ struct AnalyzeOptions {
   double signature_delta_lo = 2.0;  ///< the delta range of the angular signature (D)
   double signature_delta_hi = 0.0;  ///< 0: 0.75 min(2R, H)
   FailureRule failure;
+  AntiCrackOptions anticrack;
 };
 
 /// Something that was not computed, and why.
@@ -69,7 +71,9 @@ struct AnalysisReport {
   ModulusFit fit;  ///< scaled stress per unit strain
   double modulus_mpa = 0.0;
   double modulus_stderr_mpa = 0.0;
-  StressDrops drops;        ///< scaled
+  StressDrops drops;                   ///< scaled
+  std::vector<DropEvent> drop_events;  ///< the drops with their bursts of breaks
+  double early_drop = 0.0;  ///< fall within one peak strain after the peak, over the peak
   double strain_end = 0.0;  ///< the last strain of the curve (or of the breaks)
   // Item 2.
   std::vector<ActivityBin> activity;
@@ -83,6 +87,7 @@ struct AnalysisReport {
   DilatancyTrend dilatancy;
   CoordinationMap z_map;
   bool has_z_map = false;
+  AntiCrack anticrack;  ///< item 5: the thin layer, the jump, the strain window
   // Item 6.
   bool has_correlation = false;
   CorrelationMap correlation;

@@ -24,17 +24,26 @@ struct Loading {
   /// Time at which the strain reaches `eps`.
   [[nodiscard]] double time_at_strain(double eps) const noexcept { return eps * height / velocity; }
 
+  /// Whether the ends are walls (platens) that push the beads.
+  [[nodiscard]] bool has_platens() const noexcept { return ends != EndRule::clamped; }
+
   /// Marks every particle whose centre lies within clamp_depth of the bottom
-  /// (z = 0) or top (z = H) face as clamped to that layer (clamped ends only).
+  /// (z = 0) or top (z = H) face as clamped to that layer (clamped ends), or
+  /// as guided (guided ends: it keeps its lateral position and does not turn,
+  /// but moves vertically under its forces, pushed by the platens).
   void assign_families(Particles& p) const {
     for (std::size_t i = 0; i < p.size(); ++i) {
       const double z = p.position0[i].z;
       p.family[i] = Family::free;
-      if (ends != EndRule::clamped) continue;
-      if (z < clamp_depth)
+      if (ends == EndRule::platens) continue;
+      const bool near_bottom = z<clamp_depth, near_top = z> height - clamp_depth;
+      if (ends == EndRule::guided) {
+        if (near_bottom || near_top) p.family[i] = Family::guided;
+      } else if (near_bottom) {
         p.family[i] = Family::bottom;
-      else if (z > height - clamp_depth)
+      } else if (near_top) {
         p.family[i] = Family::top;
+      }
     }
   }
 };

@@ -116,6 +116,7 @@ struct SampleParams {
 enum class EndRule {
   clamped,  ///< layers within clamp_depth of each face move rigidly
   platens,  ///< flat frictionless platens, no clamping
+  guided,   ///< platens, and the beads within clamp_depth of a face move only vertically, unturned
 };
 
 struct LoadingParams {

@@ -47,7 +47,15 @@ std::string_view option_name(ImportOverlap r) {
   return r == ImportOverlap::error ? "error" : "accept";
 }
 std::string_view option_name(EndRule r) {
-  return r == EndRule::clamped ? "clamped" : "platens";
+  switch (r) {
+    case EndRule::clamped:
+      return "clamped";
+    case EndRule::platens:
+      return "platens";
+    case EndRule::guided:
+      return "guided";
+  }
+  return "clamped";
 }
 std::string_view option_name(ParticleOrder r) {
   return r == ParticleOrder::morton ? "morton" : "slabs";
@@ -465,9 +473,11 @@ const std::vector<KeySpec>& schema() {
        Dimension::dimensionless,
        "\"clamped\"",
        "\"clamped\": rigid clamped layers (docs/model.md Decision); \"platens\": flat frictionless "
-       "platens, no clamping.",
+       "platens, no clamping; \"guided\": platens, and the beads within loading.clamp_depth of a "
+       "face keep their lateral position and do not turn, but move vertically under their forces "
+       "(the other reading of the publication's clamps).",
        {},
-       CGDEM_CHOICE(loading.ends, EndRule::clamped, EndRule::platens)},
+       CGDEM_CHOICE(loading.ends, EndRule::clamped, EndRule::platens, EndRule::guided)},
       {"loading.clamp_depth",
        Kind::number,
        Dimension::length,
@@ -835,7 +845,7 @@ constexpr double kMaxBeads = 2e7;
 
 void validate(const Config& c) {
   const Origin o{};
-  if (c.loading.ends == EndRule::clamped && 2.0 * c.loading.clamp_depth >= c.sample.height) {
+  if (c.loading.ends != EndRule::platens && 2.0 * c.loading.clamp_depth >= c.sample.height) {
     fail(o, "loading.clamp_depth",
          fmt::format("the two clamped layers ({} each) must leave free particles in a sample of "
                      "height {}",

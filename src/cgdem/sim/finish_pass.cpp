@@ -55,6 +55,7 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
     }
     const bool free = fam[i] == Family::free;
     const bool bottom = fam[i] == Family::bottom;
+    const bool axial = free || fam[i] == Family::guided;  // integrates its vertical motion
     const double fx = f[8 * i + 0];
     const double fy = f[8 * i + 1];
     const double fz = f[8 * i + 2];
@@ -66,10 +67,10 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
     double wx = w[3 * i + 0];
     double wy = w[3 * i + 1];
     double wz = w[3 * i + 2];
-    if constexpr (kKick) {  // the second half kick, free particles only
+    if constexpr (kKick) {  // the second half kick: free particles (guided: vertical only)
       vx = free ? vx + km * fx : vx;
       vy = free ? vy + km * fy : vy;
-      vz = free ? vz + km * fz : vz;
+      vz = axial ? vz + km * fz : vz;
       wx = free ? wx + ki * tx : wx;
       wy = free ? wy + ki * ty : wy;
       wz = free ? wz + ki * tz : wz;
@@ -81,14 +82,14 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
       const double kvz = vz + km * fz;
       vx = free ? kvx : 0.0;
       vy = free ? kvy : 0.0;
-      vz = free ? kvz : (bottom ? v_load : 0.0);
+      vz = axial ? kvz : (bottom ? v_load : 0.0);
       wx = free ? wx + ki * tx : 0.0;
       wy = free ? wy + ki * ty : 0.0;
       wz = free ? wz + ki * tz : 0.0;
       const double xx = free ? x[3 * i + 0] + dt * vx : x0[3 * i + 0];
       const double xy = free ? x[3 * i + 1] + dt * vy : x0[3 * i + 1];
       const double xz =
-          free ? x[3 * i + 2] + dt * vz : (bottom ? x0[3 * i + 2] + lift : x0[3 * i + 2]);
+          axial ? x[3 * i + 2] + dt * vz : (bottom ? x0[3 * i + 2] + lift : x0[3 * i + 2]);
       put3(x, i, xx, xy, xz);
       put3(u, i, wx * hd, wy * hd, wz * hd);
       // The forces of the next step start from zero.

@@ -63,7 +63,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   bonds_ = BondRecord(std::move(sample.bonds), griffith_, p_.size());
   intact_ = 0;
   for (const Bond& b : bonds_.read(list_)) intact_ += b.intact ? 1 : 0;
-  if (loading_.ends == EndRule::platens) platens_ = Platens(loading_, p_.size());
+  if (loading_.has_platens()) platens_ = Platens(loading_, p_.size());
   thread_events_.resize(static_cast<std::size_t>(omp_get_max_threads()));
   spin_.resize(p_.size());
   update_spin();
@@ -324,7 +324,7 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
                       p_.family.data()};
   // The platens act on the force before the kicks (a pass of their own:
   // they read only the particle's own position and velocity).
-  if (torques && loading_.ends == EndRule::platens) {
+  if (torques && loading_.has_platens()) {
     const double time = static_cast<double>(step) * dt_;
     PairSums* sums = sums_.data();
     for (std::size_t i = lo; i < hi; ++i) {
@@ -336,7 +336,8 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
       s[2] = f.z;
     }
   }
-  const FinishFunction fn = finish_function(torques, kick, next);
+  // Guided beads take the portable pass (the AVX-512 one knows free and clamped beads only).
+  const FinishFunction fn = finish_function(torques, kick, next, loading_.ends != EndRule::guided);
   return fn(arrays, lo, hi, h, dt_, lift, v_load);
 }
 
@@ -494,7 +495,7 @@ void Simulation::merge_breaks(std::size_t nthreads) {
 }
 
 double Simulation::stress() const {
-  if (loading_.ends == EndRule::platens) return platens_.stress(cylinder_.radius);
+  if (loading_.has_platens()) return platens_.stress(cylinder_.radius);
   double force = 0.0;
   for (std::uint32_t i : top_) force += p_.force[i].z;
   return force / (std::numbers::pi * cylinder_.radius * cylinder_.radius);
@@ -522,7 +523,7 @@ Observables Simulation::observe() const {
   o.mean_z = p_.size() ? 2.0 * static_cast<double>(intact_) / static_cast<double>(p_.size()) : 0.0;
   o.contacts = contacts_;
   for (std::size_t i = 0; i < p_.size(); ++i) {
-    if (p_.family[i] != Family::free) continue;
+    if (p_.family[i] == Family::bottom || p_.family[i] == Family::top) continue;
     o.kinetic_energy +=
         0.5 * p_.mass[i] * norm2(p_.velocity[i]) + 0.5 * p_.inertia[i] * norm2(p_.omega[i]);
   }
@@ -537,7 +538,7 @@ Observables Simulation::observe() const {
       o.elastic_energy += law_.bond.energy(gap, list_.rest_gap[k], s_b);
     }
   }
-  if (loading_.ends == EndRule::platens) {
+  if (loading_.has_platens()) {
     o.elastic_energy =
         platens_.add_energy(o.elastic_energy, law_.contact, p_.position, p_.diameter, time_);
   }

@@ -15,6 +15,7 @@ enum class Family : std::uint8_t {
   free = 0,
   bottom = 1,  ///< clamped to the bottom layer (moves with the loading)
   top = 2,     ///< clamped to the top layer (fixed)
+  guided = 3,  ///< near a face with guided ends: moves only vertically, under its forces
 };
 
 /// Spheres of docs/model.md section 2. Scaled units: D = 1, m = 1.
