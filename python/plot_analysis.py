@@ -285,6 +285,20 @@ def plot_profiles(prof_by_snap, column, xlabel, ax=None):
     return ax
 
 
+def mark_layer(anticrack, axes):
+    """Shade the layer the anti-crack detector chose: red if it is an anti-crack
+    (thin layer and displacement jump), grey if it is only the most damaged layer."""
+    if not anticrack or not anticrack.get("evaluated"):
+        return
+    lo, hi = anticrack["z0_over_h"]
+    found = anticrack.get("found")
+    label = "anti-crack" if found else "most damaged layer (no anti-crack)"
+    for ax in np.ravel(axes):
+        ax.axhspan(lo, hi, color="tab:red" if found else "0.5", alpha=0.2, lw=0, label=None)
+    np.ravel(axes)[0].text(0.02, hi, label, transform=np.ravel(axes)[0].get_yaxis_transform(),
+                           fontsize=7, va="bottom", color="tab:red" if found else "0.3")
+
+
 def correlation_grids(corr):
     """(delta edges, theta edges, count, density, normalised) as 2-D arrays [theta, delta]."""
     d_edges = np.unique(np.concatenate([corr["delta_lo"], corr["delta_hi"]]))
@@ -451,6 +465,7 @@ def main(adir):
         axes[1, 0].set_title("$\\Delta Z$ profiles at the snapshots", fontsize=10)
         plot_profiles(prof, "mean_uz_residual", "$u_z - u_z^{\\mathrm{uniform}}$ ($D$)", axes[1, 1])
         axes[1, 1].set_title("displacement profiles at the snapshots", fontsize=10)
+        mark_layer(summary.get("anticrack"), axes)
         fig.tight_layout()
         save(fig, out, "profiles", written)
     else:
