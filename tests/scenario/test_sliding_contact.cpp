@@ -216,5 +216,51 @@ TEST(SlidingContact, HeadOnCollisionConservesAngularMomentumExactly) {
   EXPECT_TRUE(near(r.torque_impulse, 0.0, 0.0, 1e-15));
 }
 
+// material.spin_signs = "printed" (docs/model.md section 3): the publication's
+// signs flip the spin term of the contact velocity and the torque together.
+// For one isolated pair that is a mirror image in the spins: u' = -(D/2) w'
+// and w' = -w give the same contact velocity, so the centres move exactly as
+// with the physical signs, bit for bit, while every spin and torque is exactly
+// negated (the beads turn so as to increase the slip). Only a bead with
+// several contacts can tell the two apart.
+TEST(SlidingContact, PrintedSpinSignsMirrorThePairsSpins) {
+  const OneThread one;
+  struct Track {
+    std::vector<Vec3> x, w, t;
+  };
+  const auto passage = [](SpinSigns signs) {
+    Config cfg = default_config();
+    cfg.loading.clamp_depth = 0.0;
+    cfg.material.spin_signs = signs;
+    const Vec3 n = unit({0.3, -0.2, 1.0});
+    const Vec3 t = unit(cross(n, {1.0, 0.0, 0.0}));
+    Sample s;
+    s.cylinder = {10.0, 20.0};
+    s.particles.add(0, (0.5 * (1.03 + 1.0) + 0.01) * n, 1.03);
+    s.particles.add(1, {0.0, 0.0, 0.0}, 1.0);
+    Simulation sim(s, cfg);
+    auto& p = sim.particles();
+    const std::size_t A = index_of(p, 0);
+    p.velocity[A] = -0.02 * n + 0.02 * t;
+    Track tr;
+    for (int k = 0; k < 3000; ++k) {
+      sim.step();
+      tr.x.push_back(p.position[A]);
+      tr.w.push_back(p.omega[A]);
+      tr.t.push_back(p.torque[A]);
+    }
+    return tr;
+  };
+  const Track physical = passage(SpinSigns::physical), printed = passage(SpinSigns::printed);
+  double spun = 0.0;
+  for (std::size_t k = 0; k < physical.x.size(); ++k) {
+    ASSERT_EQ(printed.x[k], physical.x[k]) << "step " << k;
+    ASSERT_EQ(printed.w[k], -physical.w[k]) << "step " << k;
+    ASSERT_EQ(printed.t[k], -physical.t[k]) << "step " << k;
+    spun = std::max(spun, norm(physical.w[k]));
+  }
+  EXPECT_GT(spun, 1e-4);  // the passage did make the beads turn (a sliding contact)
+}
+
 }  // namespace
 }  // namespace cgdem

@@ -14,6 +14,12 @@
 
 namespace cgdem {
 
+/// The signs of the spin terms (docs/model.md section 3, Decision `material.spin_signs`).
+enum class SpinSigns {
+  physical,  ///< v_ij = ... + n x ((D_i/2) w_i + (D_j/2) w_j), torque (D/2) (-n) x F_t
+  printed,   ///< both with the opposite sign, as the publication prints them
+};
+
 /// docs/model.md section 1 (scaled: D = 1, m = 1, k_n^glass(default) = 1).
 struct MaterialParams {
   double stiffness_ratio = 10.0;                         ///< k_n^glass / k_n^bond (config key)
@@ -25,8 +31,9 @@ struct MaterialParams {
   double bond_diameter = 0.37531110004977603;                ///< d
   double friction = 0.5;                                     ///< mu
   double surface_energy = 0.00012152777777777777;            ///< G (interfacial peeling energy)
-  double damping = 0.5;          ///< zeta (docs/model.md section 6, Decision)
-  double polydispersity = 0.01;  ///< std of D_i / mean
+  double damping = 0.5;                        ///< zeta (docs/model.md section 6, Decision)
+  double polydispersity = 0.01;                ///< std of D_i / mean
+  SpinSigns spin_signs = SpinSigns::physical;  ///< docs/model.md section 3, Decision
 };
 
 /// How E_p, the bond material's Young's modulus, is chosen (docs/model.md section 4).

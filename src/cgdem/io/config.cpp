@@ -57,6 +57,15 @@ std::string_view option_name(EndRule r) {
   }
   return "clamped";
 }
+std::string_view option_name(SpinSigns r) {
+  switch (r) {
+    case SpinSigns::physical:
+      return "physical";
+    case SpinSigns::printed:
+      return "printed";
+  }
+  return "physical";
+}
 std::string_view option_name(ParticleOrder r) {
   return r == ParticleOrder::morton ? "morton" : "slabs";
 }
@@ -244,6 +253,17 @@ const std::vector<KeySpec>& schema() {
        {0, kInf, false, "must be non-negative"},
        {},
        CGDEM_NUMBER(material.damping)},
+      {"material.spin_signs",
+       Kind::choice,
+       Dimension::dimensionless,
+       "\"physical\"",
+       "The signs of the spin terms (docs/model.md section 3, Decision): \"physical\" (the "
+       "contact point's velocity v_i - v_j + n x ((D_i/2) w_i + (D_j/2) w_j) and the torque "
+       "(D/2)(-n) x F_t, which conserve angular momentum) or \"printed\" (both with the "
+       "opposite sign, as the publication prints them: energy-consistent too, but the torques "
+       "turn the beads so as to increase the slip and angular momentum is not conserved).",
+       {},
+       CGDEM_CHOICE(material.spin_signs, SpinSigns::physical, SpinSigns::printed)},
       {"material.polydispersity",
        Kind::number,
        Dimension::dimensionless,

@@ -51,6 +51,7 @@ void validate(const Config& config);
 [[nodiscard]] std::string_view option_name(ImportCylinder r);
 [[nodiscard]] std::string_view option_name(ImportOverlap r);
 [[nodiscard]] std::string_view option_name(EndRule r);
+[[nodiscard]] std::string_view option_name(SpinSigns r);
 [[nodiscard]] std::string_view option_name(ParticleOrder r);
 
 }  // namespace cgdem

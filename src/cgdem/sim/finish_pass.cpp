@@ -44,7 +44,7 @@ double finish_range(const FinishArrays& a, std::size_t lo, std::size_t hi, doubl
   double moved2 = 0.0;
 #pragma omp simd reduction(max : moved2)
   for (std::size_t i = lo; i < hi; ++i) {
-    const double hd = 0.5 * d[i];
+    const double hd = a.half * d[i];
     double tx = t[8 * i + 0];
     double ty = t[8 * i + 1];
     double tz = t[8 * i + 2];

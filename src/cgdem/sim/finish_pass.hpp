@@ -17,6 +17,7 @@ struct FinishArrays {
   double *x, *v, *w, *s, *u;  // s: the PairSums of each particle, 8 doubles apart
   const double *x0, *ref, *m, *I, *d;
   const Family* fam;
+  double half = 0.5;  ///< the lever arm over the diameter: 0.5, or -0.5 for printed spin signs
 };
 
 /// The pass over particles [lo, hi): with `torques`, the torque from the

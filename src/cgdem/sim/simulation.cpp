@@ -35,6 +35,9 @@ Simulation::Simulation(Sample sample, const Config& c)
   law_.bond = BondLaw{m.bond_normal_stiffness, m.bond_tangential_stiffness, m.damping};
   law_.dt = dt_;
   law_.bond_shear_in_contact = c.bond.shear_in_contact;
+  // The printed signs flip both spin terms: u = -(D/2) w in the contact velocity
+  // and -(D/2) times the lever in the torque, one sign on the lever arm.
+  half_ = m.spin_signs == SpinSigns::printed ? -0.5 : 0.5;
   list_options_.skin = c.run.skin;
   list_options_.skip_clamped_pairs = c.loading.ends == EndRule::clamped;
   {
@@ -96,7 +99,7 @@ void Simulation::store_sums() {
 }
 
 void Simulation::update_spin() {
-  for (std::size_t i = 0; i < p_.size(); ++i) spin_[i] = (0.5 * p_.diameter[i]) * p_.omega[i];
+  for (std::size_t i = 0; i < p_.size(); ++i) spin_[i] = (half_ * p_.diameter[i]) * p_.omega[i];
 }
 
 void Simulation::step() {
@@ -321,7 +324,8 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
                       p_.mass.data(),
                       p_.inertia.data(),
                       p_.diameter.data(),
-                      p_.family.data()};
+                      p_.family.data(),
+                      half_};
   // The platens act on the force before the kicks (a pass of their own:
   // they read only the particle's own position and velocity).
   if (torques && loading_.has_platens()) {
@@ -336,8 +340,10 @@ double Simulation::finish_particles(std::size_t lo, std::size_t hi, unsigned wha
       s[2] = f.z;
     }
   }
-  // Guided beads take the portable pass (the AVX-512 one knows free and clamped beads only).
-  const FinishFunction fn = finish_function(torques, kick, next, loading_.ends != EndRule::guided);
+  // Guided beads and printed spin signs take the portable pass (the AVX-512 one
+  // knows free and clamped beads and the lever D/2 only).
+  const FinishFunction fn =
+      finish_function(torques, kick, next, loading_.ends != EndRule::guided && half_ == 0.5);
   return fn(arrays, lo, hi, h, dt_, lift, v_load);
 }
 

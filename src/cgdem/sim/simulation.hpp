@@ -249,6 +249,7 @@ class Simulation {
   std::vector<std::uint32_t> top_;  // indices of the top layer
   Platens platens_;                 // loading.ends = "platens" only
   double dt_ = 0.0;
+  double half_ = 0.5;  ///< lever arm over diameter (-0.5: printed spin signs, docs/model.md 3)
   double time_ = 0.0;
   std::uint64_t step_ = 0;
   std::size_t intact_ = 0;
