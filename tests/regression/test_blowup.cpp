@@ -76,7 +76,7 @@ TEST(Blowup, AFreedBeadDriftingAwayIsNotAFailure) {
   const Config c = test::small_config();
   Simulation sim(prepare_sample(c), c);
   const std::size_t i = outermost_free_bead(sim.particles());
-  for (Bond& b : sim.bonds()) {
+  for (Bond& b : sim.edit_bonds()) {
     if (b.i == i || b.j == i) b.intact = false;
   }
   const Vec3 r0 = sim.particles().position[i];
@@ -100,7 +100,7 @@ TEST(Blowup, ABeadFarAwayDoesNotBreakThePairList) {
   const Config c = test::small_config();
   Simulation sim(prepare_sample(c), c);
   const std::size_t i = outermost_free_bead(sim.particles());
-  for (Bond& b : sim.bonds()) {
+  for (Bond& b : sim.edit_bonds()) {
     if (b.i == i || b.j == i) b.intact = false;
   }
   sim.particles().position[i].x = 1e10;

@@ -260,7 +260,7 @@ class RunDriver {
     double vol = 0.0;
     for (double dd : p.diameter) vol += std::numbers::pi / 6.0 * dd * dd * dd;
     s_.packing_fraction = vol / sim_.cylinder().volume();
-    s_.n_bonds = std::as_const(sim_).bonds().size();  // const: no edit, no rebuild
+    s_.n_bonds = sim_.bonds().size();
     s_.mean_bonds_per_particle = n_ > 0 ? 2.0 * static_cast<double>(s_.n_bonds) / n_ : 0.0;
     s_.threads = omp_get_max_threads();
     s_.dt = sim_.dt();
@@ -559,9 +559,8 @@ RunSummary resume_compression(const RunOptions& opt) {
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
   const Sample sample = read_sample(opt.dir / "sample", c.material, c.bond);
   Simulation sim(sample, c);
-  const Checkpoint cp =
-      read_checkpoint(opt.dir / "checkpoint.bin",
-                      {sim.particles().size(), std::as_const(sim).bonds().size(), sim.dt()});
+  const Checkpoint cp = read_checkpoint(opt.dir / "checkpoint.bin",
+                                        {sim.particles().size(), sim.bonds().size(), sim.dt()});
   sim.restore(cp.state);
   const DriverState& d = cp.driver;
   check_driver_state(d, sim, c, opt.dir / "checkpoint.bin");

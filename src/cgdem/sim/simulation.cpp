@@ -628,7 +628,7 @@ void Simulation::restore(const DynamicState& s) {
   p_.omega = s.omega;
   p_.force = s.force;
   p_.torque = s.torque;
-  Bonds& bonds = this->bonds();
+  Bonds& bonds = edit_bonds();
   for (std::size_t k = 0; k < bonds.size(); ++k) {
     bonds[k].s_b = s.bond_s_b[k];
     bonds[k].intact = s.bond_intact[k] != 0;

@@ -82,8 +82,9 @@ class Simulation {
   /// The bonds with their current state (s_b, intact). While running, that
   /// state lives in the pair list; these write it back first.
   [[nodiscard]] const Bonds& bonds() const noexcept { return bonds_.read(list_); }
-  /// For restoring a checkpoint: edits take effect at restore() or the next step().
-  [[nodiscard]] Bonds& bonds() noexcept { return bonds_.edit(list_); }
+  /// To change the bonds (a checkpoint, a test): the edits take effect at restore()
+  /// or the next step(), which rebuilds the pair list. Reading goes through bonds().
+  [[nodiscard]] Bonds& edit_bonds() noexcept { return bonds_.edit(list_); }
   [[nodiscard]] const PairList& pairs() const noexcept { return list_; }
   [[nodiscard]] const Cylinder& cylinder() const noexcept { return cylinder_; }
   /// How many times the pair list has been built.
