@@ -94,10 +94,11 @@ void add_bench_command(CLI::App& app, int& status) {
   auto* cmd = app.add_subcommand(
       "bench", "Particle-steps per second of the compression test (default sample, phi = 0.58)");
   add_config_options(cmd, opts->config);
-  cmd->add_option("--threads", opts->threads, "Threads (0: all cores)");
-  cmd->add_option("--steps", opts->steps, "Timed steps per repeat")->check(CLI::PositiveNumber);
-  cmd->add_option("--warmup", opts->warmup, "Untimed steps first");
-  cmd->add_option("--repeat", opts->repeat, "Timed repeats (the median is reported)");
+  cmd->add_option("--threads", opts->threads, "Threads (0: all cores)")->check(thread_count());
+  cmd->add_option("--steps", opts->steps, "Timed steps per repeat")->check(in_range(1, 1e9, true));
+  cmd->add_option("--warmup", opts->warmup, "Untimed steps first")->check(in_range(0, 1e9, true));
+  cmd->add_option("--repeat", opts->repeat, "Timed repeats (the median is reported)")
+      ->check(in_range(1, 1000, true));
   cmd->add_option("--sample", opts->sample, "Use this sample directory instead of packing one");
   cmd->add_flag("--phases", opts->phases,
                 "Also time each thread's phases of a step (reads the clock; changes no result)");

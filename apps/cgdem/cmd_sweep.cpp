@@ -117,10 +117,10 @@ void add_options(CLI::App* cmd, SweepCli& o) {
                   "Show the state of the sweep in DIR (done, running, waiting) and exit");
   cmd->add_option("--jobs", o.jobs,
                   "Cases at a time on this machine without MPI (default: the cores / --threads)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   cmd->add_option("--threads", o.threads,
                   "OpenMP threads per case (default: the cores / cases at a time)")
-      ->check(CLI::NonNegativeNumber);
+      ->check(thread_count());
   cmd->add_flag("--no-report", o.no_report, "Do not write DIR/report at the end");
   cmd->add_flag("--no-figures", o.no_figures, "Report without figures");
   cmd->add_option("--python", o.python, "Python interpreter for the report's figures")
@@ -132,6 +132,11 @@ void add_options(CLI::App* cmd, SweepCli& o) {
 study::SweepCounts run_local(const SweepCli& o, const study::Study& st, const fs::path& out,
                              study::CaseRunOptions& ro) {
   ro.log = [](const std::string& line) { log_line("", line); };
+  if (static_cast<long long>(o.jobs) * o.threads > max_threads()) {
+    throw InputError(fmt::format(
+        "--jobs {} x --threads {}: {} threads at once is more than the {} this machine allows",
+        o.jobs, o.threads, static_cast<long long>(o.jobs) * o.threads, max_threads()));
+  }
   lock_directory(out);
   const std::vector<std::size_t> pending = study::prepare_sweep(st, out);
   const int cores = static_cast<int>(std::max(1u, std::thread::hardware_concurrency()));

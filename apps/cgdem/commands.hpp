@@ -4,12 +4,19 @@
 /// and returns the exit status through `status`.
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <CLI/CLI.hpp>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <memory>
 #include <string>
 #include <string_view>
 #include <vector>
+
+#include "cgdem/core/threads.hpp"
 
 namespace cgdem::cli {
 
@@ -32,6 +39,79 @@ inline void add_config_options(CLI::App* cmd, ConfigOptions& opts) {
   cmd->add_option("config", opts.file, "Configuration file (TOML); defaults when omitted");
   cmd->add_option("--set", opts.sets, "Override a key: --set section.key=value (repeatable)");
 }
+
+/// A number option's range, checked on its text before conversion: NaN,
+/// infinities and values outside [lo, hi] (or not whole, with `whole`) are
+/// refused; CLI11 names the option and cgdem exits 2.
+inline CLI::Validator in_range(double lo, double hi, bool whole = false) {
+  return {[=](std::string& text) -> std::string {
+            char* end = nullptr;
+            const double v = std::strtod(text.c_str(), &end);
+            if (end == text.c_str() || *end != '\0' || !std::isfinite(v)) {
+              return "must be a finite number, got '" + text + "'";
+            }
+            if (whole && v != std::floor(v)) return "must be a whole number, got " + text;
+            if (v < lo || v > hi)
+              return fmt::format("must lie in [{:g}, {:g}], got {}", lo, hi, text);
+            return {};
+          },
+          fmt::format("in [{:g}, {:g}]", lo, hi)};
+}
+
+/// A thread count: 0 (all cores) up to max_threads() of this machine.
+inline CLI::Validator thread_count() {
+  return {[](std::string& text) -> std::string {
+            char* end = nullptr;
+            const long long n = std::strtoll(text.c_str(), &end, 10);
+            if (end == text.c_str() || *end != '\0')
+              return "must be a whole number, got '" + text + "'";
+            return threads_problem(n);
+          },
+          fmt::format("0 to {}", max_threads())};
+}
+
+/// A progress line on stderr: redrawn in place on a terminal; in a log (stdout
+/// or stderr not a terminal) a plain line at most every kLogInterval and a
+/// final one, so that a batch job's log holds lines, not one 100 kB line.
+class ProgressLine {
+ public:
+  static constexpr std::chrono::seconds kLogInterval{15};
+  explicit ProgressLine(bool quiet)
+      : quiet_(quiet), redraw_(::isatty(STDERR_FILENO) == 1 && ::isatty(STDOUT_FILENO) == 1) {}
+
+  void show(const std::string& text) {
+    if (quiet_) return;
+    if (redraw_) {
+      fmt::print(stderr, "\r{}   ", text);
+      drawn_ = true;
+      return;
+    }
+    const auto now = std::chrono::steady_clock::now();
+    pending_ = text;
+    if (!printed_ || now - last_ >= kLogInterval) {
+      fmt::print(stderr, "{}\n", text);
+      printed_ = true;
+      last_ = now;
+      pending_.clear();
+    }
+  }
+  /// Ends the line (a terminal) or prints the last state not yet printed (a log).
+  void finish() {
+    if (quiet_) return;
+    if (redraw_ && drawn_) fmt::print(stderr, "\n");
+    if (!redraw_ && !pending_.empty()) fmt::print(stderr, "{}\n", pending_);
+    drawn_ = false;
+    pending_.clear();
+  }
+
+ private:
+  bool quiet_;
+  bool redraw_;
+  bool drawn_ = false;
+  bool printed_ = false;
+  std::string pending_;
+  std::chrono::steady_clock::time_point last_{};
+};
 
 /// A sample's contact structure as `pack` and `analyze` print it (what sets
 /// the modulus); `protocol` empty for none, `seeding` empty or "imported" for none.

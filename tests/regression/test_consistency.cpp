@@ -53,7 +53,7 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
                       const std::string& ends = "clamped", const std::string& order = "morton",
                       bool timed = false,
                       const std::function<void(const Simulation&)>& inspect = {},
-                      const std::vector<std::string>& sets = {}) {
+                      const std::vector<std::string>& sets = {}, bool team_of_one = false) {
   omp_set_num_threads(threads);
   // Fast loading: bonds break early; the "grow" packing starts with pairs in
   // contact, so that contacts, slip and breaks are all exercised from the start.
@@ -66,13 +66,30 @@ EngineState run_steps(int threads, const std::vector<double>& shares, int steps,
   if (!shares.empty()) sim.set_thread_shares(shares);
   if (timed) sim.time_phases(true);
   std::vector<BreakEvent> breaks;
-  for (int k = 0; k < steps; k += chunk) {
-    if (chunk == 1) {
-      sim.step();
-    } else {
-      sim.advance(static_cast<std::uint64_t>(std::min(chunk, steps - k)));
+  const auto go = [&] {
+    for (int k = 0; k < steps; k += chunk) {
+      if (chunk == 1) {
+        sim.step();
+      } else {
+        sim.advance(static_cast<std::uint64_t>(std::min(chunk, steps - k)));
+      }
+      for (const auto& e : sim.take_breaks()) breaks.push_back(e);
     }
-    for (const auto& e : sim.take_breaks()) breaks.push_back(e);
+  };
+  if (team_of_one) {
+    // Nested in an active region with one active level allowed: the step's
+    // regions get a team of one thread, fewer than its split (as under
+    // OMP_THREAD_LIMIT or OMP_DYNAMIC).
+    const int levels = omp_get_max_active_levels();
+    omp_set_max_active_levels(1);
+#pragma omp parallel num_threads(2)
+    {
+#pragma omp master
+      go();
+    }
+    omp_set_max_active_levels(levels);
+  } else {
+    go();
   }
   if (inspect) inspect(sim);
   omp_set_num_threads(2);
@@ -121,6 +138,19 @@ TEST(Consistency, AnySplitOfTheWorkGivesTheSameBits) {
   for (const auto& [threads, shares] : cases) {
     SCOPED_TRACE(::testing::Message() << threads << " threads, " << shares.size() << " shares");
     expect_same_state(one, run_steps(threads, shares, kSteps, 1000));
+  }
+}
+
+TEST(Consistency, ASmallerTeamThanTheSplitGivesTheSameBits) {
+  // A team smaller than the split ran only the first thread's part: the other
+  // particles never moved and the stress read zero.
+  constexpr int kSteps = 3000;
+  const EngineState one = run_steps(1, {}, kSteps);
+  ASSERT_FALSE(one.breaks.empty());
+  for (const int threads : {2, 3}) {
+    SCOPED_TRACE(::testing::Message() << threads << " threads in the split, a team of one");
+    expect_same_state(
+        one, run_steps(threads, {}, kSteps, 500, "clamped", "morton", false, {}, {}, true));
   }
 }
 

@@ -14,6 +14,7 @@
 #include <utility>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/core/threads.hpp"
 
 namespace cgdem {
 
@@ -864,6 +865,9 @@ void validate(const Config& c) {
     fail(o, "sample.from_origin", "must hold three numbers: x, y, z");
   }
   if (c.sample.height < 2.0) fail(o, "sample.height", "must be at least two bead diameters");
+  if (const std::string why = threads_problem(c.run.threads); !why.empty()) {
+    fail(o, "run.threads", why);
+  }
   if (!c.output.snapshots.empty()) {
     for (std::size_t i = 1; i < c.output.snapshots.size(); ++i) {
       if (c.output.snapshots[i] <= c.output.snapshots[i - 1]) {

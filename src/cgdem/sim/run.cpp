@@ -262,7 +262,7 @@ class RunDriver {
     s_.packing_fraction = vol / sim_.cylinder().volume();
     s_.n_bonds = std::as_const(sim_).bonds().size();  // const: no edit, no rebuild
     s_.mean_bonds_per_particle = n_ > 0 ? 2.0 * static_cast<double>(s_.n_bonds) / n_ : 0.0;
-    s_.threads = omp_get_max_threads();
+    s_.threads = sim_.threads();
     s_.dt = sim_.dt();
   }
 

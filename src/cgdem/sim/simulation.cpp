@@ -30,6 +30,7 @@ Simulation::Simulation(Sample sample, const Config& c)
   double min_mass = 1e300;
   for (double mass : p_.mass) min_mass = std::min(min_mass, mass);
   if (p_.size() > 0) check_timestep(dt_, c, min_mass);
+  check_step_count(dt_, c, cylinder_.height);
   law_.contact =
       ContactLaw{m.glass_normal_stiffness, m.glass_tangential_stiffness, m.friction, m.damping};
   law_.bond = BondLaw{m.bond_normal_stiffness, m.bond_tangential_stiffness, m.damping};
@@ -64,7 +65,8 @@ Simulation::Simulation(Sample sample, const Config& c)
   intact_ = 0;
   for (const Bond& b : bonds_.read(list_)) intact_ += b.intact ? 1 : 0;
   if (loading_.has_platens()) platens_ = Platens(loading_, p_.size());
-  thread_events_.resize(static_cast<std::size_t>(omp_get_max_threads()));
+  threads_ = c.run.threads;
+  thread_events_.resize(static_cast<std::size_t>(threads()));
   spin_.resize(p_.size());
   update_spin();
   load_sums();
@@ -103,9 +105,15 @@ void Simulation::step() {
   advance(1);
 }
 
+int Simulation::threads() const {
+  // OMP_THREAD_LIMIT caps every team whatever is asked: split for what can run.
+  const int asked = threads_ > 0 ? threads_ : omp_get_max_threads();
+  return std::max(1, std::min(asked, omp_get_thread_limit()));
+}
+
 void Simulation::time_phases(bool on) {
   clock_.on = on;
-  clock_.threads.assign(static_cast<std::size_t>(omp_get_max_threads()), PhaseTimes{});
+  clock_.threads.assign(static_cast<std::size_t>(threads()), PhaseTimes{});
   clock_.steps = 0;
   clock_.seconds = 0.0;
 }
@@ -128,7 +136,7 @@ void Simulation::advance(std::uint64_t n) {
     rebuild_pairs();
     moved2 = 0.0;
   }
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = threads();
   const auto nt = static_cast<std::size_t>(nthreads);
   ensure_partition(nthreads);
   const int at_once = steps_at_once(n, nthreads);
@@ -193,31 +201,42 @@ void Simulation::advance_threads(std::uint64_t n, int nthreads, double rebuild_f
   const bool balance = multi && split_.balancing();
 #pragma omp parallel num_threads(nthreads)
   {
-    const auto tid = static_cast<std::size_t>(omp_get_thread_num());
+    // The runtime may give a smaller team than asked (OMP_DYNAMIC, nesting):
+    // each thread then takes the slots first, first + team, ... of the split
+    // in turn, so that every slot runs and the bits are those of any team.
+    const auto team = static_cast<std::size_t>(omp_get_num_threads());
+    const auto first = static_cast<std::size_t>(omp_get_thread_num());
     Vec3* x = multi ? split_.x() : p_.position.data();
     Vec3* v = multi ? split_.v() : p_.velocity.data();
     Vec3* u = multi ? split_.u() : spin_.data();
     int steps_since_balance = split_.busy_steps();  // the same count on every thread
-    double busy = split_.busy()[tid];               // seconds busy since the last rebalance
+    std::vector<double> busy(nt, 0.0);              // seconds busy since the last rebalance
+    std::vector<double> done_at(nt, 0.0);
+    for (std::size_t tid = first; tid < nt; tid += team) busy[tid] = split_.busy()[tid];
     for (std::uint64_t s = 0; s < n; ++s) {
       const std::uint64_t step = step0 + s + 1;
       const double time = static_cast<double>(step) * dt_;
-      ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
-      const double from = omp_get_wtime();
-      PhaseTimes* pt = timed ? &clock_.threads[tid] : nullptr;
-      mine.touching = thread_forces(tid, x, v, u, step, time, pt);
-      mine.breaks = thread_events_[tid].size();
-      const double forces_done = omp_get_wtime();
-      const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
-      mine.moved2 = thread_finish(tid, what, x, v, u, step);
-      if (multi) split_.write_halo(tid, step + 1, x, v, u);
-      const double done = omp_get_wtime();
-      busy += done - from;
-      mine.busy = busy;
+      for (std::size_t tid = first; tid < nt; tid += team) {
+        ThreadStep& mine = thread_step_[(s & 1) * nt + tid];
+        const double from = omp_get_wtime();
+        PhaseTimes* pt = timed ? &clock_.threads[tid] : nullptr;
+        mine.touching = thread_forces(tid, x, v, u, step, time, pt);
+        mine.breaks = thread_events_[tid].size();
+        const double forces_done = omp_get_wtime();
+        const unsigned what = kTorques | kSecondKick | (s + 1 < n ? kNextStep : 0);
+        mine.moved2 = thread_finish(tid, what, x, v, u, step);
+        if (multi) split_.write_halo(tid, step + 1, x, v, u);
+        const double done = omp_get_wtime();
+        busy[tid] += done - from;
+        mine.busy = busy[tid];
+        done_at[tid] = done;
+        if (pt != nullptr) pt->finish += done - forces_done;
+      }
 #pragma omp barrier
-      if (pt != nullptr) {
-        pt->finish += done - forces_done;
-        pt->wait += omp_get_wtime() - done;
+      if (timed) {
+        const double now = omp_get_wtime();
+        for (std::size_t tid = first; tid < nt; tid += team)
+          clock_.threads[tid].wait += now - done_at[tid];
       }
       // Every thread reads the same values here (this step's slots are
       // written again only two steps on, after the next barrier), so all
@@ -236,7 +255,7 @@ void Simulation::advance_threads(std::uint64_t n, int nthreads, double rebuild_f
         between_steps(s, nthreads, breaks > 0, rebalance_now, rebuild, steps_since_balance);
         // (a barrier)
         steps_since_balance = split_.busy_steps();
-        busy = split_.busy()[tid];
+        for (std::size_t tid = first; tid < nt; tid += team) busy[tid] = split_.busy()[tid];
         if (multi) {  // (the arrays may have moved)
           x = split_.x();
           v = split_.v();
@@ -244,7 +263,7 @@ void Simulation::advance_threads(std::uint64_t n, int nthreads, double rebuild_f
         }
       }
     }
-    split_.busy()[tid] = busy;  // (each thread its own)
+    for (std::size_t tid = first; tid < nt; tid += team) split_.busy()[tid] = busy[tid];
 #pragma omp master
     split_.busy_steps() = steps_since_balance;
   }
@@ -270,14 +289,16 @@ void Simulation::between_steps(std::uint64_t s, int nthreads, bool merge, bool r
 
 double Simulation::finish_step(unsigned what) {
   // The finishing pass alone (in place), outside advance's steps.
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = threads();
   ensure_partition(nthreads);
   Vec3* x = p_.position.data();
   Vec3* v = p_.velocity.data();
   Vec3* u = spin_.data();
   double moved2 = 0.0;
+  // (A smaller team than asked takes the slots in turn, as in advance_threads.)
 #pragma omp parallel num_threads(nthreads) reduction(max : moved2)
-  moved2 = thread_finish(static_cast<std::size_t>(omp_get_thread_num()), what, x, v, u, step_);
+  for (int t = omp_get_thread_num(); t < nthreads; t += omp_get_num_threads())
+    moved2 = std::max(moved2, thread_finish(static_cast<std::size_t>(t), what, x, v, u, step_));
   if ((what & kNextStep) == 0) store_sums();  // the step's forces and torques, for observers
   return moved2;
 }
@@ -351,7 +372,7 @@ void Simulation::set_thread_shares(std::vector<double> shares) {
 
 void Simulation::compute_forces() {
   // The pair forces alone, outside advance's steps (the forces at rest).
-  const int nthreads = omp_get_max_threads();
+  const int nthreads = threads();
   ensure_partition(nthreads);
   if (thread_events_.size() < static_cast<std::size_t>(nthreads))
     thread_events_.resize(static_cast<std::size_t>(nthreads));
@@ -361,9 +382,10 @@ void Simulation::compute_forces() {
   const Vec3* v = multi ? split_.v() : p_.velocity.data();
   const Vec3* u = multi ? split_.u() : spin_.data();
   std::size_t touching = 0;
+  // (A smaller team than asked takes the slots in turn, as in advance_threads.)
 #pragma omp parallel num_threads(nthreads) reduction(+ : touching)
-  touching +=
-      thread_forces(static_cast<std::size_t>(omp_get_thread_num()), x, v, u, step_, time_, nullptr);
+  for (int t = omp_get_thread_num(); t < nthreads; t += omp_get_num_threads())
+    touching += thread_forces(static_cast<std::size_t>(t), x, v, u, step_, time_, nullptr);
   contacts_ = touching;
   bonds_.list_advanced();
   merge_breaks(static_cast<std::size_t>(nthreads));

@@ -96,6 +96,10 @@ class Simulation {
   [[nodiscard]] std::uint64_t step_count() const noexcept { return step_; }
   [[nodiscard]] double strain() const noexcept { return loading_.strain(time_); }
   [[nodiscard]] std::size_t intact_bonds() const noexcept { return intact_; }
+  /// The threads a step is split over: run.threads, else OpenMP's
+  /// omp_get_max_threads(), at most OMP_THREAD_LIMIT. A smaller team than
+  /// this (OMP_DYNAMIC, nesting) still runs every part: the same bits.
+  [[nodiscard]] int threads() const;
   /// Fixes the share of the work of each thread (normalised; one per thread)
   /// instead of balancing them by their measured speed. The result does not
   /// depend on the split; tests use this to show it.
@@ -253,6 +257,7 @@ class Simulation {
   std::uint64_t step_ = 0;
   std::size_t intact_ = 0;
   std::size_t contacts_ = 0;
+  int threads_ = 0;  // run.threads (0: OpenMP's count)
 };
 
 }  // namespace cgdem
