@@ -76,17 +76,19 @@ void add_options(CLI::App* cmd, AnalyzeCli& o) {
                   "Strain window a,b of the modulus fit (default: automatic, 10 % "
                   "to 50 % of the peak stress before the peak)")
       ->delimiter(',')
-      ->expected(2);
+      ->expected(2)
+      ->check(in_range(0, 10));
   cmd->add_option("--activity-step", o.activity_step, "Strain step of the microcrack activity")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(in_range(1e-6, 1));
   cmd->add_option("--windows", o.windows, "Strain windows of the entropy")
       ->capture_default_str()
-      ->check(CLI::PositiveNumber);
+      ->check(in_range(1, 1e4, true));
   cmd->add_option("--cells", o.cells, "Entropy cells nx,ny,nz over the bounding box")
       ->delimiter(',')
       ->expected(3)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(1, 1000, true));
   cmd->add_option("--entropy-frame", o.frame, "Cells fixed, or following the affine compression")
       ->check(CLI::IsMember({"affine", "fixed"}))
       ->capture_default_str();
@@ -98,27 +100,31 @@ void add_options(CLI::App* cmd, AnalyzeCli& o) {
   cmd->add_option("--corr-bins", o.corr_bins, "Correlation bins n_delta,n_theta (n_theta even)")
       ->delimiter(',')
       ->expected(2)
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(1, 1e4, true));
   cmd->add_option("--signature-range", o.signature_range,
                   "Delta range lo,hi (D) of the angular signature "
                   "(default 2, 0.75 min(2R, H))")
       ->delimiter(',')
-      ->expected(2);
+      ->expected(2)
+      ->check(in_range(0, 1e6));
   cmd->add_option("--profile-bins", o.profile_bins,
-                  "Layers of z0 in the profiles (0: about one per D)");
+                  "Layers of z0 in the profiles (0: about one per D)")
+      ->check(in_range(0, 1e5, true));
   cmd->add_option("--surface-shells", o.surface_shells,
                   "Local packing: shells of beads beneath the "
                   "free surface also left out")
       ->capture_default_str()
-      ->check(CLI::NonNegativeNumber);
+      ->check(in_range(0, 1000, true));
   cmd->add_option("--slab", o.slab, "Half width (D) of the cross-section slab |y| <= w")
-      ->capture_default_str();
+      ->capture_default_str()
+      ->check(in_range(1e-6, 1e6));
   cmd->add_flag("--no-figures", o.no_figures, "Write the data only");
   cmd->add_option("--python", o.python, "Python interpreter for the figures")
       ->capture_default_str();
   cmd->add_option("--plot-script", o.plot_script,
                   "The plotting script (default: python/plot_analysis.py)");
-  cmd->add_option("--threads", o.threads, "OpenMP threads (0: all cores)");
+  cmd->add_option("--threads", o.threads, "OpenMP threads (0: all cores)")->check(thread_count());
 }
 
 analysis::AnalyzeOptions analyze_options(const AnalyzeCli& o) {
@@ -137,6 +143,18 @@ analysis::AnalyzeOptions analyze_options(const AnalyzeCli& o) {
   if (ao.correlation.n_theta % 2 != 0 || ao.correlation.n_theta == 0 ||
       ao.correlation.n_delta == 0) {
     throw CLI::ValidationError("--corr-bins", "n_delta > 0 and an even n_theta > 0");
+  }
+  if (o.fit_range.size() == 2 && !(o.fit_range[0] < o.fit_range[1])) {
+    throw CLI::ValidationError("--fit-range", "needs a < b");
+  }
+  if (ao.correlation.n_delta * ao.correlation.n_theta > 1000000) {
+    throw CLI::ValidationError("--corr-bins", "n_delta x n_theta must be at most 1e6");
+  }
+  if (o.cells[0] * o.cells[1] * o.cells[2] > 10000000) {
+    throw CLI::ValidationError("--cells", "nx x ny x nz must be at most 1e7");
+  }
+  if (o.signature_range.size() == 2 && !(o.signature_range[0] < o.signature_range[1])) {
+    throw CLI::ValidationError("--signature-range", "needs lo < hi");
   }
   if (o.signature_range.size() == 2) {
     ao.signature_delta_lo = o.signature_range[0];
