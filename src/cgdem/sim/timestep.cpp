@@ -64,4 +64,26 @@ void check_timestep(double dt, const Config& c, double min_mass) {
   }
 }
 
+void check_step_count(double dt, const Config& c, double height) {
+  const char* dt_key = c.run.timestep > 0.0 ? "run.timestep" : "material.bond_normal_stiffness";
+  if (!std::isnormal(dt) || !(dt > 0.0)) {
+    throw ConfigError(fmt::format(
+        "{}: the time step dt = {:g} underflows (material.bond_normal_stiffness = {:g}, "
+        "material.stiffness_ratio = {:g}, run.dt_fraction = {:g})",
+        dt_key, dt, c.material.bond_normal_stiffness, c.material.stiffness_ratio,
+        c.run.dt_fraction));
+  }
+  const double steps = c.loading.final_strain * height / (c.loading.velocity * dt);
+  if (!(steps <= kMaxRunSteps)) {
+    // The velocity is at fault if the default one would need few enough steps.
+    const double steps_default_v =
+        c.loading.final_strain * height / (Config{}.loading.velocity * dt);
+    const char* key = steps_default_v <= kMaxRunSteps ? "loading.velocity" : dt_key;
+    throw ConfigError(fmt::format(
+        "{}: loading.velocity = {:g} with dt = {:g} needs {:.3g} steps to loading.final_strain = "
+        "{:g}, more than the {:g} a run may take",
+        key, c.loading.velocity, dt, steps, c.loading.final_strain, kMaxRunSteps));
+  }
+}
+
 }  // namespace cgdem

@@ -26,4 +26,13 @@ struct TimestepBound {
 /// not below timestep_bound(config, min_mass).dt_max.
 void check_timestep(double dt, const Config& config, double min_mass);
 
+/// The most steps a run may need to reach loading.final_strain: beyond it,
+/// the run would not finish (nor reach its first output row) in any time.
+inline constexpr double kMaxRunSteps = 1e12;
+
+/// Throws ConfigError if `dt` underflows or if loading.final_strain needs more
+/// than kMaxRunSteps steps of `dt` on a sample of height `height`, naming the
+/// key at fault (loading.velocity, run.timestep or the stiffnesses) and the steps.
+void check_step_count(double dt, const Config& config, double height);
+
 }  // namespace cgdem
