@@ -284,6 +284,8 @@ TEST(Sweep, FinishedCasesAreNeverRecomputed) {
   EXPECT_EQ(bad.status, 2) << bad.out;
   EXPECT_NE(bad.out.find("different configuration"), std::string::npos) << bad.out;
   EXPECT_EQ(file_stamps(dir / "s" / "cases"), before);
+  // The refused study did not replace the one the directory holds.
+  EXPECT_EQ(read_file(dir / "s" / "study.toml"), kStudy);
   fs::remove_all(dir);
 }
 

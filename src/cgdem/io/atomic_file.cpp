@@ -19,14 +19,18 @@ void write_file_atomic(const std::filesystem::path& path, std::string_view conte
                   std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   std::fclose(f);
   if (!ok) {
-    std::filesystem::remove(tmp);
+    std::error_code ignored;
+    std::filesystem::remove(tmp, ignored);
     throw OutputError("cannot write " + tmp.string() + " (disk full?)");
   }
   std::error_code ec;
   std::filesystem::rename(tmp, path, ec);
-  if (ec)
+  if (ec) {
+    std::error_code ignored;  // a failed write leaves no temporary behind
+    std::filesystem::remove(tmp, ignored);
     throw OutputError("cannot rename " + tmp.string() + " to " + path.string() + ": " +
                       ec.message());
+  }
 }
 
 std::string read_file(const std::filesystem::path& path) {

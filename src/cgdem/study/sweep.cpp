@@ -156,8 +156,8 @@ fs::path case_dir(const fs::path& out, const std::string& name) {
 }
 
 std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) {
-  fs::create_directories(out / "cases");
-  write_file_atomic(out / "study.toml", study.text);
+  // Every case is checked before anything is written: a refused study must
+  // not replace the study.toml of the one the directory holds.
   json cases = json::array();
   std::vector<std::size_t> pending;
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
@@ -179,6 +179,8 @@ std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) 
     }
     if (!fs::exists(dir / "case.json", ec)) pending.push_back(i);
   }
+  fs::create_directories(out / "cases");
+  write_file_atomic(out / "study.toml", study.text);
   json j;
   j["study"] = study.origin;
   j["axes"] = json::array();
