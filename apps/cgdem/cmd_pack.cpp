@@ -45,6 +45,7 @@ void add_pack_command(CLI::App& app, int& status) {
     std::string from;
     double target_z = 0.0;
     bool overwrite = false;
+    bool quiet = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd =
@@ -56,6 +57,7 @@ void add_pack_command(CLI::App& app, int& status) {
   cmd->add_option("--target-z", opts->target_z,
                   "Choose the bond cutoff that yields this mean number of bonds per particle");
   cmd->add_flag("--overwrite", opts->overwrite, "Replace a sample already in --out");
+  cmd->add_flag("--quiet", opts->quiet, "No progress lines");
   cmd->callback([opts, &status] {
     auto sets = opts->config.sets;
     if (!opts->from.empty()) sets.push_back("sample.from=" + opts->from);
@@ -84,13 +86,14 @@ void add_pack_command(CLI::App& app, int& status) {
           opts->out));
     }
     const auto t0 = std::chrono::steady_clock::now();
-    const Sample sample = prepare_sample(config, [](const PackingProgress& p) {
-      fmt::print(stderr, "\rpacking: phi {:.4f}  max overlap {:.2e}  {:.1f} s   ", p.phi,
-                 p.max_overlap, p.elapsed_s);
+    ProgressLine line(opts->quiet);
+    const Sample sample = prepare_sample(config, [&](const PackingProgress& p) {
+      line.show(fmt::format("packing: phi {:.4f}  max overlap {:.2e}  {:.1f} s", p.phi,
+                            p.max_overlap, p.elapsed_s));
     });
     const double seconds =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-    fmt::print(stderr, "\n");
+    line.finish();
     write_sample(opts->out, sample, config, fmt::format(R"({{"prepare_seconds": {}}})", seconds));
     const SampleStats st = sample_stats(sample);
     fmt::print(

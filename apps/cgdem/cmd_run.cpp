@@ -24,18 +24,16 @@ extern "C" void on_signal(int) {
   g_interrupt = 1;
 }
 
-void print_progress(const RunProgress& p) {
+std::string progress_text(const RunProgress& p) {
   const int eta = static_cast<int>(p.eta_seconds);
-  fmt::print(
-      stderr,
-      "\rstrain {:.4f}/{:.3f}  stress {:.4g} ({:.3f} MPa)  breaks {}  {:.3g} particle-steps/s  "
-      "ETA {}:{:02d}   ",
+  return fmt::format(
+      "strain {:.4f}/{:.3f}  stress {:.4g} ({:.3f} MPa)  breaks {}  {:.3g} particle-steps/s  "
+      "ETA {}:{:02d}",
       p.strain, p.final_strain, p.stress, p.stress_mpa, p.breaks, p.particle_steps_per_second,
       eta / 60, eta % 60);
 }
 
 void print_summary(const RunSummary& s, const std::filesystem::path& dir) {
-  fmt::print(stderr, "\n");
   fmt::print(
       "run {}: {} particles, {} steps to strain {:.4f}; peak stress {:.5g} (scaled) at "
       "strain {:.4f}; {} bonds broken of {}; {:.1f} s, {:.3g} particle-steps/s on {} "
@@ -67,6 +65,7 @@ void add_run_command(CLI::App& app, int& status) {
     std::string sample;
     std::string resume;
     bool overwrite = false;
+    bool quiet = false;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd =
@@ -80,11 +79,13 @@ void add_run_command(CLI::App& app, int& status) {
       "--overwrite", opts->overwrite,
       "Start again in an --out directory that already holds a run (its files are replaced)");
   resume->excludes(out);
+  cmd->add_flag("--quiet", opts->quiet, "No progress lines");
   cmd->callback([opts, &status] {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
     RunOptions ro;
-    ro.progress = print_progress;
+    auto line = std::make_shared<ProgressLine>(opts->quiet);
+    ro.progress = [line](const RunProgress& p) { line->show(progress_text(p)); };
     ro.interrupt = &g_interrupt;
     RunSummary s;
     if (!opts->resume.empty()) {
@@ -111,14 +112,15 @@ void add_run_command(CLI::App& app, int& status) {
       if (!opts->sample.empty()) {
         sample = read_sample(opts->sample, config.material, config.bond);
       } else {
-        sample = prepare_sample(config, [](const PackingProgress& p) {
-          fmt::print(stderr, "\rpacking: phi {:.4f}  max overlap {:.2e}  {:.1f} s   ", p.phi,
-                     p.max_overlap, p.elapsed_s);
+        sample = prepare_sample(config, [&](const PackingProgress& p) {
+          line->show(fmt::format("packing: phi {:.4f}  max overlap {:.2e}  {:.1f} s", p.phi,
+                                 p.max_overlap, p.elapsed_s));
         });
-        fmt::print(stderr, "\n");
+        line->finish();
       }
       s = run_compression(config, sample, ro);
     }
+    line->finish();
     print_summary(s, ro.dir);
     status = s.status == "interrupted" ? kInterrupted : kOk;
   });

@@ -1,9 +1,11 @@
 // The command line as a user meets it: exit statuses, messages that name the
 // key at fault, and outputs that exist and say what they hold.
 
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +13,7 @@
 #include <nlohmann/json.hpp>
 #include <string>
 #include <utility>
+#include <vector>
 
 #include "cgdem/io/atomic_file.hpp"
 #include "cli.hpp"
@@ -160,6 +163,198 @@ TEST(Cli, RunWritesTheContract) {
   EXPECT_NE(again.err.find("already holds a run"), std::string::npos) << again.err;
   EXPECT_EQ(read_file(dir / "series.csv"), before);
   EXPECT_TRUE(std::filesystem::exists(dir / "summary.json"));
+}
+
+// A small run that breaks bonds within a few hundred steps.
+const std::string kQuickRun =
+    "run --set sample.radius=2.5 --set sample.height=6 --set loading.clamp_depth=1 "
+    "--set loading.final_strain=0.004 --set loading.velocity=2e-3 --set output.vtk=false ";
+
+// series.csv without its last column (time_s, the wall clock).
+std::string series_without_wall_time(const std::filesystem::path& dir) {
+  std::string out;
+  std::size_t pos = 0;
+  const std::string all = read_file(dir / "series.csv");
+  while (pos < all.size()) {
+    std::size_t end = all.find('\n', pos);
+    if (end == std::string::npos) end = all.size();
+    const std::string line = all.substr(pos, end - pos);
+    out += line.substr(0, line.rfind(',')) + "\n";
+    pos = end + 1;
+  }
+  return out;
+}
+
+TEST(Cli, FewerOpenMpThreadsThanAskedGiveTheBitsOfOne) {
+  // OMP_THREAD_LIMIT and OMP_DYNAMIC hand out fewer threads than run.threads:
+  // every part of the split must still run (it gave zero stress on every row).
+  const auto dir = test::scratch("cli_omp_env");
+  const Result one = cgdem_cli(kQuickRun + "--set run.threads=1 --out " + (dir / "one").string());
+  ASSERT_EQ(one.status, 0) << one.err;
+  const std::string reference = series_without_wall_time(dir / "one");
+  EXPECT_NE(reference.find(",0.00"), std::string::npos);
+  for (const std::string env : {"OMP_THREAD_LIMIT=1", "OMP_DYNAMIC=true", "OMP_NUM_THREADS=3",
+                                "OMP_THREAD_LIMIT=2 OMP_DYNAMIC=true"}) {
+    const auto out = dir / ("env" + std::to_string(env.size()));
+    const Result r = cgdem_cli(kQuickRun + "--set run.threads=2 --out " + out.string(), env);
+    ASSERT_EQ(r.status, 0) << env << ": " << r.err;
+    EXPECT_EQ(series_without_wall_time(out), reference) << env;
+    EXPECT_EQ(read_file(out / "breaks.csv"), read_file(dir / "one" / "breaks.csv")) << env;
+    const auto j = nlohmann::json::parse(read_file(out / "summary.json"));
+    if (env == "OMP_THREAD_LIMIT=1") {
+      EXPECT_EQ(j["threads"], 1) << "the threads it ran on";
+    }
+  }
+}
+
+TEST(Cli, ThreadCountsAreBounded) {
+  // --threads 100000 crashed the OpenMP runtime; 20000 overloaded the machine.
+  const auto dir = test::scratch("cli_threads");
+  std::filesystem::create_directories(dir);
+  for (const std::string& args :
+       {std::string("bench --steps 1 --repeat 1 --threads 100000"),
+        std::string("bench --threads -1"), "analyze " + dir.string() + " --threads 20000",
+        "sweep examples/study_small.toml --threads 100000 --out " + (dir / "s").string(),
+        "sweep examples/study_small.toml --jobs 100000 --out " + (dir / "s").string()}) {
+    const Result r = cgdem_cli(args);
+    EXPECT_EQ(r.status, 2) << args << ": " << r.err;
+    EXPECT_NE(r.err.find(args.find("--jobs") != std::string::npos ? "--jobs" : "--threads"),
+              std::string::npos)
+        << args << ": " << r.err;
+  }
+  const Result r = cgdem_cli("run --set run.threads=4000 --out " + (dir / "r").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_NE(r.err.find("run.threads"), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("per core"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "r" / "series.csv"));
+}
+
+TEST(Cli, EveryAnalyzeOptionHasARange) {
+  // --cells 0,10,10 segfaulted on a run with breaks; --cells -1, --activity-step
+  // 1e-300 and --profile-bins 1e9 ended in bad_alloc (exit 1).
+  const auto dir = test::scratch("cli_analyze_ranges");
+  const Result run = cgdem_cli(kQuickRun + "--set run.threads=1 --out " + dir.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::vector<std::pair<std::string, std::vector<std::string>>> options = {
+      {"--fit-range", {"-1,0.01", "nan,0.01", "0.01,1e300", "0.02,0.01"}},
+      {"--activity-step", {"0", "-1", "nan", "1e300", "1e-300"}},
+      {"--windows", {"0", "-1", "nan", "1e300"}},
+      {"--cells", {"0,10,10", "10,0,10", "10,10,0", "-1,10,10", "nan,10,10", "1e300,10,10"}},
+      {"--corr-bins", {"0,36", "60,0", "-1,36", "nan,36", "1e300,36", "60,35"}},
+      {"--signature-range", {"-1,2", "nan,2", "1,1e300", "3,2"}},
+      {"--profile-bins", {"-1", "nan", "1e300", "1e9"}},
+      {"--surface-shells", {"-1", "nan", "1e300"}},
+      {"--slab", {"0", "-1", "nan", "1e300"}},
+      {"--threads", {"-1", "nan", "1e300"}},
+  };
+  for (const auto& [option, values] : options) {
+    for (const auto& value : values) {
+      const Result r =
+          cgdem_cli("analyze " + dir.string() + " --no-figures " + option + " " + value);
+      EXPECT_EQ(r.status, 2) << option << " " << value << ": " << r.err;
+      EXPECT_NE(r.err.find(option), std::string::npos) << option << " " << value << ": " << r.err;
+    }
+  }
+}
+
+TEST(Cli, RunsThatWouldNeverFinishAreRefused) {
+  // Both were accepted and never reached their first output row.
+  const auto dir = test::scratch("cli_steps");
+  for (const auto& [set, key] :
+       {std::pair{"loading.velocity=1e-300", "loading.velocity"},
+        std::pair{"material.bond_normal_stiffness=1e300", "material.bond_normal_stiffness"},
+        std::pair{"run.timestep=1e-200", "run.timestep"}}) {
+    const Result r =
+        cgdem_cli(kQuickRun + "--set " + set + " --out " + (dir / key).string(), "timeout 60");
+    EXPECT_EQ(r.status, 2) << set << ": " << r.err;
+    EXPECT_NE(r.err.find(key), std::string::npos) << set << ": " << r.err;
+    EXPECT_NE(r.err.find("steps"), std::string::npos) << set << ": " << r.err;
+  }
+}
+
+TEST(Cli, ExportNeverWritesOverARunsFiles) {
+  // --out RUN/series.csv replaced the run's log (exit 0).
+  const auto dir = test::scratch("cli_export");
+  const Result run = cgdem_cli(kQuickRun + "--set run.threads=1 --out " + (dir / "r").string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string series = read_file(dir / "r" / "series.csv");
+  for (const std::string flags : {"", " --overwrite"}) {
+    const Result r = cgdem_cli("export " + (dir / "r").string() + " --format xyz --out " +
+                               (dir / "r" / "series.csv").string() + flags);
+    EXPECT_EQ(r.status, 2) << flags << ": " << r.err;
+    EXPECT_NE(r.err.find("a file of the run"), std::string::npos) << r.err;
+  }
+  EXPECT_EQ(read_file(dir / "r" / "series.csv"), series);
+  // Another existing file needs --overwrite; a directory is refused, leaving no temporary.
+  const auto out = dir / "a.xyz";
+  ASSERT_EQ(
+      cgdem_cli("export " + (dir / "r").string() + " --format xyz --out " + out.string()).status,
+      0);
+  const Result again =
+      cgdem_cli("export " + (dir / "r").string() + " --format xyz --out " + out.string());
+  EXPECT_EQ(again.status, 2) << again.err;
+  EXPECT_NE(again.err.find("--overwrite"), std::string::npos) << again.err;
+  EXPECT_EQ(cgdem_cli("export " + (dir / "r").string() + " --format xyz --overwrite --out " +
+                      out.string())
+                .status,
+            0);
+  std::filesystem::create_directories(dir / "d");
+  const Result into_dir =
+      cgdem_cli("export " + (dir / "r").string() + " --format xyz --out " + (dir / "d").string());
+  EXPECT_EQ(into_dir.status, 2) << into_dir.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "d.tmp"));
+}
+
+TEST(Cli, ProgressInALogIsPlainLines) {
+  // Not a terminal (here a file): it redrew one line with carriage returns.
+  const auto dir = test::scratch("cli_progress");
+  const Result r = cgdem_cli(kQuickRun + "--set run.threads=1 --out " + (dir / "a").string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(r.err.find('\r'), std::string::npos) << r.err;
+  EXPECT_EQ(r.err.rfind("packing: phi", 0), 0U) << r.err;  // a line of its own
+  const Result quiet =
+      cgdem_cli(kQuickRun + "--set run.threads=1 --quiet --out " + (dir / "b").string());
+  ASSERT_EQ(quiet.status, 0) << quiet.err;
+  EXPECT_EQ(quiet.err.find("strain "), std::string::npos) << quiet.err;
+  EXPECT_EQ(quiet.err.find("packing: "), std::string::npos) << quiet.err;
+  const Result pack = cgdem_cli(
+      "pack --set sample.radius=2.5 --set sample.height=6 --quiet --out " + (dir / "s").string());
+  ASSERT_EQ(pack.status, 0) << pack.err;
+  EXPECT_EQ(pack.err.find("packing: "), std::string::npos) << pack.err;
+}
+
+TEST(Cli, ImportSortedByRadiusTakesLinearTime) {
+  // The smallest circle of a packing sorted by distance from the axis took
+  // 252 s for 10,000 beads (Welzl's algorithm on unshuffled input).
+  const auto dir = test::scratch("cli_sorted");
+  std::filesystem::create_directories(dir);
+  // A lattice of spacing 1 with a small jitter (gaps stay open): no two beads
+  // at the same distance from the axis, so that every one enlarges the circle.
+  std::vector<std::pair<double, std::string>> beads;
+  std::uint64_t state = 12345;
+  const auto jitter = [&] {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    return 0.008 * (static_cast<double>(state >> 11) * 0x1.0p-53 - 0.5);
+  };
+  for (int i = -12; i <= 12; ++i) {
+    for (int j = -12; j <= 12; ++j) {
+      if (std::hypot(i, j) > 11.9) continue;
+      for (int k = 0; k < 22; ++k) {
+        const double x = i + jitter(), y = j + jitter();
+        beads.emplace_back(std::hypot(x, y), fmt::format("{},{},{},0.98\n", x, y, k + 0.5));
+      }
+    }
+  }
+  std::stable_sort(beads.begin(), beads.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::string csv = "x,y,z,diameter\n";
+  for (const auto& b : beads) csv += b.second;
+  write_file_atomic(dir / "sorted.csv", csv);
+  const Result r =
+      cgdem_cli("pack --from " + (dir / "sorted.csv").string() + " --out " + (dir / "s").string(),
+                "timeout 60");
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.out.find("cylinder inferred: R = 11.7"), std::string::npos) << r.out;
 }
 
 }  // namespace

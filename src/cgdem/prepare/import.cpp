@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/core/rng.hpp"
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/csv_meta.hpp"
 #include "cgdem/prepare/cylinder.hpp"
@@ -172,8 +173,15 @@ Circle circle_of(const Vec3& a, const Vec3& b, const Vec3& c) {
 }
 
 /// The smallest circle holding every centre's x-y position (Welzl's
-/// incremental algorithm; expected O(N) for points in no particular order).
-Circle enclosing_circle(const std::vector<Vec3>& p) {
+/// incremental algorithm). Its expected O(N) needs points in random order: a
+/// file sorted by radius made it O(N^3), so they are shuffled first, by the
+/// portable generator with a fixed seed (the same circle, bit for bit, every time).
+Circle enclosing_circle(std::vector<Vec3> p) {
+  constexpr std::uint64_t kShuffleSeed = 0x5eed'c1c1eULL;
+  Rng rng(kShuffleSeed);
+  for (std::size_t i = p.size(); i > 1; --i) {
+    std::swap(p[i - 1], p[static_cast<std::size_t>(rng.next() % i)]);
+  }
   Circle c{p[0].x, p[0].y, 0.0};
   for (std::size_t i = 1; i < p.size(); ++i) {
     if (c.holds(p[i])) continue;
