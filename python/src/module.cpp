@@ -2,11 +2,16 @@
 // samples, the simulation and a whole run, over the same library as the
 // command line. Nothing here computes physics or analyses of its own.
 
+#include <fmt/format.h>
 #include <pybind11/numpy.h>
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 #include <pybind11/stl/filesystem.h>
 
+#include <algorithm>
+#include <cmath>
+#include <memory>
+#include <mutex>
 #include <nlohmann/json.hpp>
 #include <string>
 #include <vector>
@@ -14,10 +19,12 @@
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/config.hpp"
+#include "cgdem/io/dir_lock.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
 #include "cgdem/sim/run.hpp"
 #include "cgdem/sim/simulation.hpp"
+#include "cgdem/sim/timestep.hpp"
 #include "cgdem/version.hpp"
 
 namespace py = pybind11;
@@ -49,8 +56,14 @@ struct ConfigHandle {
     return py::module_::import("json").attr("loads")(v.dump());
   }
   void set(const std::string& key, const py::object& value) {
+    // Only a schema key: "k=v" spliced into --set would set another value.
+    const std::vector<std::string> keys = config_keys();
+    if (std::find(keys.begin(), keys.end(), key) == keys.end()) {
+      throw ConfigError(key + ": unknown key");
+    }
+    // A JSON string is a TOML basic string: quotes and backslashes escaped.
     const std::string text_value = py::isinstance<py::str>(value)
-                                       ? "\"" + value.cast<std::string>() + "\""
+                                       ? nlohmann::json(value.cast<std::string>()).dump()
                                        : py::str(value).cast<std::string>();
     const std::string lowered =
         py::isinstance<py::bool_>(value) ? (value.cast<bool>() ? "true" : "false") : text_value;
@@ -136,10 +149,77 @@ struct PySimulation {
   Config config;
   Simulation sim;
   std::vector<BreakEvent> breaks;
+  // step() runs without the GIL: a second Python thread waits here (see Busy).
+  mutable std::mutex mutex;
+  std::string failure;  // why a step failed its health check; then it steps no more
+
   void collect() {
     for (auto& e : sim.take_breaks()) breaks.push_back(e);
   }
+  // Particle-steps of one chunk of a long call (about 0.1 s): between chunks,
+  // Ctrl-C raises KeyboardInterrupt and the health checks of `cgdem run` apply.
+  static constexpr double kChunkParticleSteps = 2e6;
+  void advance(std::uint64_t n) {
+    if (!failure.empty()) throw SimulationError("the simulation failed earlier: " + failure);
+    const double per =
+        kChunkParticleSteps / static_cast<double>(std::max<std::size_t>(1, sim.particles().size()));
+    const auto chunk = static_cast<std::uint64_t>(std::clamp(per, 1.0, 1e5));
+    while (n > 0) {
+      const std::uint64_t k = std::min(n, chunk);
+      {
+        py::gil_scoped_release release;
+        sim.advance(k);
+        collect();
+      }
+      n -= k;
+      try {
+        sim.check_health();
+      } catch (const SimulationError& e) {
+        failure = e.what();
+        throw;
+      }
+      if (PyErr_CheckSignals() != 0) throw py::error_already_set();
+    }
+  }
 };
+
+/// Holds a simulation for one call. It is taken with the GIL released, so
+/// that a thread holding it can take the GIL between chunks: no deadlock.
+class Busy {
+ public:
+  explicit Busy(const PySimulation& s) : lock_(s.mutex, std::defer_lock) {
+    if (!lock_.try_lock()) {
+      py::gil_scoped_release release;
+      lock_.lock();
+    }
+  }
+
+ private:
+  std::unique_lock<std::mutex> lock_;
+};
+
+/// The simulation behind `self`, held for the call; a TypeError, not a crash,
+/// for an object that was never initialised (Simulation.__new__(Simulation)).
+template <class T>
+T& initialised(const py::object& self) {
+  auto* inst = reinterpret_cast<py::detail::instance*>(self.ptr());
+  const auto vh = inst->get_value_and_holder(py::detail::get_type_info(typeid(T)));
+  if (!vh || !vh.holder_constructed() || vh.value_ptr() == nullptr) {
+    throw py::type_error(std::string(py::str(py::type::of(self).attr("__name__"))) +
+                         " object is not initialised (call its constructor)");
+  }
+  return *vh.template value_ptr<T>();
+}
+
+/// An argument `name` that must be an initialised `cls` (a TypeError otherwise).
+template <class T>
+const T& argument(const py::object& o, const char* name, const char* cls) {
+  if (!py::isinstance<T>(o)) {
+    throw py::type_error(fmt::format("{} must be a cgdem.{}, got {}", name, cls,
+                                     std::string(py::str(py::type::of(o).attr("__name__")))));
+  }
+  return initialised<T>(o);
+}
 
 py::dict observables(const Observables& o, const Config& c) {
   py::dict d;
@@ -196,49 +276,98 @@ units are strings ("2.11 mm"); bare numbers are scaled units (D = 1).)")
            "The defaults, with `sets` overrides ('key=value', as --set).")
       .def_static("load", &load, py::arg("path"), py::arg("sets") = std::vector<std::string>{},
                   "Loads a TOML file with `sets` overrides, as `cgdem run FILE --set ...`.")
-      .def("get", &ConfigHandle::get, py::arg("key"),
-           "The resolved value of a key (numbers in scaled units).")
-      .def("set", &ConfigHandle::set, py::arg("key"), py::arg("value"),
-           "Sets a key as --set does; raises ConfigError naming it, leaving the config unchanged.")
-      .def("__getitem__", &ConfigHandle::get)
-      .def("__setitem__", &ConfigHandle::set)
       .def(
-          "toml", [](const ConfigHandle& c) { return resolved_toml(c.config); },
+          "get",
+          [](const py::object& self, const std::string& key) {
+            return initialised<ConfigHandle>(self).get(key);
+          },
+          py::arg("key"), "The resolved value of a key (numbers in scaled units).")
+      .def(
+          "set",
+          [](const py::object& self, const std::string& key, const py::object& value) {
+            initialised<ConfigHandle>(self).set(key, value);
+          },
+          py::arg("key"), py::arg("value"),
+          "Sets a key as --set does; raises ConfigError naming it, leaving the config unchanged.")
+      .def("__getitem__",
+           [](const py::object& self, const std::string& key) {
+             return initialised<ConfigHandle>(self).get(key);
+           })
+      .def("__setitem__",
+           [](const py::object& self, const std::string& key, const py::object& value) {
+             initialised<ConfigHandle>(self).set(key, value);
+           })
+      .def(
+          "toml",
+          [](const py::object& self) {
+            return resolved_toml(initialised<ConfigHandle>(self).config);
+          },
           "The resolved configuration as TOML (config.toml of a run).")
-      .def_property_readonly("overrides", [](const ConfigHandle& c) { return c.sets; });
+      .def_property_readonly(
+          "overrides", [](const py::object& self) { return initialised<ConfigHandle>(self).sets; });
 
   py::class_<Sample>(m, "Sample", "A bonded cylindrical sample (particles, bonds, cylinder).")
       .def_property_readonly(
           "positions",
-          [](py::object self) {
-            return vec3_view(self.cast<const Sample&>().particles.position, self);
+          [](const py::object& self) {
+            return vec3_view(initialised<Sample>(self).particles.position, self);
           },
           "(N, 3) bead centres (read-only view).")
-      .def_property_readonly(
-          "diameters",
-          [](py::object self) { return view(self.cast<const Sample&>().particles.diameter, self); })
+      .def_property_readonly("diameters",
+                             [](const py::object& self) {
+                               return view(initialised<Sample>(self).particles.diameter, self);
+                             })
       .def_property_readonly(
           "ids",
-          [](py::object self) { return view(self.cast<const Sample&>().particles.id, self); })
+          [](const py::object& self) { return view(initialised<Sample>(self).particles.id, self); })
       .def_property_readonly(
-          "bonds", [](const Sample& s) { return bond_arrays(s.bonds, s.particles, false); },
+          "bonds",
+          [](const py::object& self) {
+            const Sample& s = initialised<Sample>(self);
+            return bond_arrays(s.bonds, s.particles, false);
+          },
           "Dict of arrays i, j (particle ids) and rest_gap (D).")
-      .def_property_readonly("stats", &stats_dict,
-                             "N, phi, Z, contacts, rest gaps (as sample.json).")
+      .def_property_readonly(
+          "stats", [](const py::object& self) { return stats_dict(initialised<Sample>(self)); },
+          "N, phi, Z, contacts, rest gaps (as sample.json).")
       .def(
           "write",
-          [](const Sample& s, const std::filesystem::path& dir, const ConfigHandle& c) {
+          [](const py::object& self, const std::filesystem::path& dir, const py::object& config,
+             bool overwrite) {
+            const Sample& s = initialised<Sample>(self);
+            const ConfigHandle& c = argument<ConfigHandle>(config, "config", "Config");
+            // The rules of `cgdem pack --out`: never into a run, nor over a sample unasked.
+            const DirectoryLock lock(dir, "pack");
+            std::error_code ec;
+            for (const char* f : {"summary.json", "checkpoint.bin", "config.toml"}) {
+              if (std::filesystem::exists(dir / f, ec)) {
+                throw InputError(fmt::format(
+                    "{}: the directory holds a run ({} exists); a sample goes into a directory "
+                    "of its own",
+                    dir.string(), f));
+              }
+            }
+            if (!overwrite && std::filesystem::exists(dir / "sample.json", ec)) {
+              throw InputError(fmt::format(
+                  "{}: the directory already holds a sample; pass overwrite=True to replace it",
+                  dir.string()));
+            }
             write_sample(dir, s, c.config);
           },
-          py::arg("dir"), py::arg("config"),
-          "Writes the sample directory (as `cgdem pack --out`).");
+          py::arg("dir"), py::arg("config"), py::arg("overwrite") = false,
+          "Writes the sample directory (as `cgdem pack --out`; an existing sample is replaced "
+          "only with overwrite=True).");
 
   m.def(
-      "pack", [](const ConfigHandle& c) { return prepare_sample(c.config); }, py::arg("config"),
-      "Prepares the sample of `config` (as `cgdem pack`).");
+      "pack",
+      [](const py::object& c) {
+        return prepare_sample(argument<ConfigHandle>(c, "config", "Config").config);
+      },
+      py::arg("config"), "Prepares the sample of `config` (as `cgdem pack`).");
   m.def(
       "read_sample",
-      [](const std::filesystem::path& dir, const ConfigHandle& c) {
+      [](const std::filesystem::path& dir, const py::object& config) {
+        const ConfigHandle& c = argument<ConfigHandle>(config, "config", "Config");
         return read_sample(dir, c.config.material, c.config.bond);
       },
       py::arg("dir"), py::arg("config"), "Reads a sample directory, every check included.");
@@ -247,74 +376,149 @@ units are strings ("2.11 mm"); bare numbers are scaled units (D = 1).)")
 
 Arrays are read-only views of the engine's state, in its internal particle
 order (`ids` maps it to the sample's ids); they stay valid while the
-simulation lives and change as it advances.)")
-      .def(py::init<const Sample&, const ConfigHandle&>(), py::arg("sample"), py::arg("config"))
+simulation lives and change as it advances. One thread uses it at a time: a
+call from another thread waits for the one in progress.)")
+      .def(py::init([](const py::object& sample, const py::object& config) {
+             return std::make_unique<PySimulation>(
+                 argument<Sample>(sample, "sample", "Sample"),
+                 argument<ConfigHandle>(config, "config", "Config"));
+           }),
+           py::arg("sample"), py::arg("config"))
       .def(
           "step",
-          [](PySimulation& s, std::uint64_t n) {
-            py::gil_scoped_release release;
-            s.sim.advance(n);
-            s.collect();
+          [](const py::object& self, std::uint64_t n) {
+            PySimulation& s = initialised<PySimulation>(self);
+            const Busy busy(s);
+            if (static_cast<double>(n) > kMaxRunSteps) {
+              throw ConfigError(fmt::format(
+                  "step: n = {} is more than the {:g} steps a run may take", n, kMaxRunSteps));
+            }
+            s.advance(n);
           },
-          py::arg("n") = 1, "Advances n steps.")
+          py::arg("n") = 1, "Advances n steps (Ctrl-C raises KeyboardInterrupt between chunks).")
       .def(
           "advance_to",
-          [](PySimulation& s, double strain) {
-            const double t = s.sim.loading().time_at_strain(strain);
-            const auto target = static_cast<std::uint64_t>(std::ceil(t / s.sim.dt() - 1e-9));
-            py::gil_scoped_release release;
-            if (target > s.sim.step_count()) s.sim.advance(target - s.sim.step_count());
-            s.collect();
+          [](const py::object& self, double strain) {
+            PySimulation& s = initialised<PySimulation>(self);
+            const Busy busy(s);
+            if (!std::isfinite(strain) || strain < 0.0) {
+              throw ConfigError(fmt::format(
+                  "advance_to: strain = {} must be a finite, non-negative number", strain));
+            }
+            const double steps = s.sim.loading().time_at_strain(strain) / s.sim.dt() - 1e-9;
+            const auto now = static_cast<double>(s.sim.step_count());
+            if (steps < now - 1.0) {
+              throw ConfigError(fmt::format(
+                  "advance_to: strain = {} lies behind the current strain {} (a simulation only "
+                  "goes forward)",
+                  strain, s.sim.strain()));
+            }
+            if (steps - now > kMaxRunSteps) {
+              throw ConfigError(fmt::format(
+                  "advance_to: strain = {} needs {:.3g} steps, more than the {:g} a run may take",
+                  strain, steps - now, kMaxRunSteps));
+            }
+            const auto target = static_cast<std::uint64_t>(std::max(0.0, std::ceil(steps)));
+            if (target > s.sim.step_count()) s.advance(target - s.sim.step_count());
           },
-          py::arg("strain"), "Advances to the first step at or beyond `strain`.")
+          py::arg("strain"),
+          "Advances to the first step at or beyond `strain` (Ctrl-C raises KeyboardInterrupt).")
       .def(
-          "observe", [](const PySimulation& s) { return observables(s.sim.observe(), s.config); },
+          "observe",
+          [](const py::object& self) {
+            const PySimulation& s = initialised<PySimulation>(self);
+            const Busy busy(s);
+            return observables(s.sim.observe(), s.config);
+          },
           "Stress, counts and energies now (a row of series.csv).")
-      .def("check_health", [](const PySimulation& s) { s.sim.check_health(); })
-      .def_property_readonly("strain", [](const PySimulation& s) { return s.sim.strain(); })
-      .def_property_readonly("time", [](const PySimulation& s) { return s.sim.time(); })
-      .def_property_readonly("step_count", [](const PySimulation& s) { return s.sim.step_count(); })
-      .def_property_readonly("dt", [](const PySimulation& s) { return s.sim.dt(); })
+      .def("check_health",
+           [](const py::object& self) {
+             const PySimulation& s = initialised<PySimulation>(self);
+             const Busy busy(s);
+             if (!s.failure.empty()) throw SimulationError(s.failure);
+             s.sim.check_health();
+           })
+      .def_property_readonly("strain",
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return s.sim.strain();
+                             })
+      .def_property_readonly("time",
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return s.sim.time();
+                             })
+      .def_property_readonly("step_count",
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return s.sim.step_count();
+                             })
       .def_property_readonly(
-          "stress", [](const PySimulation& s) { return s.sim.stress(); },
+          "dt", [](const py::object& self) { return initialised<PySimulation>(self).sim.dt(); })
+      .def_property_readonly(
+          "threads",
+          [](const py::object& self) { return initialised<PySimulation>(self).sim.threads(); },
+          "The threads a step is split over (run.threads, 0: all cores).")
+      .def_property_readonly(
+          "stress",
+          [](const py::object& self) {
+            const PySimulation& s = initialised<PySimulation>(self);
+            const Busy busy(s);
+            return s.sim.stress();
+          },
           "Compressive stress (scaled).")
       .def_property_readonly("ids",
-                             [](py::object self) {
-                               return view(self.cast<const PySimulation&>().sim.particles().id,
-                                           self);
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return view(s.sim.particles().id, self);
                              })
       .def_property_readonly("positions",
-                             [](py::object self) {
-                               return vec3_view(
-                                   self.cast<const PySimulation&>().sim.particles().position, self);
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return vec3_view(s.sim.particles().position, self);
                              })
       .def_property_readonly("velocities",
-                             [](py::object self) {
-                               return vec3_view(
-                                   self.cast<const PySimulation&>().sim.particles().velocity, self);
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return vec3_view(s.sim.particles().velocity, self);
                              })
       .def_property_readonly("angular_velocities",
-                             [](py::object self) {
-                               return vec3_view(
-                                   self.cast<const PySimulation&>().sim.particles().omega, self);
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return vec3_view(s.sim.particles().omega, self);
                              })
       .def_property_readonly("forces",
-                             [](py::object self) {
-                               return vec3_view(
-                                   self.cast<const PySimulation&>().sim.particles().force, self);
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return vec3_view(s.sim.particles().force, self);
                              })
       .def_property_readonly("diameters",
-                             [](py::object self) {
-                               return view(
-                                   self.cast<const PySimulation&>().sim.particles().diameter, self);
+                             [](const py::object& self) {
+                               const PySimulation& s = initialised<PySimulation>(self);
+                               const Busy busy(s);
+                               return view(s.sim.particles().diameter, self);
                              })
       .def_property_readonly(
           "bonds",
-          [](const PySimulation& s) { return bond_arrays(s.sim.bonds(), s.sim.particles(), true); },
+          [](const py::object& self) {
+            const PySimulation& s = initialised<PySimulation>(self);
+            const Busy busy(s);
+            return bond_arrays(s.sim.bonds(), s.sim.particles(), true);
+          },
           "The intact bonds: dict of arrays i, j (ids) and rest_gap.")
       .def_property_readonly(
           "breaks",
-          [](const PySimulation& s) {
+          [](const py::object& self) {
+            const PySimulation& s = initialised<PySimulation>(self);
+            const Busy busy(s);
             const auto n = static_cast<py::ssize_t>(s.breaks.size());
             py::array_t<double> strain(n), x(std::vector<py::ssize_t>{n, 3}), en(n), et(n);
             py::array_t<std::uint32_t> i(n), j(n);
@@ -342,8 +546,13 @@ simulation lives and change as it advances.)")
 
   m.def(
       "run",
-      [](const ConfigHandle& c, const std::filesystem::path& out, const Sample* sample,
+      [](const py::object& config, const std::filesystem::path& out, const py::object& given,
          bool overwrite) {
+        const ConfigHandle& c = argument<ConfigHandle>(config, "config", "Config");
+        const Sample* sample =
+            given.is_none() ? nullptr : &argument<Sample>(given, "sample", "Sample");
+        // An empty path would put the run's files into the working directory.
+        if (out.empty()) throw InputError("run: out must name a run directory, got ''");
         RunOptions o;
         o.dir = out;
         o.replace = overwrite;
@@ -355,7 +564,8 @@ simulation lives and change as it advances.)")
         }
         return summary_dict(s, c.config);
       },
-      py::arg("config"), py::arg("out"), py::arg("sample") = nullptr, py::arg("overwrite") = false,
+      py::arg("config"), py::arg("out"), py::arg("sample") = py::none(),
+      py::arg("overwrite") = false,
       "Runs the compression test into a run directory, as `cgdem run --out` (same files).");
   m.def(
       "resume",

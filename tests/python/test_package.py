@@ -136,3 +136,141 @@ def test_resume_of_a_completed_run_returns_its_summary(tmp_path):
     assert again["status"] == "completed"
     assert again["peak_stress"] == summary["peak_stress"]
     assert again["steps"] == summary["steps"]
+
+
+def python(script, timeout=120):
+    """Runs `script` in a fresh /usr/bin/python3 (a crash or a hang fails the test, not pytest)."""
+    import os
+    import subprocess
+    import sys
+
+    return subprocess.run([sys.executable, "-c", script], capture_output=True, text=True,
+                          timeout=timeout, env=dict(os.environ))
+
+
+TINY = 'cg.Config(["sample.radius=2.5", "sample.height=6", "loading.clamp_depth=1"])'
+
+
+@pytest.mark.parametrize("call", [
+    "cg.Simulation.__new__(cg.Simulation).step(1)",
+    "cg.Simulation.__new__(cg.Simulation).observe()",
+    "cg.Simulation.__new__(cg.Simulation).positions",
+    "cg.Config.__new__(cg.Config).get('sample.phi')",
+    "cg.Config.__new__(cg.Config)['sample.phi'] = 0.5",
+    "cg.Sample.__new__(cg.Sample).stats",
+    "cg.Sample.__new__(cg.Sample).positions",
+    "cg.pack(cg.Config.__new__(cg.Config))",
+    "cg.Simulation(cg.Sample.__new__(cg.Sample), cg.Config())",
+    "cg.Simulation(cg.pack(c), cg.Config.__new__(cg.Config))",
+    "cg.run(cg.Config.__new__(cg.Config), 'x')",
+    "cg.Simulation(c, c)",
+])
+def test_objects_never_initialised_raise_instead_of_crashing(call):
+    # Each of these segfaulted (or read garbage: bad_alloc).
+    r = python(f"import cgdem as cg\nc = {TINY}\ntry:\n    {call}\n"
+               "except TypeError as e:\n    print('TypeError', e)\n")
+    assert r.returncode == 0, r.stderr
+    assert r.stdout.startswith("TypeError"), r.stdout + r.stderr
+
+
+def tiny_simulation():
+    c = cg.Config(["sample.radius=2.5", "sample.height=6", "loading.clamp_depth=1"])
+    return cg.Simulation(cg.pack(c), c), c
+
+
+def test_advance_to_validates_its_target():
+    # Each of these looped for ever, deaf to Ctrl-C.
+    sim, _ = tiny_simulation()
+    sim.advance_to(0.0005)
+    for bad in (float("nan"), float("inf"), -1.0, 1e30, 0.0001):
+        with pytest.raises(ValueError, match="strain"):
+            sim.advance_to(bad)
+    with pytest.raises(ValueError, match="steps"):
+        sim.step(10**15)
+    steps = sim.step_count
+    sim.advance_to(sim.strain)  # where it is: nothing to do
+    assert sim.step_count == steps
+
+
+def test_ctrl_c_interrupts_a_long_call():
+    import signal
+    import subprocess
+    import sys
+
+    script = ("import cgdem as cg\nc = " + TINY + "\nsim = cg.Simulation(cg.pack(c), c)\n"
+              "print('ready', flush=True)\nsim.step(10**9)\n")
+    p = subprocess.Popen([sys.executable, "-c", script], stdout=subprocess.PIPE,
+                         stderr=subprocess.PIPE, text=True)
+    try:
+        assert p.stdout.readline().strip() == "ready"
+        p.send_signal(signal.SIGINT)
+        _, err = p.communicate(timeout=60)
+    finally:
+        p.kill()
+    assert "KeyboardInterrupt" in err, err
+
+
+def test_a_simulation_shared_by_two_threads_steps_in_turn():
+    # Two step() loops (and observe() beside them) segfaulted: the calls now
+    # take turns, and the state is that of all their steps one after the other.
+    import threading
+
+    sim, c = tiny_simulation()
+    errors = []
+
+    def loop(kind):
+        try:
+            for _ in range(40):
+                if kind == "step":
+                    sim.step(5)
+                else:
+                    sim.observe()
+                    _ = sim.bonds, sim.positions, sim.stress
+        except Exception as e:  # noqa: BLE001 (reported below)
+            errors.append(e)
+
+    threads = [threading.Thread(target=loop, args=(k,)) for k in ("step", "step", "observe")]
+    for t in threads:
+        t.start()
+    for t in threads:
+        t.join()
+    assert not errors
+    alone = cg.Simulation(cg.pack(c), c)
+    alone.step(400)
+    assert sim.step_count == 400
+    np.testing.assert_array_equal(sim.positions, alone.positions)
+
+
+def test_simulation_honours_run_threads():
+    c = cg.Config(["sample.radius=2.5", "sample.height=6", "loading.clamp_depth=1",
+                   "run.threads=1"])
+    assert cg.Simulation(cg.pack(c), c).threads == 1
+    c["run.threads"] = 2
+    sim = cg.Simulation(cg.pack(c), c)
+    assert sim.threads == 2
+    with pytest.raises(cg.ConfigError, match="run.threads"):
+        c["run.threads"] = 100000
+
+
+def test_sample_write_refuses_to_replace_a_sample(tmp_path):
+    c = cg.Config(["sample.radius=2.5", "sample.height=6", "loading.clamp_depth=1"])
+    first = cg.pack(c)
+    first.write(tmp_path / "s", c)
+    before = (tmp_path / "s" / "particles.csv").read_bytes()
+    c["sample.seed"] = 2
+    with pytest.raises(cg.InputError, match="already holds a sample"):
+        cg.pack(c).write(tmp_path / "s", c)
+    assert (tmp_path / "s" / "particles.csv").read_bytes() == before
+    cg.pack(c).write(tmp_path / "s", c, overwrite=True)
+    assert (tmp_path / "s" / "particles.csv").read_bytes() != before
+
+
+def test_config_keys_and_strings_are_not_injected(tmp_path):
+    c = cg.Config()
+    with pytest.raises(cg.ConfigError, match="unknown key"):
+        c["sample.phi=0.3 #"] = 0.5
+    assert c["sample.phi"] == 0.58
+    c["sample.from"] = 'a "quoted" \\ name'
+    assert c["sample.from"] == 'a "quoted" \\ name'
+    with pytest.raises(cg.InputError, match="out"):
+        cg.run(cg.Config(), "")
