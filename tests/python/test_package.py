@@ -274,3 +274,20 @@ def test_config_keys_and_strings_are_not_injected(tmp_path):
     assert c["sample.from"] == 'a "quoted" \\ name'
     with pytest.raises(cg.InputError, match="out"):
         cg.run(cg.Config(), "")
+
+
+def test_a_blow_up_raises_and_stops_the_simulation(tmp_path):
+    # Two beads at one place (accepted with sample.from_overlap = "accept")
+    # make the state non-finite. step() went on over NaN positions.
+    rows = ["x,y,z,diameter"] + [f"{i},{j},{k + 0.5},0.98" for i in range(-2, 3)
+                                 for j in range(-2, 3) for k in range(6)] + ["0,0,2.5,0.98"]
+    (tmp_path / "p.csv").write_text("\n".join(rows) + "\n")
+    c = cg.Config([f"sample.from={tmp_path / 'p.csv'}", 'sample.from_overlap="accept"',
+                   "loading.clamp_depth=1"])
+    sim = cg.Simulation(cg.pack(c), c)
+    with pytest.raises(cg.SimulationError, match="non-finite"):
+        sim.step(5000)
+    with pytest.raises(cg.SimulationError, match="failed earlier"):
+        sim.step(1)
+    with pytest.raises(cg.SimulationError):
+        sim.check_health()
