@@ -12,6 +12,35 @@ def read_table(path):
                                        encoding=None))
 
 
+def read_log(path):
+    """An append-only numeric log (series.csv, breaks.csv) as float columns.
+
+    A last line without its newline is still being written (or was cut by a
+    crash) and is left out; the columns are floats even with no rows, where
+    type inference gave strings or booleans.
+    """
+    text = pathlib.Path(path).read_text()
+    lines = text.splitlines(keepends=True)
+    if lines and not lines[-1].endswith("\n"):
+        lines = lines[:-1]
+    names = lines[0].strip().split(",") if lines else []
+    rows = [line.strip().split(",") for line in lines[1:] if line.strip()]
+    for k, row in enumerate(rows):
+        if len(row) != len(names):
+            raise ValueError(f"{path}:{k + 2}: expected {len(names)} values, found {len(row)}")
+    columns = list(zip(*rows)) if rows else [() for _ in names]
+
+    def is_int(v):
+        return v.lstrip("-").isdigit()
+
+    dtype = [(n, np.int64 if col and all(is_int(v) for v in col) else float)
+             for n, col in zip(names, columns)]
+    out = np.zeros(len(rows), dtype=dtype)
+    for (n, t), col in zip(dtype, columns):
+        out[n] = [t(v) for v in col]  # a value that is no number raises ValueError
+    return out
+
+
 class Run:
     """The outputs of `cgdem run --out DIR` (and of `cgdem analyze DIR`).
 
@@ -33,11 +62,11 @@ class Run:
 
     @property
     def series(self):
-        return read_table(self.path / "series.csv")
+        return read_log(self.path / "series.csv")
 
     @property
     def breaks(self):
-        return read_table(self.path / "breaks.csv")
+        return read_log(self.path / "breaks.csv")
 
     @property
     def summary(self):

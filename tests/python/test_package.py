@@ -291,3 +291,21 @@ def test_a_blow_up_raises_and_stops_the_simulation(tmp_path):
         sim.step(1)
     with pytest.raises(cg.SimulationError):
         sim.check_health()
+
+
+def test_run_reads_a_cut_series_and_no_breaks_as_numbers(tmp_path, run_dir):
+    # A cut last line made every column strings; a breaks.csv without rows
+    # gave boolean columns.
+    import shutil
+
+    d = tmp_path / "r"
+    shutil.copytree(run_dir, d)
+    text = (d / "series.csv").read_text()
+    full = cg.Run(run_dir).series
+    (d / "series.csv").write_text(text[:-9])
+    series = cg.Run(d).series
+    assert series.dtype["stress"] == np.float64 and series.dtype["step"] == np.int64
+    np.testing.assert_array_equal(series, full[:-1])
+    (d / "breaks.csv").write_text((run_dir / "breaks.csv").read_text().splitlines()[0] + "\n")
+    breaks = cg.Run(d).breaks
+    assert len(breaks) == 0 and breaks.dtype["strain"] == np.float64
