@@ -38,8 +38,11 @@ if(CGDEM_SANITIZE)
   list(APPEND CGDEM_FLAGS -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
+# -march=native is for this build's own programs: an installed library does not
+# pass it on to the programs that link it.
+set(CGDEM_NATIVE_FLAGS "")
 if(CGDEM_NATIVE)
-  list(APPEND CGDEM_FLAGS -march=native)
+  set(CGDEM_NATIVE_FLAGS -march=native)
 endif()
 
 # The library: physics, state, preparation, analysis, I/O. No CLI inside.
@@ -90,10 +93,13 @@ set(CGDEM_CORE_SOURCES
 add_library(cgdem_core STATIC ${CGDEM_CORE_SOURCES})
 # Position-independent: the Python module links the same library.
 set_target_properties(cgdem_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_include_directories(cgdem_core PUBLIC src)
+set_target_properties(cgdem_core PROPERTIES EXPORT_NAME cgdem)
+target_include_directories(cgdem_core PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/src>
+                                             $<INSTALL_INTERFACE:include>)
 target_include_directories(cgdem_core SYSTEM PRIVATE ${VORO_INCLUDE})
-target_compile_options(cgdem_core PRIVATE ${CGDEM_WARNINGS} ${CGDEM_FLAGS})
-target_compile_options(cgdem_core PUBLIC ${CGDEM_FLAGS})
+target_compile_options(cgdem_core PRIVATE ${CGDEM_WARNINGS})
+# The floating-point flags are public: the headers' inline laws must round as the library does.
+target_compile_options(cgdem_core PUBLIC ${CGDEM_FLAGS} $<BUILD_INTERFACE:${CGDEM_NATIVE_FLAGS}>)
 target_compile_definitions(cgdem_core PUBLIC CGDEM_VERSION="${PROJECT_VERSION}")
 target_link_libraries(cgdem_core PUBLIC OpenMP::OpenMP_CXX fmt::fmt tomlplusplus::tomlplusplus
                                         nlohmann_json::nlohmann_json PRIVATE ${VORO_LIB})
@@ -127,10 +133,23 @@ if(CGDEM_MPI)
   target_compile_definitions(cgdem PRIVATE CGDEM_HAVE_MPI=1)
 endif()
 
-# cmake --install: the program, and its figure scripts where it looks for them.
+# cmake --install: the program, and its figure scripts where it looks for them;
+# the library, its headers and a CMake package (find_package(cgdem), target cgdem::cgdem).
 install(TARGETS cgdem RUNTIME DESTINATION bin)
 install(FILES python/plot_analysis.py python/plot_report.py python/render_snapshot.py
-              python/sample_table.py DESTINATION share/cgdem)
+              python/sample_table.py python/mode_table.py DESTINATION share/cgdem)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+install(TARGETS cgdem_core EXPORT cgdemTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY src/cgdem DESTINATION include FILES_MATCHING PATTERN "*.hpp")
+install(EXPORT cgdemTargets NAMESPACE cgdem:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgdem)
+configure_package_config_file(cmake/cgdemConfig.cmake.in ${CMAKE_CURRENT_BINARY_DIR}/cgdemConfig.cmake
+                              INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgdem)
+write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/cgdemConfigVersion.cmake
+                                 COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_CURRENT_BINARY_DIR}/cgdemConfig.cmake
+              ${CMAKE_CURRENT_BINARY_DIR}/cgdemConfigVersion.cmake
+        DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/cgdem)
 
 if(CGDEM_BUILD_TESTS)
   enable_testing()

@@ -69,3 +69,9 @@ if(CGDEM_PYTHON3)
   set_tests_properties(python PROPERTIES LABELS python
                        ENVIRONMENT "CGDEM_BINARY=$<TARGET_FILE:cgdem>;PYTHONPATH=${PROJECT_BINARY_DIR}/python;PYTHONDONTWRITEBYTECODE=1;MPLBACKEND=Agg")
 endif()
+
+# The installed library: a project outside this one finds it with
+# find_package(cgdem) and links cgdem::cgdem (tests/package/).
+add_test(NAME package COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/package/run.sh ${PROJECT_BINARY_DIR}
+                              ${CMAKE_CURRENT_BINARY_DIR}/package_test)
+set_tests_properties(package PROPERTIES LABELS package)
