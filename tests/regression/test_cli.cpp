@@ -323,6 +323,53 @@ TEST(Cli, ProgressInALogIsPlainLines) {
   EXPECT_EQ(pack.err.find("packing: "), std::string::npos) << pack.err;
 }
 
+TEST(Cli, ClampedLayersAreCheckedOnTheSampleItself) {
+  // A 6 D sample run with clamp_depth 3.5 (checked against the configured
+  // height, 29.4) clamped every bead (E = 1647 MPa, exit 0); depths 0 and 0.3
+  // clamped none and gave zero stress on every row.
+  const auto dir = test::scratch("cli_clamps");
+  const Result pack = cgdem_cli(
+      "pack --set sample.radius=2.5 --set sample.height=6 --quiet --out " + (dir / "s").string());
+  ASSERT_EQ(pack.status, 0) << pack.err;
+  const std::string run =
+      "run --quiet --set loading.final_strain=0.004 --set loading.velocity=2e-3 "
+      "--set output.vtk=false ";
+  for (const auto& [depth, says] :
+       {std::pair{"3.5", "none is free"}, std::pair{"0", "the bottom layer holds 0 beads"},
+        std::pair{"0.3", "the bottom layer holds 0 beads"}}) {
+    const auto out = dir / ("r" + std::string(depth));
+    const Result r = cgdem_cli(run + "--sample " + (dir / "s").string() +
+                               " --set loading.clamp_depth=" + depth + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << depth << ": " << r.err;
+    EXPECT_NE(r.err.find("loading.clamp_depth"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << depth << ": " << r.err;
+    EXPECT_NE(r.err.find("height 6"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out / "series.csv")) << depth;
+  }
+  // The same for an imported packing (sample.from), whose height is its own.
+  std::string csv = "x,y,z,diameter\n";
+  const std::string particles = read_file(dir / "s" / "particles.csv");
+  std::size_t pos = particles.find('\n') + 1;
+  while (pos < particles.size()) {
+    const std::size_t end = particles.find('\n', pos);
+    const std::string line = particles.substr(pos, end - pos);
+    csv += line.substr(line.find(',') + 1) + "\n";
+    pos = end + 1;
+  }
+  write_file_atomic(dir / "beads.csv", csv);
+  const Result from = cgdem_cli(run + "--set sample.from=\"" + (dir / "beads.csv").string() +
+                                "\" --set loading.clamp_depth=3.5 --out " + (dir / "f").string());
+  EXPECT_EQ(from.status, 2) << from.err;
+  EXPECT_NE(from.err.find("none is free"), std::string::npos) << from.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "f" / "series.csv"));
+  // An imported packing is not held to the configured height either: this
+  // depth suits the 6 D sample, not a configured height of 2.
+  const Result deep = cgdem_cli(run + "--set sample.from=\"" + (dir / "beads.csv").string() +
+                                "\" --set sample.height=2 --set loading.clamp_depth=1.2 --out " +
+                                (dir / "g").string());
+  EXPECT_EQ(deep.status, 0) << deep.err;
+}
+
 TEST(Cli, ImportSortedByRadiusTakesLinearTime) {
   // The smallest circle of a packing sorted by distance from the axis took
   // 252 s for 10,000 beads (Welzl's algorithm on unshuffled input).

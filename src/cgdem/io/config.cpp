@@ -866,7 +866,9 @@ constexpr double kMaxBeads = 2e7;
 
 void validate(const Config& c) {
   const Origin o{};
-  if (c.loading.ends != EndRule::platens && 2.0 * c.loading.clamp_depth >= c.sample.height) {
+  // An imported packing has its own height: the run checks its layers (sim/run.cpp).
+  if (c.loading.ends != EndRule::platens && c.sample.from.empty() &&
+      2.0 * c.loading.clamp_depth >= c.sample.height) {
     fail(o, "loading.clamp_depth",
          fmt::format("the two clamped layers ({} each) must leave free particles in a sample of "
                      "height {}",

@@ -150,6 +150,40 @@ void write_snapshot_vtk(const std::filesystem::path& snap_dir, const std::string
   write_breaks_vtu(snap_dir / (stem + "_breaks.vtu"), read_break_points(breaks_csv));
 }
 
+/// Beads a clamped layer needs at the least: fewer (none, one or two) hold
+/// the sample at a point, not across the face, and the load path is lost.
+constexpr std::size_t kMinLayerBeads = 3;
+
+/// Throws ConfigError (naming loading.clamp_depth and the counts) unless the
+/// sample leaves free beads between its clamped layers and each clamped layer
+/// holds enough beads to carry the load. Measured on the sample itself: its
+/// height may not be the configuration's (`--sample`, `sample.from`).
+void check_clamped_layers(const Simulation& sim, const Config& c) {
+  std::size_t bottom = 0, top = 0, held = 0, free = 0;
+  for (const Family f : sim.particles().family) {
+    bottom += f == Family::bottom ? 1 : 0;
+    top += f == Family::top ? 1 : 0;
+    held += f != Family::free ? 1 : 0;
+    free += f == Family::free ? 1 : 0;
+  }
+  const double height = sim.cylinder().height;
+  const std::string where =
+      fmt::format("loading.clamp_depth = {:g} in a sample of height {:g} and {} beads",
+                  c.loading.clamp_depth, height, sim.particles().size());
+  if (free == 0) {
+    throw ConfigError(fmt::format(
+        "{}: all {} beads lie in the end layers and none is free (the depth must stay below "
+        "half the sample's height, {:g})",
+        where, held, 0.5 * height));
+  }
+  if (c.loading.ends == EndRule::clamped && std::min(bottom, top) < kMinLayerBeads) {
+    throw ConfigError(fmt::format(
+        "{}: the bottom layer holds {} beads and the top layer {}, too few to carry the load "
+        "(at least {} each; deepen the layers or use loading.ends = \"platens\")",
+        where, bottom, top, kMinLayerBeads));
+  }
+}
+
 /// Throws InputError unless the writers' state of a checkpoint is the one a
 /// run of `c` has at the checkpoint's step (a checkpoint of another run, or
 /// one edited and re-hashed, is refused).
@@ -524,6 +558,7 @@ RunSummary run_compression(const Config& c, const Sample& sample, const RunOptio
   }
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
   Simulation sim(sample, c);  // validates the time step and the sample before anything is moved
+  check_clamped_layers(sim, c);
   std::optional<ReplacedRun> old;
   if (std::any_of(kRunEntries.begin(), kRunEntries.end(),
                   [&](const char* e) { return std::filesystem::exists(opt.dir / e); })) {
