@@ -66,6 +66,7 @@ void add_run_command(CLI::App& app, int& status) {
     std::string resume;
     bool overwrite = false;
     bool quiet = false;
+    int threads = -1;
   };
   auto opts = std::make_shared<Options>();
   auto* cmd =
@@ -80,6 +81,10 @@ void add_run_command(CLI::App& app, int& status) {
       "Start again in an --out directory that already holds a run (its files are replaced)");
   resume->excludes(out);
   cmd->add_flag("--quiet", opts->quiet, "No progress lines");
+  cmd->add_option("--threads", opts->threads,
+                  "OpenMP threads instead of run.threads, also on --resume (results do not "
+                  "depend on it)")
+      ->check(thread_count());
   cmd->callback([opts, &status] {
     std::signal(SIGINT, on_signal);
     std::signal(SIGTERM, on_signal);
@@ -87,6 +92,7 @@ void add_run_command(CLI::App& app, int& status) {
     auto line = std::make_shared<ProgressLine>(opts->quiet);
     ro.progress = [line](const RunProgress& p) { line->show(progress_text(p)); };
     ro.interrupt = &g_interrupt;
+    ro.threads = opts->threads;
     RunSummary s;
     if (!opts->resume.empty()) {
       ro.dir = opts->resume;
@@ -107,7 +113,9 @@ void add_run_command(CLI::App& app, int& status) {
       if (opts->out.empty()) throw CLI::RequiredError("--out (or --resume)");
       ro.dir = opts->out;
       ro.replace = opts->overwrite;  // never replace a run by accident: it may be hours of work
-      const Config config = load_config(opts->config.file, opts->config.sets);
+      std::vector<std::string> sets = opts->config.sets;
+      if (opts->threads >= 0) sets.push_back(fmt::format("run.threads={}", opts->threads));
+      const Config config = load_config(opts->config.file, sets);
       Sample sample;
       if (!opts->sample.empty()) {
         sample = read_sample(opts->sample, config.material, config.bond);

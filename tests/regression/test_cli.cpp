@@ -370,6 +370,29 @@ TEST(Cli, ClampedLayersAreCheckedOnTheSampleItself) {
   EXPECT_EQ(deep.status, 0) << deep.err;
 }
 
+TEST(Cli, ResumeTakesThreadsFromTheCommandLine) {
+  // A run configured for more threads than this machine allows could not be
+  // resumed on it at all; --threads on resume overrides run.threads.
+  const auto dir = test::scratch("cli_resume_threads");
+  const Result run = cgdem_cli(kQuickRun + "--quiet --set run.threads=1 --out " + dir.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string breaks = read_file(dir / "breaks.csv");
+  std::filesystem::remove(dir / "summary.json");  // as if killed after its last checkpoint
+  std::string config = read_file(dir / "config.toml");
+  const std::size_t at = config.find("threads = 1\n");
+  ASSERT_NE(at, std::string::npos);
+  write_file_atomic(dir / "config.toml", config.replace(at, 12, "threads = 4000\n"));
+  const Result refused = cgdem_cli("run --quiet --resume " + dir.string());
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("run.threads"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--threads N"), std::string::npos) << refused.err;
+  const Result resumed = cgdem_cli("run --quiet --resume " + dir.string() + " --threads 2");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "summary.json"))["threads"], 2);
+  EXPECT_EQ(read_file(dir / "breaks.csv"), breaks);
+  EXPECT_EQ(cgdem_cli("run --quiet --resume " + dir.string() + " --threads 100000").status, 2);
+}
+
 TEST(Cli, ImportSortedByRadiusTakesLinearTime) {
   // The smallest circle of a packing sorted by distance from the axis took
   // 252 s for 10,000 beads (Welzl's algorithm on unshuffled input).

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/core/threads.hpp"
 #include "cgdem/io/append_log.hpp"
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/checkpoint.hpp"
@@ -590,7 +591,19 @@ RunSummary resume_compression(const RunOptions& opt) {
         "`cgdem run --out {}`",
         (opt.dir / "checkpoint.bin").string(), opt.dir.string()));
   }
-  const Config c = load_config(opt.dir / "config.toml");
+  std::vector<std::string> sets;
+  if (opt.threads >= 0) sets.push_back(fmt::format("run.threads={}", opt.threads));
+  Config c;
+  try {
+    c = load_config(opt.dir / "config.toml", sets);
+  } catch (const ConfigError& e) {
+    // A run made on a larger machine asks for more threads than this one allows.
+    if (std::string_view(e.what()).find("run.threads") == std::string_view::npos) throw;
+    throw ConfigError(fmt::format(
+        "{}; pass --threads N on the command line (`cgdem run --resume {} --threads {}`): the "
+        "results do not depend on it",
+        e.what(), opt.dir.string(), machine_cores()));
+  }
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
   const Sample sample = read_sample(opt.dir / "sample", c.material, c.bond);
   Simulation sim(sample, c);

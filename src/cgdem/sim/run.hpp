@@ -40,6 +40,9 @@ struct RunOptions {
   /// Replace a run already in `dir` (`--overwrite`). The old run is moved
   /// aside, and restored if the new one fails before its first checkpoint.
   bool replace = false;
+  /// OpenMP threads instead of run.threads (`--threads`; -1: as configured).
+  /// The results do not depend on it, so a resumed run may change it.
+  int threads = -1;
 };
 
 /// The outcome of a run (summary.json holds the same).
