@@ -393,6 +393,70 @@ TEST(Cli, ResumeTakesThreadsFromTheCommandLine) {
   EXPECT_EQ(cgdem_cli("run --quiet --resume " + dir.string() + " --threads 100000").status, 2);
 }
 
+TEST(Cli, AnalyzeRefusesLogsThatDisagreeWithTheRun) {
+  // breaks.csv of random bytes gave "0 breaks" (exit 0) where summary.json
+  // said more; a cut one gave fewer; a garbage series.csv "0 rows"; a row that
+  // is not numbers was dropped.
+  const auto dir = test::scratch("cli_analyze_logs");
+  const Result run = cgdem_cli(kQuickRun +
+                               "--quiet --set run.threads=1 --set loading.final_strain=0.1 "
+                               "--set loading.velocity=4e-3 --out " +
+                               (dir / "run").string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string breaks = read_file(dir / "run" / "breaks.csv");
+  const std::string series = read_file(dir / "run" / "series.csv");
+  ASSERT_GT(std::count(breaks.begin(), breaks.end(), '\n'), 3) << "the run must break bonds";
+  const auto cut_at_line = [](const std::string& text, std::size_t keep) {
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < keep; ++k) at = text.find('\n', at) + 1;
+    return text.substr(0, at);
+  };
+  std::string random(3000, '\0');
+  std::uint64_t state = 99;
+  for (char& ch : random) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    ch = static_cast<char>(state >> 56);
+  }
+  std::string non_numeric = series;
+  non_numeric.replace(non_numeric.find('\n', non_numeric.find('\n') + 1) + 1, 1, "x");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"breaks.csv", random},
+      {"breaks.csv", cut_at_line(breaks, 3)},
+      {"breaks.csv", breaks.substr(0, breaks.size() - 5)},
+      {"breaks.csv", breaks + breaks.substr(breaks.find('\n') + 1)},
+      {"series.csv", random},
+      {"series.csv", cut_at_line(series, 4)},
+      {"series.csv", non_numeric},
+  };
+  int k = 0;
+  for (const bool with_checkpoint : {true, false}) {
+    for (const auto& [file, text] : cases) {
+      const auto copy = dir / ("c" + std::to_string(k++));
+      std::filesystem::copy(dir / "run", copy, std::filesystem::copy_options::recursive);
+      if (!with_checkpoint) std::filesystem::remove(copy / "checkpoint.bin");
+      write_file_atomic(copy / file, text);
+      const Result r = cgdem_cli("analyze " + copy.string() + " --no-figures");
+      EXPECT_EQ(r.status, 2) << file << " case " << k << ": " << r.err;
+      EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(copy / "analysis" / "summary.json")) << k;
+    }
+  }
+  // A run still going (no summary yet) is read up to its checkpoint, and a
+  // last line being written is left out; one cut before its checkpoint is not.
+  const auto going = dir / "going";
+  std::filesystem::copy(dir / "run", going, std::filesystem::copy_options::recursive);
+  std::filesystem::remove(going / "summary.json");
+  write_file_atomic(going / "series.csv", series + "999,0.1,0.0");
+  const Result partial = cgdem_cli("analyze " + going.string() + " --no-figures");
+  EXPECT_EQ(partial.status, 0) << partial.err;
+  write_file_atomic(going / "breaks.csv", cut_at_line(breaks, 2));
+  const Result cut = cgdem_cli("analyze " + going.string() + " --no-figures");
+  EXPECT_EQ(cut.status, 2) << cut.err;
+  EXPECT_NE(cut.err.find("checkpoint"), std::string::npos) << cut.err;
+  const Result sound = cgdem_cli("analyze " + (dir / "run").string() + " --no-figures");
+  EXPECT_EQ(sound.status, 0) << sound.err;
+}
+
 TEST(Cli, ImportSortedByRadiusTakesLinearTime) {
   // The smallest circle of a packing sorted by distance from the axis took
   // 252 s for 10,000 beads (Welzl's algorithm on unshuffled input).

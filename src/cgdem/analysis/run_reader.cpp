@@ -2,12 +2,15 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <charconv>
 #include <nlohmann/json.hpp>
+#include <optional>
 #include <system_error>
 
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/checkpoint.hpp"
 #include "cgdem/io/config.hpp"
 
 namespace cgdem::analysis {
@@ -44,6 +47,7 @@ bool parse_number(std::string_view s, double& out) {
 CsvTable parse_csv(std::string_view text) {
   CsvTable t;
   std::size_t pos = 0;
+  std::size_t line_no = 0;
   bool header_done = false;
   while (pos < text.size()) {
     std::size_t end = text.find('\n', pos);
@@ -51,6 +55,7 @@ CsvTable parse_csv(std::string_view text) {
     if (last_without_newline) end = text.size();
     const std::string_view line = trim(text.substr(pos, end - pos));
     pos = end + 1;
+    ++line_no;
     if (line.empty() || line.front() == '#') continue;
     if (!header_done) {
       if (last_without_newline) break;  // a header still being written
@@ -84,37 +89,76 @@ CsvTable parse_csv(std::string_view text) {
     }
     if (!ok || row.size() != t.columns.size()) {
       ++t.dropped_rows;
+      if (t.first_bad_line == 0) t.first_bad_line = line_no;
       continue;
     }
     t.rows.push_back(std::move(row));
+    t.row_ends.push_back(pos);
   }
   return t;
 }
 
 namespace {
 
-/// Reads `path` as a CsvTable, or notes why it cannot and returns nothing.
-bool read_table(const fs::path& path, const std::vector<std::string_view>& required, CsvTable& t,
-                std::vector<std::string>& notes) {
+/// What a run recorded about one of its logs: from its checkpoint, the bytes
+/// and rows written up to it; from summary.json, whether the run has ended
+/// (nothing is written after its last checkpoint) and the rows it counted.
+struct LogRecord {
+  std::optional<std::uint64_t> bytes;          ///< the checkpoint's length of the file
+  std::optional<std::uint64_t> rows_in_bytes;  ///< rows within those bytes
+  bool ended = false;                          ///< the run has ended: the file is whole
+  std::optional<std::uint64_t> rows;           ///< rows of the whole file (summary.json)
+  [[nodiscard]] bool known() const { return bytes.has_value() || ended; }
+};
+
+/// Reads `path` as a CsvTable held to `rec`, or notes why it cannot and
+/// returns nothing (a run that recorded nothing about it yet).
+bool read_table(const fs::path& path, const std::vector<std::string_view>& required,
+                const LogRecord& rec, CsvTable& t, std::vector<std::string>& notes) {
+  const std::string name = path.filename().string();
+  const auto refuse = [&](const std::string& why) {
+    throw InputError(
+        fmt::format("{}: {}; the run's log is corrupted or not its own", path.string(), why));
+  };
   if (!fs::exists(path)) {
-    notes.push_back(fmt::format("{} is missing", path.filename().string()));
+    if (rec.known()) refuse("missing, but the run recorded it");
+    notes.push_back(fmt::format("{} is missing", name));
     return false;
   }
-  t = parse_csv(read_file(path));
-  for (auto name : required) {
-    if (t.column(name) < 0) {
-      notes.push_back(
-          fmt::format("{} has no column '{}': not used", path.filename().string(), name));
-      return false;
-    }
+  const std::string text = read_file(path);
+  t = parse_csv(text);
+  if (t.columns.empty() && !rec.known()) {
+    notes.push_back(fmt::format("{} has no header yet: not used", name));
+    return false;
+  }
+  for (auto column : required) {
+    if (t.column(column) < 0) refuse(fmt::format("its header has no column '{}'", column));
+  }
+  if (t.first_bad_line > 0) {
+    refuse(fmt::format("line {} is not a row of {} numbers", t.first_bad_line, t.columns.size()));
   }
   if (t.partial_last_line) {
-    notes.push_back(fmt::format("{}: left out a partial last line (the run is still writing it)",
-                                path.filename().string()));
+    if (rec.ended) refuse("its last line is cut");
+    notes.push_back(
+        fmt::format("{}: left out a partial last line (the run is still writing it)", name));
   }
-  if (t.dropped_rows > (t.partial_last_line ? 1u : 0u)) {
-    notes.push_back(fmt::format("{}: left out {} malformed rows", path.filename().string(),
-                                t.dropped_rows - (t.partial_last_line ? 1u : 0u)));
+  if (rec.bytes) {
+    const std::uint64_t bytes = *rec.bytes;
+    if (text.size() < bytes) {
+      refuse(fmt::format("{} bytes, shorter than the {} of its checkpoint", text.size(), bytes));
+    }
+    const auto within = static_cast<std::uint64_t>(
+        std::upper_bound(t.row_ends.begin(), t.row_ends.end(), bytes) - t.row_ends.begin());
+    if (rec.rows_in_bytes && within != *rec.rows_in_bytes) {
+      refuse(fmt::format("{} rows within the {} bytes of its checkpoint, which counted {}", within,
+                         bytes, *rec.rows_in_bytes));
+    }
+    if (rec.ended && text.size() != bytes) {
+      refuse(fmt::format("{} bytes, but the run ended at its checkpoint's {}", text.size(), bytes));
+    }
+  }
+  if (rec.rows && t.rows.size() != *rec.rows) {
+    refuse(fmt::format("{} rows, but summary.json counts {}", t.rows.size(), *rec.rows));
   }
   return true;
 }
@@ -128,9 +172,9 @@ struct Col {
   }
 };
 
-void read_series(RunData& run) {
+void read_series(RunData& run, const LogRecord& rec) {
   CsvTable t;
-  if (!read_table(run.dir / "series.csv", {"step", "strain", "stress"}, t, run.notes)) return;
+  if (!read_table(run.dir / "series.csv", {"step", "strain", "stress"}, rec, t, run.notes)) return;
   const Col step(t, "step"), time(t, "time"), strain(t, "strain"), stress(t, "stress"),
       mpa(t, "stress_mpa"), intact(t, "intact_bonds"), broken(t, "broken_bonds"), z(t, "mean_z"),
       contacts(t, "contacts"), ke(t, "kinetic_energy"), ee(t, "elastic_energy"), ts(t, "time_s");
@@ -154,9 +198,9 @@ void read_series(RunData& run) {
   }
 }
 
-void read_breaks(RunData& run) {
+void read_breaks(RunData& run, const LogRecord& rec) {
   CsvTable t;
-  if (!read_table(run.dir / "breaks.csv", {"step", "strain", "id_i", "id_j", "x", "y", "z"}, t,
+  if (!read_table(run.dir / "breaks.csv", {"step", "strain", "id_i", "id_j", "x", "y", "z"}, rec, t,
                   run.notes)) {
     return;
   }
@@ -280,6 +324,16 @@ RunData read_run(const fs::path& dir) {
   }
   run.mpa_per_stress = run.config.units.to_si(1.0, Dimension::stress) / 1e6;
 
+  // The checkpoint first: the logs only grow past what it records.
+  LogRecord series_rec, breaks_rec;
+  if (fs::exists(dir / "checkpoint.bin")) {
+    const CheckpointDriver cp = read_checkpoint_driver(dir / "checkpoint.bin");
+    series_rec.bytes = cp.driver.series_bytes;
+    series_rec.rows_in_bytes = cp.driver.next_row;
+    breaks_rec.bytes = cp.driver.breaks_bytes;
+    breaks_rec.rows_in_bytes = cp.driver.n_breaks;
+  }
+  std::optional<std::uint64_t> summary_steps;
   run.status = "running or unknown";
   if (fs::exists(dir / "summary.json")) {
     try {
@@ -288,16 +342,28 @@ RunData read_run(const fs::path& dir) {
       if (run.status != "completed" && run.status != "stopped") {
         run.notes.push_back(
             fmt::format("the run is '{}': {}", run.status, j.value("message", std::string())));
+      } else {
+        // An ended run wrote its last checkpoint, then its summary: the logs are whole.
+        series_rec.ended = breaks_rec.ended = true;
+        breaks_rec.rows = j.at("broken_bonds").get<std::uint64_t>();
+        summary_steps = j.at("steps").get<std::uint64_t>();
       }
-    } catch (const std::exception& e) {
-      run.notes.push_back(std::string("summary.json could not be read: ") + e.what());
+    } catch (const nlohmann::json::exception& e) {
+      throw InputError(fmt::format("{}: not the summary of a run: {}",
+                                   (dir / "summary.json").string(), e.what()));
     }
   } else {
     run.notes.push_back("summary.json is missing: the run is still going or was killed");
   }
   run.complete = run.status == "completed" || run.status == "stopped";
-  read_series(run);
-  read_breaks(run);
+  read_series(run, series_rec);
+  if (summary_steps && (run.series.empty() || run.series.back().step != *summary_steps)) {
+    throw InputError(fmt::format(
+        "{}: the last row is not at step {}, where summary.json says the run ended; the run's "
+        "log is corrupted or not its own",
+        (dir / "series.csv").string(), *summary_steps));
+  }
+  read_breaks(run, breaks_rec);
   read_snapshot_index(run);
   return run;
 }

@@ -5,6 +5,7 @@
 /// RunData::notes (and empty data), never an exception, so that a run still
 /// going, or one that stopped early, can be analysed as far as it got.
 
+#include <cstdint>
 #include <filesystem>
 #include <string_view>
 
@@ -14,8 +15,12 @@
 namespace cgdem::analysis {
 
 /// Reads config.toml, summary.json, series.csv, breaks.csv and
-/// snapshots/index.csv of `dir`. Throws InputError only if `dir` is not a
-/// directory; everything else that is missing is noted.
+/// snapshots/index.csv of `dir`. What is missing is noted. The logs are held
+/// to what the run recorded, as `cgdem run --resume` holds them: the rows up
+/// to its checkpoint's byte counts, and, once the run has ended, the whole
+/// files, the breaks of summary.json and its last step. Throws InputError
+/// naming the file (and line) if `dir` is not a run directory, a log is not
+/// a table of numbers (but for a last line being written) or does not agree.
 [[nodiscard]] RunData read_run(const std::filesystem::path& dir);
 
 /// Loads the snapshot of `entry` (step and strain from the index).
@@ -28,6 +33,8 @@ struct CsvTable {
   std::vector<std::vector<double>> rows;  ///< complete rows only
   std::size_t dropped_rows = 0;           ///< malformed or partial lines left out
   bool partial_last_line = false;         ///< the last line had no newline (file being written)
+  std::size_t first_bad_line = 0;       ///< 1-based line of the first malformed whole row (0: none)
+  std::vector<std::uint64_t> row_ends;  ///< byte offset just past each row's newline
   /// Index of `name` in columns, or -1.
   [[nodiscard]] int column(std::string_view name) const;
 };

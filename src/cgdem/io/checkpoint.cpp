@@ -308,4 +308,23 @@ Checkpoint read_checkpoint(const std::filesystem::path& path, const CheckpointSh
   return out;
 }
 
+CheckpointDriver read_checkpoint_driver(const std::filesystem::path& path) {
+  const FieldTable f(read_file(path), path.string());
+  CheckpointDriver out;
+  FieldReader clock = f.reader("clock");
+  out.step = clock.get<std::uint64_t>();
+  const std::string& bytes = f["bonds"];
+  if (bytes.size() % 32 != 0) throw InputError(f.where("bonds") + ": malformed");
+  FieldReader bonds = f.reader("bonds");
+  std::uint64_t broken = 0;
+  for (std::size_t k = 0; k < bytes.size() / 32; ++k) {
+    (void)bonds.get_vec3();
+    const auto intact = bonds.get<std::uint64_t>();
+    if (intact > 1) throw InputError(f.where("bonds") + ": a bond is corrupted");
+    broken += intact == 1 ? 0 : 1;
+  }
+  out.driver = read_driver(f, broken);
+  return out;
+}
+
 }  // namespace cgdem

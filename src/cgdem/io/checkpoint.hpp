@@ -50,4 +50,13 @@ struct Checkpoint {
 [[nodiscard]] Checkpoint read_checkpoint(const std::filesystem::path& path,
                                          const CheckpointShape& shape);
 
+/// The step and the writers' state of the checkpoint `path`, checksum and
+/// driver fields checked, without the sample it belongs to (for readers of a
+/// run's logs: `cgdem analyze`). Throws InputError as read_checkpoint does.
+struct CheckpointDriver {
+  std::uint64_t step = 0;
+  DriverState driver;
+};
+[[nodiscard]] CheckpointDriver read_checkpoint_driver(const std::filesystem::path& path);
+
 }  // namespace cgdem
