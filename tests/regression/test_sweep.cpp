@@ -286,6 +286,28 @@ TEST(Sweep, FinishedCasesAreNeverRecomputed) {
   EXPECT_EQ(file_stamps(dir / "s" / "cases"), before);
   // The refused study did not replace the one the directory holds.
   EXPECT_EQ(read_file(dir / "s" / "study.toml"), kStudy);
+
+  // So is a changed [study] table: analyze_args added mixed fit windows
+  // between the cases and changed the exponent, silently.
+  const fs::path fits = dir / "fits.toml";
+  std::ofstream(fits) << std::string(kStudy) +
+                             "\n[study]\nanalyze_args = [\"--fit-range\", \"0.001,0.005\"]\n";
+  const Result mixed =
+      sh(cgdem() + " sweep " + fits.string() + " --no-figures --out " + (dir / "s").string(),
+         dir / "log4");
+  EXPECT_EQ(mixed.status, 2) << mixed.out;
+  EXPECT_NE(mixed.out.find("[study] table differs"), std::string::npos) << mixed.out;
+  EXPECT_NE(mixed.out.find("analyze_args"), std::string::npos) << mixed.out;
+  EXPECT_EQ(file_stamps(dir / "s" / "cases"), before);
+  EXPECT_EQ(read_file(dir / "s" / "study.toml"), kStudy);
+
+  // A corrupt case index is reported as such, not as a missing one.
+  write_file_atomic(dir / "s" / "cases.json", "{\"cases\": [");
+  for (const std::string& args : {" sweep --status ", " report --no-figures "}) {
+    const Result r = sh(cgdem() + args + (dir / "s").string(), dir / "log5");
+    EXPECT_EQ(r.status, 2) << args << r.out;
+    EXPECT_NE(r.out.find("not a case index"), std::string::npos) << args << r.out;
+  }
   fs::remove_all(dir);
 }
 

@@ -14,6 +14,7 @@
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/figure_script.hpp"
+#include "cgdem/study/sweep.hpp"
 #include "cgdem/version.hpp"
 
 namespace cgdem::study {
@@ -253,10 +254,7 @@ void fit_power_laws(Report& r) {
 }  // namespace
 
 Report build_report(const fs::path& dir) {
-  const auto index = read_json(dir / "cases.json");
-  if (!index || !index->contains("cases")) {
-    throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", dir.string()));
-  }
+  const auto index = std::optional<json>(json::parse(read_cases_index(dir)));
   Report r;
   for (const auto& c : index->at("cases")) {
     CaseRecord rec = read_case(dir, c);

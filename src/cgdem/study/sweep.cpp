@@ -155,11 +155,72 @@ fs::path case_dir(const fs::path& out, const std::string& name) {
   return out / "cases" / name;
 }
 
+std::string read_cases_index(const fs::path& out) {
+  const fs::path path = out / "cases.json";
+  std::error_code ec;
+  if (!fs::exists(path, ec)) {
+    throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", out.string()));
+  }
+  const std::string text = read_file(path);
+  const json j = json::parse(text, nullptr, false);
+  if (j.is_discarded() || !j.is_object() || !j.contains("cases") || !j["cases"].is_array()) {
+    throw InputError(fmt::format(
+        "{}: not a case index (corrupted?); run the sweep's command again to rewrite it",
+        path.string()));
+  }
+  return text;
+}
+
+namespace {
+
+json options_json(const StudyOptions& o) {
+  return {{"case_figures", o.case_figures}, {"analyze_args", o.analyze_args}};
+}
+
+/// The [study] table the cases in `out` were made with, if it is known:
+/// cases.json records it; an older sweep has only its study.toml.
+std::optional<json> recorded_options(const fs::path& out) {
+  std::error_code ec;
+  if (fs::exists(out / "cases.json", ec)) {
+    const json j = json::parse(read_file(out / "cases.json"), nullptr, false);
+    if (!j.is_discarded() && j.is_object() && j.contains("options")) return j["options"];
+  }
+  if (!fs::exists(out / "study.toml", ec)) return std::nullopt;
+  try {
+    return options_json(
+        parse_study(read_file(out / "study.toml"), (out / "study.toml").string()).options);
+  } catch (const std::exception&) {
+    return std::nullopt;  // not readable as a study: the case configurations decide
+  }
+}
+
+}  // namespace
+
 std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) {
   // Every case is checked before anything is written: a refused study must
   // not replace the study.toml of the one the directory holds.
   json cases = json::array();
   std::vector<std::size_t> pending;
+  // Cases analysed with other [study] options (fit windows, figures) must not
+  // be mixed with new ones into one report either.
+  std::error_code exists_ec;
+  if (const auto old = recorded_options(out); old && *old != options_json(study.options) &&
+                                              fs::exists(out / "cases", exists_ec) &&
+                                              !fs::is_empty(out / "cases", exists_ec)) {
+    std::string what;
+    const json now = options_json(study.options);
+    for (const auto& [key, value] : now.items()) {
+      if (!old->contains(key) || (*old)[key] != value) {
+        what += fmt::format("{}{} = {} (the sweep's cases: {})", what.empty() ? "" : ", ", key,
+                            value.dump(), old->contains(key) ? (*old)[key].dump() : "none");
+      }
+    }
+    throw ConfigError(fmt::format(
+        "{}: the [study] table differs from the one the cases in {} were made with: {}; cases "
+        "analysed one way and the other would be mixed in the report. Give another --out, or "
+        "restore the [study] table",
+        study.origin, out.string(), what));
+  }
   for (std::size_t i = 0; i < study.cases.size(); ++i) {
     const StudyCase& c = study.cases[i];
     const Config config = case_config(study, c);
@@ -186,6 +247,7 @@ std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) 
   j["axes"] = json::array();
   for (const auto& a : study.axes) j["axes"].push_back(a.key);
   j["cases"] = cases;
+  j["options"] = options_json(study.options);
   write_json(out / "cases.json", j);
   return pending;
 }
@@ -330,9 +392,7 @@ SweepCounts run_cases(const Study& study, const fs::path& out, const CaseSource&
 }
 
 std::vector<CaseStatus> sweep_status(const fs::path& out) {
-  const auto index = read_json(out / "cases.json");
-  if (!index)
-    throw InputError(fmt::format("{} is not a sweep directory (no cases.json)", out.string()));
+  const auto index = std::optional<json>(json::parse(read_cases_index(out)));
   char host[256] = {};
   if (::gethostname(host, sizeof host - 1) != 0) host[0] = '\0';
   std::vector<CaseStatus> list;

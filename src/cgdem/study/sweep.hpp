@@ -52,10 +52,14 @@ enum class CaseOutcome {
   interrupted,  ///< stopped by a signal; continues from its checkpoint next time
 };
 
+/// The case index of the sweep directory `out` (cases.json) as text. Throws
+/// InputError if it is missing (not a sweep directory) or not a case index.
+[[nodiscard]] std::string read_cases_index(const std::filesystem::path& out);
+
 /// Makes `out`, writes out/study.toml and out/cases.json, and checks that the
-/// cases already there were made with the same configuration (ConfigError
-/// naming the case otherwise). Returns the indices (into study.cases) of the
-/// cases not yet finished, in study order.
+/// cases already there were made with the same configuration and the same
+/// [study] table (ConfigError naming the case or the entry otherwise). Returns the indices (into
+/// study.cases) of the cases not yet finished, in study order.
 [[nodiscard]] std::vector<std::size_t> prepare_sweep(const Study& study,
                                                      const std::filesystem::path& out);
 
