@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/config.hpp"
 #include "cli.hpp"
 #include "small_run.hpp"
 
@@ -455,6 +456,33 @@ TEST(Cli, AnalyzeRefusesLogsThatDisagreeWithTheRun) {
   EXPECT_NE(cut.err.find("checkpoint"), std::string::npos) << cut.err;
   const Result sound = cgdem_cli("analyze " + (dir / "run").string() + " --no-figures");
   EXPECT_EQ(sound.status, 0) << sound.err;
+}
+
+TEST(Cli, EveryKeyAtAnExtremeRunsOrIsRefusedNamingIt) {
+  // material.damping = 1e300 passed the time step check (its bound overflowed
+  // to inf) and blew up at step 1; bond.modulus = 1e300 broke every bond at
+  // zero stress, exit 0; sample.box_margin = 1e300 was refused without its name.
+  const auto dir = test::scratch("cli_walk");
+  int k = 0;
+  for (const std::string& key : config_keys()) {
+    for (const std::string value : {"0", "-1", "nan", "1e300", "'wrong'"}) {
+      const auto out = dir / std::to_string(k++);
+      const std::string set = key + "=" + value;
+      const Result r = cgdem_cli(
+          kQuickRun + "--quiet --set run.threads=1 --set \"" + set + "\" --out " + out.string(),
+          "timeout 120");
+      ASSERT_TRUE(r.status == 0 || r.status == 2) << set << ": status " << r.status << " " << r.err;
+      if (r.status == 2) {
+        EXPECT_TRUE(r.err.find(key) != std::string::npos ||
+                    (key == "sample.from" && r.err.find("wrong") != std::string::npos))
+            << set << ": " << r.err;
+        continue;
+      }
+      const auto j = nlohmann::json::parse(read_file(out / "summary.json"));
+      EXPECT_GT(j["peak_stress"].get<double>(), 0.0) << set;
+      std::filesystem::remove_all(out);
+    }
+  }
 }
 
 TEST(Cli, ImportSortedByRadiusTakesLinearTime) {

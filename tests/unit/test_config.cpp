@@ -5,6 +5,7 @@
 #include <toml++/toml.h>
 
 #include <cmath>
+#include <exception>
 #include <fstream>
 #include <string>
 
@@ -231,6 +232,37 @@ TEST(Config, TheReadmeTableStatesTheSchemaDefaults) {
     }
   }
   EXPECT_EQ(rows, static_cast<int>(config_keys().size()));
+}
+
+/// The values every key is walked with: the edges where ranges are forgotten.
+const char* const kExtremes[] = {"0", "-1", "nan", "1e300", "\"wrong\""};
+
+TEST(Config, EveryKeyAtAnExtremeIsAcceptedOrRefusedNamingIt) {
+  // A key without a range let 1e300 (bond.modulus, material.damping) or a
+  // misspelt name through to a run that broke every bond or blew up.
+  for (const std::string& key : config_keys()) {
+    for (const char* value : kExtremes) {
+      const std::string set = key + "=" + value;
+      try {
+        (void)parse_config("", "walk", {set});
+      } catch (const ConfigError& e) {
+        EXPECT_NE(std::string(e.what()).find(key), std::string::npos) << set << ": " << e.what();
+      } catch (const std::exception& e) {
+        ADD_FAILURE() << set << ": not a ConfigError: " << e.what();
+      }
+    }
+  }
+  // The ones that slipped through before.
+  for (const char* set :
+       {"bond.modulus=1e300", "sample.seed=9300000000000000000", "sample.box_margin=1e300"}) {
+    EXPECT_THROW((void)parse_config("", "walk", {set}), ConfigError) << set;
+  }
+  EXPECT_THROW((void)parse_config("[foo]\n", "walk"), ConfigError);  // an empty unknown section
+  try {
+    (void)parse_config("", "walk", {"sample.seed=9300000000000000000"});
+  } catch (const ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("out of range"), std::string::npos) << e.what();
+  }
 }
 
 }  // namespace

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <toml++/toml.h>
 
+#include <algorithm>
 #include <cmath>
 #include <fstream>
 #include <functional>
@@ -281,7 +282,8 @@ const std::vector<KeySpec>& schema() {
        "Young's modulus E_p of the bond material in the Griffith criterion: a stress (one value "
        "for all bonds, default bulk cured PDMS) or \"from-stiffness\" (E_p = k_n^bond l / (pi "
        "d^2/4) per bond).",
-       {0, kInf, true, "must be positive"},
+       // Above 1e4 (about 3 TPa, stiffer than any solid) no bond survives its first step.
+       {0, 1e4, true, "must be positive and at most 1e4 scaled (about 3 TPa)"},
        {},
        [](Config& c, const Value& v) {
          if (v.text == "from-stiffness") {
@@ -386,7 +388,8 @@ const std::vector<KeySpec>& schema() {
        Dimension::length,
        "0.1",
        "Every pair with an initial surface gap below this gets a bond.",
-       {0, 1, false, "must lie in [0, 1] bead diameters"},
+       // 0 bonds no pair: the sample falls apart at zero stress.
+       {0, 1, true, "must lie in (0, 1] bead diameters"},
        {},
        CGDEM_NUMBER(sample.bond_cutoff)},
       {"sample.select",
@@ -673,6 +676,13 @@ double number_of(const KeySpec& s, const toml::node& n, const UnitSystem& units,
   fail(o, s.key, "must be a number (scaled units) or a string with a unit, got " + type_name(n));
 }
 
+/// Whether `t` is a whole decimal number, however long ("9300000000000000000").
+bool is_integer_text(std::string_view t) {
+  if (!t.empty() && (t.front() == '-' || t.front() == '+')) t.remove_prefix(1);
+  return !t.empty() &&
+         std::all_of(t.begin(), t.end(), [](char ch) { return ch >= '0' && ch <= '9'; });
+}
+
 void check_range(const KeySpec& s, double v, const Origin& o) {
   const Range& r = s.range;
   const bool ok = std::isfinite(v) && (r.lo_open ? v > r.lo : v >= r.lo) && v <= r.hi;
@@ -688,6 +698,12 @@ Value parse_value(const KeySpec& s, const toml::node& n, const UnitSystem& units
       check_range(s, v.number, o);
       break;
     case Kind::integer:
+      if (n.is_string() && is_integer_text(n.as_string()->get())) {
+        // A --set integer beyond 64 bits reaches here as a bare word.
+        fail(o, s.key,
+             fmt::format("value {} is out of range: {} (at most 2^63 - 1)", n.as_string()->get(),
+                         s.range.why));
+      }
       if (!n.is_integer()) fail(o, s.key, "must be an integer, got " + type_name(n));
       v.integer = n.as_integer()->get();
       check_range(s, static_cast<double>(v.integer), o);
@@ -763,7 +779,9 @@ void collect_table(const toml::table& root, std::string_view origin_name,
       fail(o, section,
            "a study file (it has a [sweep] table): run it with `cgdem sweep FILE --out DIR`");
     }
-    if (!node.is_table()) {
+    const bool known = std::any_of(schema().begin(), schema().end(),
+                                   [&](const KeySpec& k) { return section_of(k.key) == section; });
+    if (!node.is_table() || !known) {  // an empty [foo] too: a misspelt section
       fail(o, section,
            "is not a known section (expected [units], [material], [bond], "
            "[sample], [loading], [run] or [output])");
@@ -882,6 +900,14 @@ void validate(const Config& c) {
          fmt::format("a cylinder of radius {:g} D and height {:g} D holds about {:.3g} beads, more "
                      "than the {:g} cgdem prepares",
                      c.sample.radius, c.sample.height, beads, kMaxBeads));
+  }
+  // The periodic box the cylinder is cut from: its margin adds beads too.
+  const double side = 2.0 * (c.sample.radius + c.sample.box_margin);
+  if (c.sample.from.empty() &&
+      c.sample.phi * 6.0 / std::numbers::pi * side * side * c.sample.height > 4.0 * kMaxBeads) {
+    fail(o, "sample.box_margin",
+         fmt::format("a packing box of side {:g} D around the cylinder holds more than {:g} beads",
+                     side, 4.0 * kMaxBeads));
   }
   if (c.sample.from_origin.size() != 3) {
     fail(o, "sample.from_origin", "must hold three numbers: x, y, z");

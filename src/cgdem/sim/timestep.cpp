@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <string>
 
 #include "cgdem/core/error.hpp"
 
@@ -30,8 +31,9 @@ TimestepBound mode_bound(const MaterialParams& m, double mass, double n, double 
   TimestepBound b;
   b.omega2 = std::max(shell * (k_n + 2.0 * k_t), 5.0 * shell * k_t) / mass;
   b.gamma = 5.0 * shell * m.damping / mass;  // the spin's 5 shell exceeds translation's 3
-  // The root of omega2 dt^2 + 2 gamma dt = 4.
-  b.dt_max = (std::sqrt(b.gamma * b.gamma + 4.0 * b.omega2) - b.gamma) / b.omega2;
+  // The root of omega2 dt^2 + 2 gamma dt = 4, in the form that neither cancels
+  // nor overflows (gamma^2 was inf for material.damping = 1e300: dt_max inf).
+  b.dt_max = 4.0 / (std::hypot(b.gamma, 2.0 * std::sqrt(b.omega2)) + b.gamma);
   return b;
 }
 
@@ -52,13 +54,23 @@ TimestepBound timestep_bound(const Config& c, double min_mass) {
   return light.dt_max < collective.dt_max ? light : collective;
 }
 
+/// The keys a chosen time step comes from, for messages.
+std::string dt_source(const Config& c) {
+  return fmt::format(
+      " (dt = pi sqrt(m / 2 k) / run.dt_fraction, run.dt_fraction = {:g}, k = "
+      "material.stiffness_ratio x material.bond_normal_stiffness = {:g} x {:g})",
+      c.run.dt_fraction, c.material.stiffness_ratio, c.material.bond_normal_stiffness);
+}
+
 void check_timestep(double dt, const Config& c, double min_mass) {
   const TimestepBound b = timestep_bound(c, min_mass);
   if (!(dt < b.dt_max)) {
     const double t_c = std::numbers::pi * std::sqrt(0.5 / c.material.glass_normal_stiffness);
     throw ConfigError(fmt::format(
         "run.timestep: dt = {:.6g} (run.dt_fraction = {:.4g}) is unstable for these stiffnesses "
-        "and material.damping = {}: it needs dt < {:.6g} (run.dt_fraction > {:.4g}; the default "
+        "(material.bond_normal_stiffness, material.stiffness_ratio, "
+        "material.bond_tangential_stiffness, material.glass_tangential_ratio) and "
+        "material.damping = {}: it needs dt < {:.6g} (run.dt_fraction > {:.4g}; the default "
         "is {})",
         dt, t_c / dt, c.material.damping, b.dt_max, t_c / b.dt_max, Config{}.run.dt_fraction));
   }
@@ -81,8 +93,9 @@ void check_step_count(double dt, const Config& c, double height) {
     const char* key = steps_default_v <= kMaxRunSteps ? "loading.velocity" : dt_key;
     throw ConfigError(fmt::format(
         "{}: loading.velocity = {:g} with dt = {:g} needs {:.3g} steps to loading.final_strain = "
-        "{:g}, more than the {:g} a run may take",
-        key, c.loading.velocity, dt, steps, c.loading.final_strain, kMaxRunSteps));
+        "{:g}, more than the {:g} a run may take{}",
+        key, c.loading.velocity, dt, steps, c.loading.final_strain, kMaxRunSteps,
+        c.run.timestep > 0.0 ? std::string() : dt_source(c)));
   }
 }
 
