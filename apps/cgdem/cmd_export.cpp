@@ -57,7 +57,8 @@ void add_export_command(CLI::App& app, int& status) {
   cmd->add_option("--format", o->format, "xyz, lammps-dump or lammps-data")->required();
   cmd->add_option("--out", o->out, "Output file")->required();
   cmd->add_option("--strain", o->strain,
-                  "Only the snapshot nearest this strain (default: every snapshot)");
+                  "Only the snapshot nearest this strain (default: every snapshot)")
+      ->check(in_range(0.0, 1.0));
   cmd->add_flag("--overwrite", o->overwrite, "Replace an existing --out file (never a run's own)");
   cmd->callback([o, &status] {
     const analysis::ExportFormat format = analysis::export_format(o->format);

@@ -304,6 +304,17 @@ TEST(Cli, ExportNeverWritesOverARunsFiles) {
       cgdem_cli("export " + (dir / "r").string() + " --format xyz --out " + (dir / "d").string());
   EXPECT_EQ(into_dir.status, 2) << into_dir.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "d.tmp"));
+  // --strain nan or beyond the run picked a snapshot silently.
+  for (const std::string strain : {"nan", "7", "-1", "0.5"}) {
+    const Result r = cgdem_cli("export " + (dir / "r").string() + " --format xyz --strain " +
+                               strain + " --out " + (dir / ("s" + strain + ".xyz")).string());
+    EXPECT_EQ(r.status, 2) << strain << ": " << r.err;
+    EXPECT_NE(r.err.find("--strain"), std::string::npos) << strain << ": " << r.err;
+  }
+  EXPECT_EQ(cgdem_cli("export " + (dir / "r").string() + " --format xyz --strain 0.001 --out " +
+                      (dir / "ok.xyz").string())
+                .status,
+            0);
 }
 
 TEST(Cli, ProgressInALogIsPlainLines) {

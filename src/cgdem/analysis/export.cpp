@@ -108,6 +108,15 @@ std::vector<SnapshotEntry> export_selection(const RunData& run, double strain) {
     throw InputError(run.dir.string() + " has no snapshots (output.snapshots)");
   }
   if (strain < 0.0) return run.snapshots;
+  // A strain the run never reached would silently pick its last snapshot.
+  double reached = run.snapshots.back().strain;
+  if (!run.series.empty()) reached = std::max(reached, run.series.back().strain);
+  if (!(strain <= reached)) {
+    throw InputError(fmt::format(
+        "--strain {}: beyond the strain {:.6g} the run reached (its snapshots lie in [{:.6g}, "
+        "{:.6g}])",
+        strain, reached, run.snapshots.front().strain, run.snapshots.back().strain));
+  }
   const auto it =
       std::min_element(run.snapshots.begin(), run.snapshots.end(),
                        [strain](const SnapshotEntry& a, const SnapshotEntry& b) {
