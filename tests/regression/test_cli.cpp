@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/config.hpp"
 #include "cli.hpp"
 #include "small_run.hpp"
 
@@ -303,6 +304,17 @@ TEST(Cli, ExportNeverWritesOverARunsFiles) {
       cgdem_cli("export " + (dir / "r").string() + " --format xyz --out " + (dir / "d").string());
   EXPECT_EQ(into_dir.status, 2) << into_dir.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "d.tmp"));
+  // --strain nan or beyond the run picked a snapshot silently.
+  for (const std::string strain : {"nan", "7", "-1", "0.5"}) {
+    const Result r = cgdem_cli("export " + (dir / "r").string() + " --format xyz --strain " +
+                               strain + " --out " + (dir / ("s" + strain + ".xyz")).string());
+    EXPECT_EQ(r.status, 2) << strain << ": " << r.err;
+    EXPECT_NE(r.err.find("--strain"), std::string::npos) << strain << ": " << r.err;
+  }
+  EXPECT_EQ(cgdem_cli("export " + (dir / "r").string() + " --format xyz --strain 0.001 --out " +
+                      (dir / "ok.xyz").string())
+                .status,
+            0);
 }
 
 TEST(Cli, ProgressInALogIsPlainLines) {
@@ -321,6 +333,167 @@ TEST(Cli, ProgressInALogIsPlainLines) {
       "pack --set sample.radius=2.5 --set sample.height=6 --quiet --out " + (dir / "s").string());
   ASSERT_EQ(pack.status, 0) << pack.err;
   EXPECT_EQ(pack.err.find("packing: "), std::string::npos) << pack.err;
+}
+
+TEST(Cli, ClampedLayersAreCheckedOnTheSampleItself) {
+  // A 6 D sample run with clamp_depth 3.5 (checked against the configured
+  // height, 29.4) clamped every bead (E = 1647 MPa, exit 0); depths 0 and 0.3
+  // clamped none and gave zero stress on every row.
+  const auto dir = test::scratch("cli_clamps");
+  const Result pack = cgdem_cli(
+      "pack --set sample.radius=2.5 --set sample.height=6 --quiet --out " + (dir / "s").string());
+  ASSERT_EQ(pack.status, 0) << pack.err;
+  const std::string run =
+      "run --quiet --set loading.final_strain=0.004 --set loading.velocity=2e-3 "
+      "--set output.vtk=false ";
+  for (const auto& [depth, says] :
+       {std::pair{"3.5", "none is free"}, std::pair{"0", "the bottom layer holds 0 beads"},
+        std::pair{"0.3", "the bottom layer holds 0 beads"}}) {
+    const auto out = dir / ("r" + std::string(depth));
+    const Result r = cgdem_cli(run + "--sample " + (dir / "s").string() +
+                               " --set loading.clamp_depth=" + depth + " --out " + out.string());
+    EXPECT_EQ(r.status, 2) << depth << ": " << r.err;
+    EXPECT_NE(r.err.find("loading.clamp_depth"), std::string::npos) << r.err;
+    EXPECT_NE(r.err.find(says), std::string::npos) << depth << ": " << r.err;
+    EXPECT_NE(r.err.find("height 6"), std::string::npos) << r.err;
+    EXPECT_FALSE(std::filesystem::exists(out / "series.csv")) << depth;
+  }
+  // The same for an imported packing (sample.from), whose height is its own.
+  std::string csv = "x,y,z,diameter\n";
+  const std::string particles = read_file(dir / "s" / "particles.csv");
+  std::size_t pos = particles.find('\n') + 1;
+  while (pos < particles.size()) {
+    const std::size_t end = particles.find('\n', pos);
+    const std::string line = particles.substr(pos, end - pos);
+    csv += line.substr(line.find(',') + 1) + "\n";
+    pos = end + 1;
+  }
+  write_file_atomic(dir / "beads.csv", csv);
+  const Result from = cgdem_cli(run + "--set sample.from=\"" + (dir / "beads.csv").string() +
+                                "\" --set loading.clamp_depth=3.5 --out " + (dir / "f").string());
+  EXPECT_EQ(from.status, 2) << from.err;
+  EXPECT_NE(from.err.find("none is free"), std::string::npos) << from.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "f" / "series.csv"));
+  // An imported packing is not held to the configured height either: this
+  // depth suits the 6 D sample, not a configured height of 2.
+  const Result deep = cgdem_cli(run + "--set sample.from=\"" + (dir / "beads.csv").string() +
+                                "\" --set sample.height=2 --set loading.clamp_depth=1.2 --out " +
+                                (dir / "g").string());
+  EXPECT_EQ(deep.status, 0) << deep.err;
+}
+
+TEST(Cli, ResumeTakesThreadsFromTheCommandLine) {
+  // A run configured for more threads than this machine allows could not be
+  // resumed on it at all; --threads on resume overrides run.threads.
+  const auto dir = test::scratch("cli_resume_threads");
+  const Result run = cgdem_cli(kQuickRun + "--quiet --set run.threads=1 --out " + dir.string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string breaks = read_file(dir / "breaks.csv");
+  std::filesystem::remove(dir / "summary.json");  // as if killed after its last checkpoint
+  std::string config = read_file(dir / "config.toml");
+  const std::size_t at = config.find("threads = 1\n");
+  ASSERT_NE(at, std::string::npos);
+  write_file_atomic(dir / "config.toml", config.replace(at, 12, "threads = 4000\n"));
+  const Result refused = cgdem_cli("run --quiet --resume " + dir.string());
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("run.threads"), std::string::npos) << refused.err;
+  EXPECT_NE(refused.err.find("--threads N"), std::string::npos) << refused.err;
+  const Result resumed = cgdem_cli("run --quiet --resume " + dir.string() + " --threads 2");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(nlohmann::json::parse(read_file(dir / "summary.json"))["threads"], 2);
+  EXPECT_EQ(read_file(dir / "breaks.csv"), breaks);
+  EXPECT_EQ(cgdem_cli("run --quiet --resume " + dir.string() + " --threads 100000").status, 2);
+}
+
+TEST(Cli, AnalyzeRefusesLogsThatDisagreeWithTheRun) {
+  // breaks.csv of random bytes gave "0 breaks" (exit 0) where summary.json
+  // said more; a cut one gave fewer; a garbage series.csv "0 rows"; a row that
+  // is not numbers was dropped.
+  const auto dir = test::scratch("cli_analyze_logs");
+  const Result run = cgdem_cli(kQuickRun +
+                               "--quiet --set run.threads=1 --set loading.final_strain=0.1 "
+                               "--set loading.velocity=4e-3 --out " +
+                               (dir / "run").string());
+  ASSERT_EQ(run.status, 0) << run.err;
+  const std::string breaks = read_file(dir / "run" / "breaks.csv");
+  const std::string series = read_file(dir / "run" / "series.csv");
+  ASSERT_GT(std::count(breaks.begin(), breaks.end(), '\n'), 3) << "the run must break bonds";
+  const auto cut_at_line = [](const std::string& text, std::size_t keep) {
+    std::size_t at = 0;
+    for (std::size_t k = 0; k < keep; ++k) at = text.find('\n', at) + 1;
+    return text.substr(0, at);
+  };
+  std::string random(3000, '\0');
+  std::uint64_t state = 99;
+  for (char& ch : random) {
+    state = state * 6364136223846793005ULL + 1442695040888963407ULL;
+    ch = static_cast<char>(state >> 56);
+  }
+  std::string non_numeric = series;
+  non_numeric.replace(non_numeric.find('\n', non_numeric.find('\n') + 1) + 1, 1, "x");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"breaks.csv", random},
+      {"breaks.csv", cut_at_line(breaks, 3)},
+      {"breaks.csv", breaks.substr(0, breaks.size() - 5)},
+      {"breaks.csv", breaks + breaks.substr(breaks.find('\n') + 1)},
+      {"series.csv", random},
+      {"series.csv", cut_at_line(series, 4)},
+      {"series.csv", non_numeric},
+  };
+  int k = 0;
+  for (const bool with_checkpoint : {true, false}) {
+    for (const auto& [file, text] : cases) {
+      const auto copy = dir / ("c" + std::to_string(k++));
+      std::filesystem::copy(dir / "run", copy, std::filesystem::copy_options::recursive);
+      if (!with_checkpoint) std::filesystem::remove(copy / "checkpoint.bin");
+      write_file_atomic(copy / file, text);
+      const Result r = cgdem_cli("analyze " + copy.string() + " --no-figures");
+      EXPECT_EQ(r.status, 2) << file << " case " << k << ": " << r.err;
+      EXPECT_NE(r.err.find(file), std::string::npos) << r.err;
+      EXPECT_FALSE(std::filesystem::exists(copy / "analysis" / "summary.json")) << k;
+    }
+  }
+  // A run still going (no summary yet) is read up to its checkpoint, and a
+  // last line being written is left out; one cut before its checkpoint is not.
+  const auto going = dir / "going";
+  std::filesystem::copy(dir / "run", going, std::filesystem::copy_options::recursive);
+  std::filesystem::remove(going / "summary.json");
+  write_file_atomic(going / "series.csv", series + "999,0.1,0.0");
+  const Result partial = cgdem_cli("analyze " + going.string() + " --no-figures");
+  EXPECT_EQ(partial.status, 0) << partial.err;
+  write_file_atomic(going / "breaks.csv", cut_at_line(breaks, 2));
+  const Result cut = cgdem_cli("analyze " + going.string() + " --no-figures");
+  EXPECT_EQ(cut.status, 2) << cut.err;
+  EXPECT_NE(cut.err.find("checkpoint"), std::string::npos) << cut.err;
+  const Result sound = cgdem_cli("analyze " + (dir / "run").string() + " --no-figures");
+  EXPECT_EQ(sound.status, 0) << sound.err;
+}
+
+TEST(Cli, EveryKeyAtAnExtremeRunsOrIsRefusedNamingIt) {
+  // material.damping = 1e300 passed the time step check (its bound overflowed
+  // to inf) and blew up at step 1; bond.modulus = 1e300 broke every bond at
+  // zero stress, exit 0; sample.box_margin = 1e300 was refused without its name.
+  const auto dir = test::scratch("cli_walk");
+  int k = 0;
+  for (const std::string& key : config_keys()) {
+    for (const std::string value : {"0", "-1", "nan", "1e300", "'wrong'"}) {
+      const auto out = dir / std::to_string(k++);
+      const std::string set = key + "=" + value;
+      const Result r = cgdem_cli(
+          kQuickRun + "--quiet --set run.threads=1 --set \"" + set + "\" --out " + out.string(),
+          "timeout 120");
+      ASSERT_TRUE(r.status == 0 || r.status == 2) << set << ": status " << r.status << " " << r.err;
+      if (r.status == 2) {
+        EXPECT_TRUE(r.err.find(key) != std::string::npos ||
+                    (key == "sample.from" && r.err.find("wrong") != std::string::npos))
+            << set << ": " << r.err;
+        continue;
+      }
+      const auto j = nlohmann::json::parse(read_file(out / "summary.json"));
+      EXPECT_GT(j["peak_stress"].get<double>(), 0.0) << set;
+      std::filesystem::remove_all(out);
+    }
+  }
 }
 
 TEST(Cli, ImportSortedByRadiusTakesLinearTime) {

@@ -16,6 +16,7 @@
 #include <utility>
 
 #include "cgdem/core/error.hpp"
+#include "cgdem/core/threads.hpp"
 #include "cgdem/io/append_log.hpp"
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/checkpoint.hpp"
@@ -148,6 +149,40 @@ void write_snapshot_vtk(const std::filesystem::path& snap_dir, const std::string
   }
   write_bonds_vtu(snap_dir / (stem + "_bonds.vtu"), snap, b);
   write_breaks_vtu(snap_dir / (stem + "_breaks.vtu"), read_break_points(breaks_csv));
+}
+
+/// Beads a clamped layer needs at the least: fewer (none, one or two) hold
+/// the sample at a point, not across the face, and the load path is lost.
+constexpr std::size_t kMinLayerBeads = 3;
+
+/// Throws ConfigError (naming loading.clamp_depth and the counts) unless the
+/// sample leaves free beads between its clamped layers and each clamped layer
+/// holds enough beads to carry the load. Measured on the sample itself: its
+/// height may not be the configuration's (`--sample`, `sample.from`).
+void check_clamped_layers(const Simulation& sim, const Config& c) {
+  std::size_t bottom = 0, top = 0, held = 0, free = 0;
+  for (const Family f : sim.particles().family) {
+    bottom += f == Family::bottom ? 1 : 0;
+    top += f == Family::top ? 1 : 0;
+    held += f != Family::free ? 1 : 0;
+    free += f == Family::free ? 1 : 0;
+  }
+  const double height = sim.cylinder().height;
+  const std::string where =
+      fmt::format("loading.clamp_depth = {:g} in a sample of height {:g} and {} beads",
+                  c.loading.clamp_depth, height, sim.particles().size());
+  if (free == 0) {
+    throw ConfigError(fmt::format(
+        "{}: all {} beads lie in the end layers and none is free (the depth must stay below "
+        "half the sample's height, {:g})",
+        where, held, 0.5 * height));
+  }
+  if (c.loading.ends == EndRule::clamped && std::min(bottom, top) < kMinLayerBeads) {
+    throw ConfigError(fmt::format(
+        "{}: the bottom layer holds {} beads and the top layer {}, too few to carry the load "
+        "(at least {} each; deepen the layers or use loading.ends = \"platens\")",
+        where, bottom, top, kMinLayerBeads));
+  }
 }
 
 /// Throws InputError unless the writers' state of a checkpoint is the one a
@@ -524,6 +559,7 @@ RunSummary run_compression(const Config& c, const Sample& sample, const RunOptio
   }
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
   Simulation sim(sample, c);  // validates the time step and the sample before anything is moved
+  check_clamped_layers(sim, c);
   std::optional<ReplacedRun> old;
   if (std::any_of(kRunEntries.begin(), kRunEntries.end(),
                   [&](const char* e) { return std::filesystem::exists(opt.dir / e); })) {
@@ -555,7 +591,19 @@ RunSummary resume_compression(const RunOptions& opt) {
         "`cgdem run --out {}`",
         (opt.dir / "checkpoint.bin").string(), opt.dir.string()));
   }
-  const Config c = load_config(opt.dir / "config.toml");
+  std::vector<std::string> sets;
+  if (opt.threads >= 0) sets.push_back(fmt::format("run.threads={}", opt.threads));
+  Config c;
+  try {
+    c = load_config(opt.dir / "config.toml", sets);
+  } catch (const ConfigError& e) {
+    // A run made on a larger machine asks for more threads than this one allows.
+    if (std::string_view(e.what()).find("run.threads") == std::string_view::npos) throw;
+    throw ConfigError(fmt::format(
+        "{}; pass --threads N on the command line (`cgdem run --resume {} --threads {}`): the "
+        "results do not depend on it",
+        e.what(), opt.dir.string(), machine_cores()));
+  }
   if (c.run.threads > 0) omp_set_num_threads(c.run.threads);
   const Sample sample = read_sample(opt.dir / "sample", c.material, c.bond);
   Simulation sim(sample, c);
