@@ -15,7 +15,7 @@ int main() {
   const cgdem::Sample s = cgdem::prepare_sample(c);
   cgdem::Simulation sim(s, c);
   for (int k = 0; k < 100; ++k) sim.step();
-  std::printf("%zu particles, %zu bonds, strain %.3g\n", sim.particles().size(),
-              sim.bonds().size(), sim.strain());
+  std::printf("%zu particles, %zu bonds, strain %.3g\n", sim.particles().size(), sim.bonds().size(),
+              sim.strain());
   return sim.particles().size() > 0 && !sim.bonds().empty() ? 0 : 1;
 }

@@ -311,6 +311,85 @@ TEST(Sweep, FinishedCasesAreNeverRecomputed) {
   fs::remove_all(dir);
 }
 
+TEST(SweepJobArray, ListPrintsTheCasesInOrder) {
+  const fs::path dir = scratch("list");
+  const fs::path study = write_study(dir);
+  const Result r = sh(cgdem() + " sweep " + study.string() + " --list", dir / "log");
+  ASSERT_EQ(r.status, 0) << r.out;
+  EXPECT_EQ(r.out, "0 phi0.45_seed1\n1 phi0.45_seed2\n2 phi0.58_seed1\n3 phi0.58_seed2\n");
+  fs::remove_all(dir);
+}
+
+TEST(SweepJobArray, TwoShardsAtOnceGiveThePlainSweepsCases) {
+  const fs::path dir = scratch("shards");
+  const fs::path study = write_study(dir);
+  const std::string base = cgdem() + " sweep " + study.string() + " --no-figures --threads 1";
+  const Result one = sh(base + " --out " + (dir / "one").string(), dir / "log_one");
+  ASSERT_EQ(one.status, 0) << one.out;
+  // Both shards start at the same moment on a fresh directory, as the tasks of
+  // a job array do: neither may be refused or race on study.toml and cases.json.
+  const fs::path out = dir / "array";
+  std::string both;
+  for (int k = 0; k < 2; ++k) {
+    const std::string tag = std::to_string(k);
+    both += "(" + base + " --shard " + tag + "/2 --out " + out.string() + " >" +
+            (dir / ("log" + tag)).string() + " 2>&1; echo $? >" + (dir / ("rc" + tag)).string() +
+            ") & ";
+  }
+  ASSERT_EQ(sh(both + "wait", dir / "log_both").status, 0);
+  for (int k = 0; k < 2; ++k) {
+    const std::string tag = std::to_string(k);
+    EXPECT_EQ(read_file(dir / ("rc" + tag)), "0\n") << read_file(dir / ("log" + tag));
+  }
+  // Shard 0 ran cases 0 and 2, shard 1 cases 1 and 3.
+  EXPECT_NE(read_file(dir / "log0").find(kCases[2] + ": complete"), std::string::npos);
+  EXPECT_NE(read_file(dir / "log1").find(kCases[3] + ": complete"), std::string::npos);
+  EXPECT_EQ(read_file(dir / "log0").find(kCases[1] + ": packing"), std::string::npos);
+  EXPECT_EQ(read_file(out / "study.toml"), kStudy);
+  EXPECT_FALSE(fs::exists(out / "report"));  // a shard leaves the report to cgdem report
+  const Result rep = sh(cgdem() + " report --no-figures " + out.string(), dir / "log_report");
+  ASSERT_EQ(rep.status, 0) << rep.out;
+  EXPECT_NE(rep.out.find("4 cases, 4 complete"), std::string::npos) << rep.out;
+  expect_same_results(dir / "one", out);
+
+  // A case run again is found finished; a shard of another study is refused
+  // and changes nothing in the directory.
+  const auto before = file_stamps(out / "cases");
+  const Result again = sh(base + " --case 3 --out " + out.string(), dir / "log_again");
+  EXPECT_EQ(again.status, 0) << again.out;
+  std::string other = kStudy;
+  other.replace(other.find("[1, 2]"), 6, "[1, 2, 3]");
+  const fs::path other_study = dir / "other.toml";
+  std::ofstream(other_study) << other;
+  const Result bad =
+      sh(cgdem() + " sweep " + other_study.string() + " --shard 0/2 --out " + out.string(),
+         dir / "log_bad");
+  EXPECT_EQ(bad.status, 2) << bad.out;
+  EXPECT_NE(bad.out.find("cases differ"), std::string::npos) << bad.out;
+  EXPECT_EQ(file_stamps(out / "cases"), before);
+  EXPECT_EQ(read_file(out / "study.toml"), kStudy);
+  fs::remove_all(dir);
+}
+
+TEST(SweepJobArray, CaseOutOfRangeOrBadShardExitsTwoWritingNothing) {
+  const fs::path dir = scratch("range");
+  const fs::path study = write_study(dir);
+  for (const std::string& opt : {"--case 4", "--case -1", "--case x", "--shard 2/2", "--shard 1",
+                                 "--shard 0/0", "--case 0 --shard 0/2"}) {
+    const Result r =
+        sh(cgdem() + " sweep " + study.string() + " " + opt + " --out " + (dir / "s").string(),
+           dir / "log");
+    EXPECT_EQ(r.status, 2) << opt << "\n" << r.out;
+    EXPECT_NE(r.out.find(opt.substr(0, opt.find(' '))), std::string::npos) << opt << r.out;
+    EXPECT_FALSE(fs::exists(dir / "s")) << opt;
+  }
+  const Result r =
+      sh(cgdem() + " sweep " + study.string() + " --case 4 --out " + (dir / "s").string(),
+         dir / "log");
+  EXPECT_NE(r.out.find("4 cases, numbered 0 to 3"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, BadSweepKeyExitsTwoNamingIt) {
   const fs::path dir = scratch("bad");
   const fs::path study =

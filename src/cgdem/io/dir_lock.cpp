@@ -5,19 +5,27 @@
 #include <sys/file.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <string>
 
 #include "cgdem/core/error.hpp"
 
 namespace cgdem {
 
-DirectoryLock::DirectoryLock(const std::filesystem::path& dir, std::string_view what) {
+DirectoryLock::DirectoryLock(const std::filesystem::path& dir, std::string_view what, Mode mode,
+                             const char* name) {
   std::error_code ec;
   std::filesystem::create_directories(dir, ec);
-  const std::filesystem::path file = dir / kFileName;
+  const std::filesystem::path file = dir / name;
   fd_ = ::open(file.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
   if (fd_ < 0) throw OutputError("cannot create " + file.string());
-  if (::flock(fd_, LOCK_EX | LOCK_NB) != 0) {
+  const int op = mode == Mode::shared      ? LOCK_SH | LOCK_NB
+                 : mode == Mode::exclusive ? LOCK_EX | LOCK_NB
+                                           : LOCK_EX;
+  int rc = 0;
+  while ((rc = ::flock(fd_, op)) != 0 && errno == EINTR) {
+  }
+  if (rc != 0) {
     char buf[128] = {};
     const ssize_t n = ::pread(fd_, buf, sizeof buf - 1, 0);
     ::close(fd_);

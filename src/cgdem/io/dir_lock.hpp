@@ -12,15 +12,21 @@ namespace cgdem {
 
 class DirectoryLock {
  public:
+  static constexpr const char* kFileName = "cgdem.lock";
+
+  /// How the lock is taken: alone, shared with other `shared` holders (the
+  /// shards of one sweep), or alone after waiting for the holder (a short
+  /// critical section such as writing a sweep's own files).
+  enum class Mode { exclusive, shared, exclusive_wait };
+
   /// Creates `dir` if needed and locks it; throws InputError naming the
   /// directory and the process id of the holder if another process has it.
-  /// `what` says what holds it ("run", "pack").
-  DirectoryLock(const std::filesystem::path& dir, std::string_view what);
+  /// `what` says what holds it ("run", "pack"); `file` is the lock file in dir.
+  DirectoryLock(const std::filesystem::path& dir, std::string_view what,
+                Mode mode = Mode::exclusive, const char* file = kFileName);
   ~DirectoryLock();
   DirectoryLock(const DirectoryLock&) = delete;
   DirectoryLock& operator=(const DirectoryLock&) = delete;
-
-  static constexpr const char* kFileName = "cgdem.lock";
 
  private:
   int fd_ = -1;

@@ -19,6 +19,7 @@
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/config.hpp"
+#include "cgdem/io/dir_lock.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
 #include "cgdem/sim/run.hpp"
 
@@ -196,7 +197,10 @@ std::optional<json> recorded_options(const fs::path& out) {
 
 }  // namespace
 
-std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) {
+std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out, bool same_cases) {
+  // Shards started at the same moment on a fresh directory would otherwise
+  // each find nothing to check and write study.toml and cases.json together.
+  const DirectoryLock lock(out, "sweep", DirectoryLock::Mode::exclusive_wait, "study.lock");
   // Every case is checked before anything is written: a refused study must
   // not replace the study.toml of the one the directory holds.
   json cases = json::array();
@@ -240,15 +244,36 @@ std::vector<std::size_t> prepare_sweep(const Study& study, const fs::path& out) 
     }
     if (!fs::exists(dir / "case.json", ec)) pending.push_back(i);
   }
-  fs::create_directories(out / "cases");
-  write_file_atomic(out / "study.toml", study.text);
   json j;
   j["study"] = study.origin;
   j["axes"] = json::array();
   for (const auto& a : study.axes) j["axes"].push_back(a.key);
   j["cases"] = cases;
   j["options"] = options_json(study.options);
-  write_json(out / "cases.json", j);
+  std::error_code ec;
+  std::optional<json> old;
+  if (fs::exists(out / "cases.json", ec)) {
+    old = json::parse(read_file(out / "cases.json"), nullptr, false);
+    if (old->is_discarded() || !old->is_object()) old.reset();
+  }
+  if (same_cases && old &&
+      (old->value("cases", json()) != j["cases"] || old->value("axes", json()) != j["axes"])) {
+    throw ConfigError(fmt::format(
+        "{}: its cases differ from those of the sweep in {} (cases.json, from {}); the case "
+        "numbers of --case and --shard would mean other cases. Give another --out, or the study "
+        "the directory was made with",
+        study.origin, out.string(), old->value("study", std::string("?"))));
+  }
+  fs::create_directories(out / "cases");
+  if (!fs::exists(out / "study.toml", ec) || read_file(out / "study.toml") != study.text) {
+    write_file_atomic(out / "study.toml", study.text);
+  }
+  // The same cases from the same study under another path need no rewrite.
+  auto without_origin = [](json x) {
+    x.erase("study");
+    return x;
+  };
+  if (!old || without_origin(*old) != without_origin(j)) write_json(out / "cases.json", j);
   return pending;
 }
 
@@ -314,7 +339,18 @@ CaseOutcome run_case(const Study& study, const StudyCase& c, const fs::path& out
     return done->value("status", "") == "complete" ? CaseOutcome::complete : CaseOutcome::failed;
   }
   const Config config = case_config(study, c);
-  fs::create_directories(dir);
+  // The shards of a sweep may overlap (a case given twice, a plain --case
+  // beside a --shard): one process works on a case, the others leave it.
+  std::optional<DirectoryLock> claim;
+  try {
+    claim.emplace(dir, "sweep case " + c.name, DirectoryLock::Mode::exclusive, "case.lock");
+  } catch (const InputError& e) {
+    say(o, fmt::format("{}: left to another process: {}", c.name, e.what()));
+    return CaseOutcome::busy;
+  }
+  if (const auto done = read_json(dir / "case.json")) {  // finished while we waited
+    return done->value("status", "") == "complete" ? CaseOutcome::complete : CaseOutcome::failed;
+  }
   omp_set_num_threads(o.threads);  // this thread's runs (run.threads > 0 in the study wins)
 
   // A run the sweep did not start (no progress.json of its own) is not adopted:
@@ -373,9 +409,10 @@ SweepCounts run_cases(const Study& study, const fs::path& out, const CaseSource&
       try {
         const CaseOutcome r = run_case(study, study.cases[*i], out, options);
         const std::lock_guard<std::mutex> lock(m);
-        (r == CaseOutcome::complete ? counts.complete
-         : r == CaseOutcome::failed ? counts.failed
-                                    : counts.interrupted)++;
+        (r == CaseOutcome::complete      ? counts.complete
+         : r == CaseOutcome::failed      ? counts.failed
+         : r == CaseOutcome::interrupted ? counts.interrupted
+                                         : counts.busy)++;
       } catch (...) {
         const std::lock_guard<std::mutex> lock(m);
         if (!error) error = std::current_exception();

@@ -3,11 +3,14 @@
 /// Running the cases of a study into a sweep directory:
 ///
 ///   DIR/study.toml            the study file as given (the last `cgdem sweep`)
+///   DIR/cgdem.lock            held by a sweep over all cases alone, or shared by its shards
+///   DIR/study.lock            held while study.toml and cases.json are checked and written
 ///   DIR/cases.json            the cases: name, swept values, overrides
 ///   DIR/cases/<name>/         a run directory of `cgdem run` (series.csv, ...)
 ///     analysis/               what `cgdem analyze` wrote
 ///     progress.json           while the case is being worked on: phase, strain, ETA, worker
 ///     case.json               written last: the case is finished ("complete" or "failed")
+///     case.lock               held by the process working on the case
 ///   DIR/report/               `cgdem report DIR` (report.hpp)
 ///
 /// A case is finished exactly when its case.json exists; it is written (whole,
@@ -50,6 +53,7 @@ enum class CaseOutcome {
   complete,     ///< run and analysis done (case.json "complete")
   failed,       ///< the simulation or its preparation failed (case.json "failed", with the reason)
   interrupted,  ///< stopped by a signal; continues from its checkpoint next time
+  busy,         ///< another process is working on it; left alone
 };
 
 /// The case index of the sweep directory `out` (cases.json) as text. Throws
@@ -58,10 +62,16 @@ enum class CaseOutcome {
 
 /// Makes `out`, writes out/study.toml and out/cases.json, and checks that the
 /// cases already there were made with the same configuration and the same
-/// [study] table (ConfigError naming the case or the entry otherwise). Returns the indices (into
-/// study.cases) of the cases not yet finished, in study order.
+/// [study] table (ConfigError naming the case or the entry otherwise). With
+/// `same_cases`, as for the shards of one sweep (whose case numbers must mean
+/// the same cases), a cases.json listing other cases is refused too. Checks
+/// and writes under out/study.lock, so that processes started together do not
+/// race; files that already hold what would be written are left untouched.
+/// Returns the indices (into study.cases) of the cases not yet finished, in
+/// study order.
 [[nodiscard]] std::vector<std::size_t> prepare_sweep(const Study& study,
-                                                     const std::filesystem::path& out);
+                                                     const std::filesystem::path& out,
+                                                     bool same_cases = false);
 
 /// Runs case `c` (pack, run or resume, analyze) into case_dir(out, c.name), or
 /// does nothing if it is finished. Errors of the simulation become "failed".
@@ -76,6 +86,7 @@ struct SweepCounts {
   std::size_t complete = 0;
   std::size_t failed = 0;
   std::size_t interrupted = 0;
+  std::size_t busy = 0;  ///< left to another process working on them
 };
 
 /// Runs the cases that `next` hands out on `jobs` threads of this process,
