@@ -20,6 +20,7 @@
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/config.hpp"
 #include "cgdem/io/dir_lock.hpp"
+#include "cgdem/io/json_text.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
 #include "cgdem/sim/run.hpp"
@@ -53,7 +54,7 @@ struct ConfigHandle {
       throw ConfigError(key + ": unknown key");
     }
     const auto& v = j[key.substr(0, dot)][key.substr(dot + 1)];
-    return py::module_::import("json").attr("loads")(v.dump());
+    return py::module_::import("json").attr("loads")(json_text(v, -1));
   }
   void set(const std::string& key, const py::object& value) {
     // Only a schema key: "k=v" spliced into --set would set another value.
@@ -239,7 +240,7 @@ py::dict observables(const Observables& o, const Config& c) {
 
 /// A run's summary as summary.json states it, as a Python dict.
 py::object summary_dict(const RunSummary& s, const Config& c) {
-  return py::module_::import("json").attr("loads")(summary_json(s, c).dump());
+  return py::module_::import("json").attr("loads")(json_text(summary_json(s, c), -1));
 }
 
 }  // namespace

@@ -11,6 +11,8 @@
 #include <cstring>
 #include <filesystem>
 #include <fstream>
+#include <map>
+#include <nlohmann/json.hpp>
 #include <string>
 #include <thread>
 
@@ -119,6 +121,76 @@ TEST(Faults, PackRefusesASampleOrARunInItsOutput) {
               2)
         << z;
   }
+}
+
+/// Every .json file under dir parses as strict JSON (UTF-8 included).
+void expect_valid_json_files(const fs::path& dir) {
+  std::size_t n = 0;
+  for (const auto& e : fs::recursive_directory_iterator(dir)) {
+    if (e.path().extension() != ".json") continue;
+    ++n;
+    EXPECT_FALSE(nlohmann::json::parse(read_file(e.path()), nullptr, false).is_discarded())
+        << e.path();
+  }
+  EXPECT_GT(n, 0u) << dir;
+}
+
+TEST(Faults, ATabOrALatin1ByteInAPathKeepsTheJsonValid) {
+  // A tab in sample.from: pack failed with a JSON error (exit 1) and left the
+  // CSVs without sample.json. Paths are bytes: they must not break JSON.
+  const fs::path base = test::scratch("fault_path_bytes");
+  ASSERT_EQ(cgdem_cli("pack " + kSmall + "--out " + (base / "made").string()).status, 0);
+  std::string csv = "x,y,z,diameter\n";
+  {
+    std::ifstream in(base / "made" / "particles.csv");
+    std::string line;
+    std::getline(in, line);
+    while (std::getline(in, line)) csv += line.substr(line.find(',') + 1) + "\n";
+  }
+  const fs::path tabbed = base / "in\ttab.csv";
+  std::ofstream(tabbed) << csv;
+  const fs::path out = base / "from_tab";
+  const auto r = cgdem_cli("pack --set run.threads=1 --set sample.from='\"" + tabbed.string() +
+                           "\"' --out '" + out.string() + "'");
+  ASSERT_EQ(r.status, 0) << r.err;
+  const auto j = nlohmann::json::parse(read_file(out / "sample.json"));
+  EXPECT_EQ(j["config"]["sample"]["from"], tabbed.string());  // the path itself, not mangled
+  expect_valid_json_files(out);
+
+  // A run and its analysis in a directory whose name is Latin-1 (0xE9): the
+  // analysis failed with "incomplete UTF-8 string" (exit 1).
+  const fs::path latin = base / "run\xe9";
+  ASSERT_EQ(cgdem_cli("run " + kSmall + "--set loading.final_strain=0.003 --quiet --out '" +
+                      latin.string() + "'")
+                .status,
+            0);
+  const auto a = cgdem_cli("analyze --no-figures '" + latin.string() + "'");
+  EXPECT_EQ(a.status, 0) << a.err;
+  expect_valid_json_files(latin);
+
+  // TOML holds UTF-8 only: a Latin-1 sample.from is bad input naming the key.
+  const fs::path bad = base / "bad";
+  const auto b = cgdem_cli("pack --set sample.from='\"" + (base / "lat\xe9.csv").string() +
+                           "\"' --out '" + bad.string() + "'");
+  EXPECT_EQ(b.status, 2) << b.err;
+  EXPECT_NE(b.err.find("sample.from"), std::string::npos) << b.err;
+  EXPECT_FALSE(fs::exists(bad / "particles.csv"));
+  fs::remove_all(base);
+}
+
+TEST(Faults, PackWritesASampleAllOrNothing) {
+  // sample.json cannot be replaced (a directory stands in its place): the
+  // pack fails, and neither the new CSVs nor a staging directory are left.
+  const fs::path s = test::scratch("fault_pack_whole");
+  fs::create_directories(s / "sample.json" / "in_the_way");
+  const auto r = cgdem_cli("pack " + kSmall + "--overwrite --quiet --out " + s.string());
+  EXPECT_EQ(r.status, 3) << r.err;
+  EXPECT_NE(r.err.find(s.string()), std::string::npos) << r.err;
+  for (const auto& e : fs::directory_iterator(s)) {
+    const std::string name = e.path().filename().string();
+    EXPECT_TRUE(name == "sample.json" || name == DirectoryLock::kFileName) << name;
+  }
+  fs::remove_all(s);
 }
 
 TEST(Faults, ResumeTakesNoNewConfiguration) {

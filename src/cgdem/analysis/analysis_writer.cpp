@@ -9,6 +9,7 @@
 
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/csv_meta.hpp"
+#include "cgdem/io/json_text.hpp"
 #include "cgdem/version.hpp"
 
 namespace cgdem::analysis {
@@ -472,7 +473,7 @@ void write_analysis_summary(const fs::path& out, const RunData& run, const Analy
   j["figures"] = {
       {"status", figures.status}, {"message", figures.message}, {"files", figures.files}};
   j["timing_seconds"] = timing_json(a);
-  write_file_atomic(out / "summary.json", j.dump(2) + "\n");
+  write_file_atomic(out / "summary.json", json_text(j));
 }
 
 }  // namespace cgdem::analysis

@@ -120,9 +120,15 @@ std::string num(double v) {
   return fmt::format("{:.17g}", v);
 }
 std::string toml_string(std::string_view s) {
+  // The literal is read back as TOML and as JSON (resolved_json): control
+  // characters (a tab in a path) as \uXXXX, which both accept.
   std::string out = "\"";
   for (char c : s) {
     if (c == '"' || c == '\\') out += '\\';
+    if (static_cast<unsigned char>(c) < 0x20 || c == 0x7f) {
+      out += fmt::format("\\u{:04x}", static_cast<unsigned char>(c));
+      continue;
+    }
     out += c;
   }
   return out + "\"";
@@ -842,8 +848,12 @@ Config parse_config(std::string_view text, std::string_view origin,
     try {
       t = toml::parse(std::string_view("v = " + value));
     } catch (const toml::parse_error&) {
-      t = toml::parse(
-          std::string_view("v = " + toml_string(value)));  // a bare word: take it as a string
+      try {
+        t = toml::parse(
+            std::string_view("v = " + toml_string(value)));  // a bare word: take it as a string
+      } catch (const toml::parse_error& e) {
+        fail(o, key, "not UTF-8 text (TOML holds UTF-8 only): " + std::string(e.description()));
+      }
     }
     set_tables.push_back(std::move(t));
     items.push_back({spec, std::as_const(set_tables.back())["v"], o});

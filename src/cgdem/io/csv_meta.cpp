@@ -1,6 +1,7 @@
 #include "cgdem/io/csv_meta.hpp"
 
 #include "cgdem/io/atomic_file.hpp"
+#include "cgdem/io/json_text.hpp"
 #include "cgdem/version.hpp"
 
 namespace cgdem {
@@ -19,7 +20,7 @@ void write_csv_meta(const std::filesystem::path& csv, const std::vector<std::str
   j["file"] = csv.filename().string();
   j["description"] = description;
   for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
-  write_file_atomic(csv_meta_path(csv), j.dump(2) + "\n");
+  write_file_atomic(csv_meta_path(csv), json_text(j));
 }
 
 }  // namespace cgdem

@@ -1,6 +1,7 @@
 #include "cgdem/io/sample_io.hpp"
 
 #include <fmt/format.h>
+#include <unistd.h>
 
 #include <algorithm>
 #include <charconv>
@@ -14,6 +15,7 @@
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/config.hpp"
 #include "cgdem/io/csv_meta.hpp"
+#include "cgdem/io/json_text.hpp"
 #include "cgdem/law/griffith.hpp"
 #include "cgdem/version.hpp"
 
@@ -73,9 +75,11 @@ SampleStats sample_stats(const Sample& s) {
   return st;
 }
 
-void write_sample(const std::filesystem::path& dir, const Sample& s, const Config& config,
-                  const std::string& extra_json) {
-  std::filesystem::create_directories(dir);
+namespace {
+
+/// The files of a sample, written into `dir` (a staging directory).
+void write_sample_files(const std::filesystem::path& dir, const Sample& s, const Config& config,
+                        const std::string& extra_json) {
   const auto& p = s.particles;
   std::string csv;
   csv.reserve(p.size() * 96);
@@ -135,7 +139,39 @@ void write_sample(const std::filesystem::path& dir, const Sample& s, const Confi
   const auto extra = nlohmann::ordered_json::parse(extra_json);
   for (auto it = extra.begin(); it != extra.end(); ++it) j[it.key()] = it.value();
   j["config"] = nlohmann::ordered_json::parse(resolved_json(config));
-  write_file_atomic(dir / "sample.json", j.dump(2) + "\n");
+  write_file_atomic(dir / "sample.json", json_text(j));
+}
+
+}  // namespace
+
+void write_sample(const std::filesystem::path& dir, const Sample& s, const Config& config,
+                  const std::string& extra_json) {
+  namespace fs = std::filesystem;
+  // All or nothing: the files go to a staging directory first, so that a
+  // failure (disk full, a path JSON cannot hold) leaves no half sample; a
+  // sample is whole once its sample.json, moved in last, exists.
+  fs::create_directories(dir);
+  std::error_code ec;
+  for (const auto& e : fs::directory_iterator(dir, ec)) {
+    if (e.path().filename().string().starts_with(".sample.tmp.")) fs::remove_all(e.path(), ec);
+  }
+  const fs::path stage = dir / fmt::format(".sample.tmp.{}", ::getpid());
+  try {
+    fs::create_directories(stage);
+    write_sample_files(stage, s, config, extra_json);
+    fs::remove(dir / "sample.json");  // a replaced sample is not whole while its files move
+    for (const char* f :
+         {"particles.csv", "particles.meta.json", "bonds.csv", "bonds.meta.json", "sample.json"}) {
+      fs::rename(stage / f, dir / f);
+    }
+  } catch (const fs::filesystem_error& e) {
+    fs::remove_all(stage, ec);
+    throw OutputError(fmt::format("cannot write the sample in {}: {}", dir.string(), e.what()));
+  } catch (...) {
+    fs::remove_all(stage, ec);
+    throw;
+  }
+  fs::remove_all(stage, ec);
 }
 
 namespace {

@@ -23,6 +23,7 @@
 #include "cgdem/io/config.hpp"
 #include "cgdem/io/csv_meta.hpp"
 #include "cgdem/io/dir_lock.hpp"
+#include "cgdem/io/json_text.hpp"
 #include "cgdem/io/sample_io.hpp"
 #include "cgdem/io/snapshot_io.hpp"
 #include "cgdem/sim/simulation.hpp"
@@ -119,7 +120,7 @@ nlohmann::ordered_json summary_json(const RunSummary& s, const Config& c) {
 namespace {
 
 void write_summary(const std::filesystem::path& dir, const RunSummary& s, const Config& c) {
-  write_file_atomic(dir / "summary.json", summary_json(s, c).dump(2) + "\n");
+  write_file_atomic(dir / "summary.json", json_text(summary_json(s, c)));
 }
 
 /// Writes the VTU files of one snapshot: the particles with their dynamic

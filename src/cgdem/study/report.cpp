@@ -14,6 +14,7 @@
 #include "cgdem/core/error.hpp"
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/figure_script.hpp"
+#include "cgdem/io/json_text.hpp"
 #include "cgdem/study/sweep.hpp"
 #include "cgdem/version.hpp"
 
@@ -132,7 +133,7 @@ namespace {
 CaseRecord read_case(const fs::path& dir, const json& c) {
   CaseRecord rec;
   rec.name = c.at("name").get<std::string>();
-  rec.values_json = c.value("values", json::object()).dump();
+  rec.values_json = json_text(c.value("values", json::object()), -1);
   const fs::path cd = dir / "cases" / rec.name;
   const auto done = read_json(cd / "case.json");
   rec.status = done ? done->value("status", "failed") : "unfinished";
@@ -515,7 +516,7 @@ std::string report_markdown(const Report& r) {
 std::string write_report(const fs::path& dir, const Report& r, const ReportOptions& options) {
   const fs::path out = dir / "report";
   fs::create_directories(out / "figures");
-  write_file_atomic(out / "summary.json", summary_json(r).dump(2) + "\n");
+  write_file_atomic(out / "summary.json", json_text(summary_json(r)));
   write_file_atomic(out / "cases.csv", cases_csv(r));
   write_file_atomic(out / "by_phi.csv", by_phi_csv(r));
   write_file_atomic(out / "report.md", report_markdown(r));

@@ -20,6 +20,7 @@
 #include "cgdem/io/atomic_file.hpp"
 #include "cgdem/io/config.hpp"
 #include "cgdem/io/dir_lock.hpp"
+#include "cgdem/io/json_text.hpp"
 #include "cgdem/prepare/prepare_sample.hpp"
 #include "cgdem/sim/run.hpp"
 
@@ -47,7 +48,7 @@ std::optional<json> read_json(const fs::path& path) {
 }
 
 void write_json(const fs::path& path, const json& j) {
-  write_file_atomic(path, j.dump(2) + "\n");
+  write_file_atomic(path, json_text(j));
 }
 
 void say(const CaseRunOptions& o, const std::string& line) {
