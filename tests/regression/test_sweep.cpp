@@ -390,6 +390,16 @@ TEST(SweepJobArray, CaseOutOfRangeOrBadShardExitsTwoWritingNothing) {
   fs::remove_all(dir);
 }
 
+TEST(Sweep, ZeroAndMinusZeroAreOneValue) {
+  // They made two identical cases, "clamp_depth0" and "clamp_depth-0".
+  const fs::path dir = scratch("zeros");
+  const fs::path study = write_study(dir, "[sweep]\n\"loading.clamp_depth\" = [1.0, 0.0, -0.0]\n");
+  const Result r = sh(cgdem() + " sweep " + study.string() + " --list", dir / "log");
+  EXPECT_EQ(r.status, 2) << r.out;
+  EXPECT_NE(r.out.find("the value 0 is given twice"), std::string::npos) << r.out;
+  fs::remove_all(dir);
+}
+
 TEST(Sweep, BadSweepKeyExitsTwoNamingIt) {
   const fs::path dir = scratch("bad");
   const fs::path study =

@@ -103,7 +103,9 @@ SweepAxis make_axis(const std::string& key, const toml::node& node, std::string_
                     ? v.literal
                     : fmt::format("{:.{}f}", static_cast<double>(i), decimals);
     } else if (e.is_floating_point()) {
-      const double d = e.as_floating_point()->get();
+      double d = e.as_floating_point()->get();
+      // -0.0 runs as 0.0: one case, not two named clamp_depth0 and clamp_depth-0.
+      if (d == 0.0) d = 0.0;
       if (!std::isfinite(d)) {
         fail(origin, line_of(e), fmt::format("[sweep] \"{}\": values must be finite", key));
       }
