@@ -337,6 +337,8 @@ units are strings ("2.11 mm"); bare numbers are scaled units (D = 1).)")
              bool overwrite) {
             const Sample& s = initialised<Sample>(self);
             const ConfigHandle& c = argument<ConfigHandle>(config, "config", "Config");
+            // An empty name put the lock file into the working directory.
+            if (dir.empty()) throw InputError("Sample.write: dir must name a directory, got ''");
             // The rules of `cgdem pack --out`: never into a run, nor over a sample unasked.
             const DirectoryLock lock(dir, "pack");
             std::error_code ec;
