@@ -204,7 +204,7 @@ FailureModeResult classify_failure(const FailureEvidence& e, const FailureRule& 
         support("compaction_band");
   } else if (out.score_shear_band == 2) {
     out.mode = FailureMode::shear_band;
-    out.reason = "a brittle peak with " + support("shear_band");
+    out.reason = "a brittle peak; with it: " + support("shear_band");
   } else if (out.score_ductile == 1) {
     out.mode = FailureMode::ductile;
     out.reason = "a yield plateau past the peak; supported by: " + support("ductile");
