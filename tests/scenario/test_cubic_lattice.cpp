@@ -37,6 +37,45 @@ namespace {
 using test::near;
 using test::OneThread;
 
+/// An n_x x n_y x n_z simple cubic block of beads (D = 1) at spacing a, its
+/// bottom layer at height z0, bonded to its 6 nearest neighbours only (the
+/// next-nearest gap, a sqrt2 - 1, is beyond the cutoff), bonds sorted by (i, j).
+struct Lattice {
+  int nx, ny, nz;
+  double a;
+  [[nodiscard]] std::uint32_t index(int x, int y, int z) const {
+    return static_cast<std::uint32_t>((z * ny + y) * nx + x);
+  }
+  void fill(Sample& s, double z0, const Config& cfg) const {
+    for (int z = 0; z < nz; ++z) {
+      for (int y = 0; y < ny; ++y) {
+        for (int x = 0; x < nx; ++x)
+          s.particles.add(index(x, y, z), {x * a, y * a, z0 + z * a}, 1.0);
+      }
+    }
+    for (int z = 0; z < nz; ++z) {
+      for (int y = 0; y < ny; ++y) {
+        for (int x = 0; x < nx; ++x) {
+          const std::uint32_t i = index(x, y, z);
+          std::vector<std::uint32_t> js;
+          if (x + 1 < nx) js.push_back(index(x + 1, y, z));
+          if (y + 1 < ny) js.push_back(index(x, y + 1, z));
+          if (z + 1 < nz) js.push_back(index(x, y, z + 1));
+          for (std::uint32_t j : js) {
+            const auto& p = s.particles;
+            const double gap = norm(p.position[i] - p.position[j]) - 1.0;
+            s.bonds.push_back(
+                Bond{i, j, gap,
+                     bond_length(gap, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height)});
+          }
+        }
+      }
+    }
+    std::sort(s.bonds.begin(), s.bonds.end(),
+              [](const Bond& l, const Bond& r) { return l.i != r.i ? l.i < r.i : l.j < r.j; });
+  }
+};
+
 TEST(CubicLattice, YoungsModulusIsBondStiffnessOverSpacing) {
   const OneThread one;
   const int nx = 3, ny = 3, nz = 5;
@@ -47,35 +86,9 @@ TEST(CubicLattice, YoungsModulusIsBondStiffnessOverSpacing) {
   Sample s;
   s.cylinder.height = (nz - 1) * a;
   s.cylinder.radius = a * std::sqrt(nx * ny / std::numbers::pi);
-  auto index = [&](int x, int y, int z) {
-    return static_cast<std::uint32_t>((z * ny + y) * nx + x);
-  };
-  for (int z = 0; z < nz; ++z) {
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) s.particles.add(index(x, y, z), {x * a, y * a, z * a}, 1.0);
-    }
-  }
-  // Bonds to the +x, +y, +z neighbours, then sorted by (i, j).
-  for (int z = 0; z < nz; ++z) {
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        const std::uint32_t i = index(x, y, z);
-        std::vector<std::uint32_t> js;
-        if (x + 1 < nx) js.push_back(index(x + 1, y, z));
-        if (y + 1 < ny) js.push_back(index(x, y + 1, z));
-        if (z + 1 < nz) js.push_back(index(x, y, z + 1));
-        for (std::uint32_t j : js) {
-          const auto& p = s.particles;
-          const double gap = norm(p.position[i] - p.position[j]) - 1.0;
-          s.bonds.push_back(
-              Bond{i, j, gap,
-                   bond_length(gap, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height)});
-        }
-      }
-    }
-  }
-  std::sort(s.bonds.begin(), s.bonds.end(),
-            [](const Bond& l, const Bond& r) { return l.i != r.i ? l.i < r.i : l.j < r.j; });
+  const Lattice lattice{nx, ny, nz, a};
+  lattice.fill(s, 0.0, cfg);
+  const auto index = [&](int x, int y, int z) { return lattice.index(x, y, z); };
   Simulation sim(s, cfg);
   const auto& p = sim.particles();
   // The Simulation orders particles spatially: map the ids back.
@@ -165,36 +178,7 @@ TEST(CubicLattice, GuidedEndsAddThePlatenContactsInSeries) {
   Sample s;
   s.cylinder.height = (nz - 1) * a + 1.0;
   s.cylinder.radius = a * std::sqrt(nx * ny / std::numbers::pi);
-  auto index = [&](int x, int y, int z) {
-    return static_cast<std::uint32_t>((z * ny + y) * nx + x);
-  };
-  for (int z = 0; z < nz; ++z) {
-    for (int y = 0; y < ny; ++y) {
-      // The end layers touch the faces z = 0 and z = H.
-      for (int x = 0; x < nx; ++x)
-        s.particles.add(index(x, y, z), {x * a, y * a, 0.5 + z * a}, 1.0);
-    }
-  }
-  for (int z = 0; z < nz; ++z) {
-    for (int y = 0; y < ny; ++y) {
-      for (int x = 0; x < nx; ++x) {
-        const std::uint32_t i = index(x, y, z);
-        std::vector<std::uint32_t> js;
-        if (x + 1 < nx) js.push_back(index(x + 1, y, z));
-        if (y + 1 < ny) js.push_back(index(x, y + 1, z));
-        if (z + 1 < nz) js.push_back(index(x, y, z + 1));
-        for (std::uint32_t j : js) {
-          const auto& p = s.particles;
-          const double gap = norm(p.position[i] - p.position[j]) - 1.0;
-          s.bonds.push_back(
-              Bond{i, j, gap,
-                   bond_length(gap, 1.0, 1.0, cfg.material.bond_diameter, cfg.bond.cap_height)});
-        }
-      }
-    }
-  }
-  std::sort(s.bonds.begin(), s.bonds.end(),
-            [](const Bond& l, const Bond& r) { return l.i != r.i ? l.i < r.i : l.j < r.j; });
+  Lattice{nx, ny, nz, a}.fill(s, 0.5, cfg);  // the end layers touch the faces z = 0 and z = H
   Simulation sim(s, cfg);
   const auto& p = sim.particles();
   int guided = 0;
